@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(vkloco VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(VKLOCO_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VKLOCO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(VKLOCO_VALIDATION_DEFAULT "Enable the Khronos validation layer unless VKLOCO_VALIDATION=0" OFF)
+option(VKLOCO_WERROR "Treat compiler warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(VklocoWarnings)
+include(VklocoShaders)
+
+find_package(Vulkan 1.3 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_program(GLSLC glslc REQUIRED)
+find_program(SPIRV_DIS spirv-dis REQUIRED)
+
+add_subdirectory(shaders)
+add_subdirectory(engine)
+add_subdirectory(tools)
+
+if(VKLOCO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

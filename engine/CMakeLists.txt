@@ -1,0 +1,29 @@
+# vkloco::engine: GPU runtime and perception kernels. Each folder is its own static
+# library so that a folder's dependencies stay visible (only gpu links Vulkan).
+add_library(vkloco_error INTERFACE)
+target_include_directories(vkloco_error INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+function(vkloco_engine_module name)
+  cmake_parse_arguments(ARG "" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  add_library(vkloco_${name} STATIC ${sources})
+  target_include_directories(vkloco_${name}
+    PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${name})
+  target_link_libraries(vkloco_${name} PUBLIC vkloco_error ${ARG_PUBLIC_DEPS}
+                                       PRIVATE vkloco_warnings ${ARG_PRIVATE_DEPS})
+endfunction()
+
+vkloco_engine_module(camera
+  PUBLIC_DEPS Eigen3::Eigen vkloco_shader_layouts
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+vkloco_engine_module(gpu
+  PUBLIC_DEPS
+  PRIVATE_DEPS Vulkan::Vulkan vkloco_shaders spdlog::spdlog)
+target_compile_definitions(vkloco_gpu PRIVATE
+  VULKAN_HPP_NO_CONSTRUCTORS
+  VKLOCO_VALIDATION_DEFAULT=$<BOOL:${VKLOCO_VALIDATION_DEFAULT}>)
+
+add_library(vkloco_engine INTERFACE)
+target_link_libraries(vkloco_engine INTERFACE vkloco_camera vkloco_gpu)
+add_library(vkloco::engine ALIAS vkloco_engine)

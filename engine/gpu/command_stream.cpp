@@ -1,0 +1,297 @@
+#include "vkloco/gpu/command_stream.hpp"
+
+#include <cassert>
+#include <chrono>
+
+#include "gpu_objects.hpp"
+#include "vkloco/error.hpp"
+
+namespace vkloco::gpu {
+
+struct CommandStream::Impl {
+  std::shared_ptr<Context::Impl> context;
+  std::uint32_t max_regions = 0;
+  vk::raii::CommandPool pool = nullptr;
+  vk::raii::CommandBuffer commands = nullptr;
+  vk::raii::Fence fence = nullptr;
+  vk::raii::QueryPool queries = nullptr;
+  bool recording = false;
+  bool rendering = false;
+  std::vector<std::string> region_names;          // in the order they began
+  std::vector<std::uint32_t> open_regions;        // indices into region_names
+  std::vector<RegionTime> region_times;
+};
+
+namespace {
+
+constexpr auto kSubmitTimeout = std::chrono::seconds(60);
+
+bool has(Stage set, Stage bit) {
+  return (static_cast<std::uint32_t>(set) & static_cast<std::uint32_t>(bit)) != 0;
+}
+
+struct Scope {
+  vk::PipelineStageFlags2 stages;
+  vk::AccessFlags2 reads;
+  vk::AccessFlags2 writes;
+};
+
+Scope scope_of(Stage stage) {
+  using S = vk::PipelineStageFlagBits2;
+  using A = vk::AccessFlagBits2;
+  Scope scope;
+  if (has(stage, Stage::compute)) {
+    scope.stages |= S::eComputeShader;
+    scope.reads |= A::eShaderStorageRead | A::eShaderSampledRead | A::eUniformRead;
+    scope.writes |= A::eShaderStorageWrite;
+  }
+  if (has(stage, Stage::transfer)) {
+    scope.stages |= S::eAllTransfer;
+    scope.reads |= A::eTransferRead;
+    scope.writes |= A::eTransferWrite;
+  }
+  if (has(stage, Stage::graphics)) {
+    scope.stages |= S::eVertexInput | S::eVertexShader | S::eFragmentShader |
+                    S::eEarlyFragmentTests | S::eLateFragmentTests | S::eColorAttachmentOutput;
+    scope.reads |= A::eVertexAttributeRead | A::eIndexRead | A::eShaderStorageRead |
+                   A::eShaderSampledRead | A::eUniformRead | A::eColorAttachmentRead |
+                   A::eDepthStencilAttachmentRead;
+    scope.writes |= A::eShaderStorageWrite | A::eColorAttachmentWrite |
+                    A::eDepthStencilAttachmentWrite;
+  }
+  if (has(stage, Stage::host)) {
+    scope.stages |= S::eHost;
+    scope.reads |= A::eHostRead;
+    scope.writes |= A::eHostWrite;
+  }
+  return scope;
+}
+
+void memory_barrier(const vk::raii::CommandBuffer& commands, const Scope& from, const Scope& to) {
+  const vk::MemoryBarrier2 barrier{.srcStageMask = from.stages, .srcAccessMask = from.writes,
+                                   .dstStageMask = to.stages,
+                                   .dstAccessMask = to.reads | to.writes};
+  commands.pipelineBarrier2(vk::DependencyInfo{.memoryBarrierCount = 1, .pMemoryBarriers = &barrier});
+}
+
+void require(bool condition, const char* what) {
+  if (!condition) throw Error(std::string("command stream misuse: ") + what);
+}
+
+}  // namespace
+
+void record_submission_start(const vk::raii::CommandBuffer& commands) {
+  const Scope all{vk::PipelineStageFlagBits2::eAllCommands,
+                  vk::AccessFlagBits2::eMemoryRead, vk::AccessFlagBits2::eMemoryWrite};
+  memory_barrier(commands, all, all);
+}
+
+void record_host_readback_barrier(const vk::raii::CommandBuffer& commands) {
+  const Scope all{vk::PipelineStageFlagBits2::eAllCommands, {}, vk::AccessFlagBits2::eMemoryWrite};
+  memory_barrier(commands, all, scope_of(Stage::host));
+}
+
+CommandStream CommandStream::create(const Context& context, std::uint32_t max_regions) {
+  auto impl = std::make_shared<Impl>();
+  impl->context = context.impl();
+  impl->max_regions = max_regions;
+  const Context::Impl& ctx = *impl->context;
+  impl->pool = vk::raii::CommandPool(ctx.device, vk::CommandPoolCreateInfo{
+      .flags = vk::CommandPoolCreateFlagBits::eResetCommandBuffer,
+      .queueFamilyIndex = ctx.queue_family});
+  vk::raii::CommandBuffers buffers(ctx.device, vk::CommandBufferAllocateInfo{
+      .commandPool = *impl->pool, .level = vk::CommandBufferLevel::ePrimary,
+      .commandBufferCount = 1});
+  impl->commands = std::move(buffers.front());
+  impl->fence = vk::raii::Fence(ctx.device, vk::FenceCreateInfo{});
+  if (max_regions > 0 && ctx.timestamp_valid_bits > 0) {
+    impl->queries = vk::raii::QueryPool(ctx.device, vk::QueryPoolCreateInfo{
+        .queryType = vk::QueryType::eTimestamp, .queryCount = 2 * max_regions});
+  }
+  return CommandStream(std::move(impl));
+}
+
+void CommandStream::begin() {
+  require(!impl_->recording, "begin() while a recording is open");
+  impl_->commands.reset();
+  impl_->commands.begin(vk::CommandBufferBeginInfo{
+      .flags = vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
+  if (bool(*impl_->queries)) impl_->commands.resetQueryPool(*impl_->queries, 0, 2 * impl_->max_regions);
+  record_submission_start(impl_->commands);
+  impl_->recording = true;
+  impl_->region_names.clear();
+  impl_->open_regions.clear();
+}
+
+void CommandStream::barrier(Stage from, Stage to) {
+  require(impl_->recording && !impl_->rendering, "barrier() outside a recording or inside rendering");
+  memory_barrier(impl_->commands, scope_of(from), scope_of(to));
+}
+
+void CommandStream::copy(const Buffer& src, const Buffer& dst, std::size_t size_bytes,
+                         std::size_t src_offset_bytes, std::size_t dst_offset_bytes) {
+  require(impl_->recording && !impl_->rendering, "copy() outside a recording or inside rendering");
+  require(src_offset_bytes + size_bytes <= src.size_bytes() &&
+              dst_offset_bytes + size_bytes <= dst.size_bytes(),
+          "buffer copy out of range");
+  impl_->commands.copyBuffer(*src.impl()->buffer, *dst.impl()->buffer,
+                             vk::BufferCopy{.srcOffset = src_offset_bytes,
+                                            .dstOffset = dst_offset_bytes, .size = size_bytes});
+}
+
+void CommandStream::copy(const Buffer& src, const Image& dst) {
+  require(impl_->recording && !impl_->rendering, "copy() outside a recording or inside rendering");
+  require(src.size_bytes() >= dst.size_bytes(), "buffer smaller than the image it fills");
+  record_copy_to_image(impl_->commands, *src.impl()->buffer, *dst.impl());
+}
+
+void CommandStream::copy(const Image& src, const Buffer& dst) {
+  require(impl_->recording && !impl_->rendering, "copy() outside a recording or inside rendering");
+  require(dst.size_bytes() >= src.size_bytes(), "buffer smaller than the image copied into it");
+  record_copy_from_image(impl_->commands, *src.impl(), *dst.impl()->buffer);
+}
+
+void CommandStream::fill(const Buffer& dst, std::uint32_t value) {
+  require(impl_->recording && !impl_->rendering, "fill() outside a recording or inside rendering");
+  impl_->commands.fillBuffer(*dst.impl()->buffer, 0, VK_WHOLE_SIZE, value);
+}
+
+void CommandStream::dispatch(const Pipeline& pipeline, const DescriptorSet& set,
+                             std::span<const std::byte> push_constants, std::uint32_t groups_x,
+                             std::uint32_t groups_y, std::uint32_t groups_z) {
+  require(impl_->recording && !impl_->rendering, "dispatch() outside a recording or inside rendering");
+  const Pipeline::Impl& p = *pipeline.impl();
+  require(p.bind_point == vk::PipelineBindPoint::eCompute, "dispatch() of a graphics pipeline");
+  require(push_constants.size() == p.push_constant_bytes, "push constant size differs from the pipeline's");
+  require(set.impl()->pipeline.get() == &p, "descriptor set made for another pipeline");
+  const auto& cmd = impl_->commands;
+  cmd.bindPipeline(vk::PipelineBindPoint::eCompute, *p.pipeline);
+  cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *p.layout, 0, *set.impl()->set, nullptr);
+  if (!push_constants.empty()) {
+    cmd.pushConstants<std::byte>(*p.layout, p.stages, 0, push_constants);
+  }
+  cmd.dispatch(groups_x, groups_y, groups_z);
+}
+
+void CommandStream::begin_rendering(const RenderTarget& target) {
+  require(impl_->recording && !impl_->rendering, "begin_rendering() outside a recording or inside rendering");
+  require(!target.color.empty() || target.depth != nullptr, "render target without attachments");
+  require(target.clear_color.size() == target.color.size(), "one clear colour per colour image");
+  std::vector<vk::RenderingAttachmentInfo> colors;
+  const Image* first = target.color.empty() ? target.depth : target.color.front();
+  for (std::size_t i = 0; i < target.color.size(); ++i) {
+    const Image& image = *target.color[i];
+    require(image.width() == first->width() && image.height() == first->height(),
+            "render target images differ in size");
+    const vk::ClearValue clear{
+        .color = image.format() == ImageFormat::r32_uint
+                     ? vk::ClearColorValue{.uint32 = std::array<std::uint32_t, 4>{
+                           static_cast<std::uint32_t>(target.clear_color[i][0]), 0, 0, 0}}
+                     : vk::ClearColorValue{.float32 = target.clear_color[i]}};
+    colors.push_back({.imageView = *image.impl()->view, .imageLayout = vk::ImageLayout::eGeneral,
+                      .loadOp = vk::AttachmentLoadOp::eClear,
+                      .storeOp = vk::AttachmentStoreOp::eStore, .clearValue = clear});
+  }
+  vk::RenderingAttachmentInfo depth{};
+  if (target.depth != nullptr) {
+    depth = vk::RenderingAttachmentInfo{.imageView = *target.depth->impl()->view, .imageLayout = vk::ImageLayout::eGeneral,
+             .loadOp = vk::AttachmentLoadOp::eClear, .storeOp = vk::AttachmentStoreOp::eStore,
+             .clearValue = vk::ClearValue{.depthStencil = {target.clear_depth, 0}}};
+  }
+  const vk::Rect2D area{{0, 0}, {first->width(), first->height()}};
+  impl_->commands.beginRendering(vk::RenderingInfo{
+      .renderArea = area, .layerCount = 1,
+      .colorAttachmentCount = static_cast<std::uint32_t>(colors.size()),
+      .pColorAttachments = colors.data(),
+      .pDepthAttachment = target.depth != nullptr ? &depth : nullptr});
+  impl_->commands.setViewport(0, vk::Viewport{0.0f, 0.0f, float(first->width()),
+                                              float(first->height()), 0.0f, 1.0f});
+  impl_->commands.setScissor(0, area);
+  impl_->rendering = true;
+}
+
+void CommandStream::draw_indexed(const Pipeline& pipeline, const DescriptorSet* set,
+                                 std::span<const std::byte> push_constants,
+                                 const Buffer& vertices, const Buffer& indices_u32,
+                                 std::uint32_t index_count) {
+  require(impl_->rendering, "draw_indexed() outside begin_rendering()/end_rendering()");
+  const Pipeline::Impl& p = *pipeline.impl();
+  require(p.bind_point == vk::PipelineBindPoint::eGraphics, "draw_indexed() of a compute pipeline");
+  require(push_constants.size() == p.push_constant_bytes, "push constant size differs from the pipeline's");
+  require(index_count * sizeof(std::uint32_t) <= indices_u32.size_bytes(), "index count exceeds the index buffer");
+  const auto& cmd = impl_->commands;
+  cmd.bindPipeline(vk::PipelineBindPoint::eGraphics, *p.pipeline);
+  if (set != nullptr) {
+    require(set->impl()->pipeline.get() == &p, "descriptor set made for another pipeline");
+    cmd.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *p.layout, 0, *set->impl()->set, nullptr);
+  } else {
+    require(p.bindings.empty(), "the pipeline has bindings but no descriptor set was given");
+  }
+  if (!push_constants.empty()) cmd.pushConstants<std::byte>(*p.layout, p.stages, 0, push_constants);
+  cmd.bindVertexBuffers(0, *vertices.impl()->buffer, vk::DeviceSize{0});
+  cmd.bindIndexBuffer(*indices_u32.impl()->buffer, 0, vk::IndexType::eUint32);
+  cmd.drawIndexed(index_count, 1, 0, 0, 0);
+}
+
+void CommandStream::end_rendering() {
+  require(impl_->rendering, "end_rendering() without begin_rendering()");
+  impl_->commands.endRendering();
+  impl_->rendering = false;
+}
+
+void CommandStream::begin_region(const std::string& name) {
+  require(impl_->recording && !impl_->rendering, "begin_region() outside a recording or inside rendering");
+  if (!*impl_->queries) return;
+  require(impl_->region_names.size() < impl_->max_regions, "more timestamp regions than max_regions");
+  const auto index = static_cast<std::uint32_t>(impl_->region_names.size());
+  impl_->region_names.push_back(name);
+  impl_->open_regions.push_back(index);
+  impl_->commands.writeTimestamp2(vk::PipelineStageFlagBits2::eAllCommands, *impl_->queries, 2 * index);
+}
+
+void CommandStream::end_region() {
+  require(impl_->recording && !impl_->rendering, "end_region() outside a recording or inside rendering");
+  if (!*impl_->queries) return;
+  require(!impl_->open_regions.empty(), "end_region() without begin_region()");
+  const std::uint32_t index = impl_->open_regions.back();
+  impl_->open_regions.pop_back();
+  impl_->commands.writeTimestamp2(vk::PipelineStageFlagBits2::eAllCommands, *impl_->queries, 2 * index + 1);
+}
+
+void CommandStream::submit_and_wait() {
+  require(impl_->recording && !impl_->rendering, "submit_and_wait() without a finished recording");
+  require(impl_->open_regions.empty(), "a timestamp region is still open");
+  record_host_readback_barrier(impl_->commands);
+  impl_->commands.end();
+  impl_->recording = false;
+  const Context::Impl& ctx = *impl_->context;
+  ctx.device.resetFences(*impl_->fence);
+  const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *impl_->commands};
+  ctx.queue.submit2(vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &command_info},
+                    *impl_->fence);
+  const auto timeout_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kSubmitTimeout).count();
+  if (ctx.device.waitForFences(*impl_->fence, VK_TRUE, static_cast<std::uint64_t>(timeout_ns)) !=
+      vk::Result::eSuccess) {
+    throw Error("the GPU did not finish its work within " + std::to_string(kSubmitTimeout.count()) +
+                " s (" + ctx.info.name + ")");
+  }
+  impl_->region_times.clear();
+  if (impl_->region_names.empty()) return;
+  const auto count = static_cast<std::uint32_t>(2 * impl_->region_names.size());
+  const auto [result, stamps] = impl_->queries.getResults<std::uint64_t>(
+      0, count, count * sizeof(std::uint64_t), sizeof(std::uint64_t),
+      vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+  require(result == vk::Result::eSuccess, "timestamp queries did not complete");
+  const double ns_per_tick = ctx.limits.timestampPeriod;
+  const std::uint64_t valid_mask = ctx.timestamp_valid_bits >= 64
+                                       ? ~std::uint64_t{0}
+                                       : (std::uint64_t{1} << ctx.timestamp_valid_bits) - 1;
+  for (std::size_t i = 0; i < impl_->region_names.size(); ++i) {
+    const double ticks = static_cast<double>((stamps[2 * i + 1] - stamps[2 * i]) & valid_mask);
+    impl_->region_times.push_back({impl_->region_names[i], ticks * ns_per_tick * 1e-6});
+  }
+}
+
+const std::vector<RegionTime>& CommandStream::region_times() const { return impl_->region_times; }
+
+}  // namespace vkloco::gpu

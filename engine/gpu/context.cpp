@@ -1,0 +1,295 @@
+#include "vkloco/gpu/context.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+
+#include "gpu_objects.hpp"
+#include "vkloco/error.hpp"
+
+namespace vkloco::gpu {
+namespace {
+
+constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+constexpr std::uint32_t kRequiredApi = VK_API_VERSION_1_3;
+// The fixed-order reduction keeps one shared slot per subgroup of a 256-wide workgroup
+// (shaders/include/reduction.glsl), so it needs subgroups of at least 4 invocations.
+constexpr std::uint32_t kMinSubgroupSize = 4;
+constexpr auto kSubmitTimeout = std::chrono::seconds(60);
+
+bool env_flag(const char* name, bool fallback) {
+  const char* value = std::getenv(name);
+  if (value == nullptr || *value == '\0') return fallback;
+  const std::string v(value);
+  if (v == "1" || v == "on" || v == "true") return true;
+  if (v == "0" || v == "off" || v == "false") return false;
+  throw Error(std::string(name) + " must be 1 or 0, got '" + v + "'");
+}
+
+DeviceType to_device_type(vk::PhysicalDeviceType type) {
+  switch (type) {
+    case vk::PhysicalDeviceType::eDiscreteGpu: return DeviceType::discrete;
+    case vk::PhysicalDeviceType::eIntegratedGpu: return DeviceType::integrated;
+    case vk::PhysicalDeviceType::eVirtualGpu: return DeviceType::virtual_gpu;
+    case vk::PhysicalDeviceType::eCpu: return DeviceType::cpu;
+    default: return DeviceType::other;
+  }
+}
+
+std::optional<std::uint32_t> find_queue_family(const vk::raii::PhysicalDevice& device) {
+  const auto families = device.getQueueFamilyProperties();
+  const auto wanted = vk::QueueFlagBits::eGraphics | vk::QueueFlagBits::eCompute;
+  for (std::uint32_t i = 0; i < families.size(); ++i) {
+    if ((families[i].queueFlags & wanted) == wanted) return i;
+  }
+  return std::nullopt;
+}
+
+std::string unsupported_reason(const vk::raii::PhysicalDevice& device,
+                               const vk::PhysicalDeviceProperties& props,
+                               const vk::PhysicalDeviceSubgroupProperties& subgroup) {
+  if (props.apiVersion < kRequiredApi) {
+    return "Vulkan " + api_version_string(props.apiVersion) + " < 1.3 required";
+  }
+  if (!find_queue_family(device)) return "no queue family with graphics and compute";
+  const auto chain = device.getFeatures2<vk::PhysicalDeviceFeatures2,
+                                         vk::PhysicalDeviceVulkan13Features>();
+  const auto& f13 = chain.get<vk::PhysicalDeviceVulkan13Features>();
+  if (!f13.synchronization2 || !f13.dynamicRendering || !f13.maintenance4) {
+    return "missing a Vulkan 1.3 feature (synchronization2, dynamicRendering, maintenance4)";
+  }
+  const auto needed_ops = vk::SubgroupFeatureFlagBits::eBasic | vk::SubgroupFeatureFlagBits::eArithmetic;
+  if (!(subgroup.supportedStages & vk::ShaderStageFlagBits::eCompute) ||
+      (subgroup.supportedOperations & needed_ops) != needed_ops) {
+    return "no subgroup arithmetic in compute shaders";
+  }
+  if (subgroup.subgroupSize < kMinSubgroupSize) {
+    return "subgroup size " + std::to_string(subgroup.subgroupSize) + " < " +
+           std::to_string(kMinSubgroupSize);
+  }
+  return {};
+}
+
+DeviceInfo describe(const vk::raii::PhysicalDevice& device, std::uint32_t index) {
+  const auto chain = device.getProperties2<vk::PhysicalDeviceProperties2,
+                                           vk::PhysicalDeviceSubgroupProperties,
+                                           vk::PhysicalDeviceDriverProperties>();
+  const auto& props = chain.get<vk::PhysicalDeviceProperties2>().properties;
+  const auto& subgroup = chain.get<vk::PhysicalDeviceSubgroupProperties>();
+  const auto& driver = chain.get<vk::PhysicalDeviceDriverProperties>();
+  DeviceInfo info;
+  info.index = index;
+  info.name = props.deviceName.data();
+  info.type = to_device_type(props.deviceType);
+  info.driver_name = driver.driverName.data();
+  info.driver_info = driver.driverInfo.data();
+  info.api_version = props.apiVersion;
+  info.subgroup_size = subgroup.subgroupSize;
+  const auto memory = device.getMemoryProperties();
+  for (std::uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
+    info.heaps.push_back({memory.memoryHeaps[h].size,
+                          bool(memory.memoryHeaps[h].flags & vk::MemoryHeapFlagBits::eDeviceLocal)});
+  }
+  info.unsupported_reason = unsupported_reason(device, props, subgroup);
+  return info;
+}
+
+VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(
+    VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT types,
+    const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+  auto* log = static_cast<ValidationLog*>(user);
+  const bool is_error = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+  const std::string id = data->pMessageIdName ? data->pMessageIdName : "";
+  const std::string text = data->pMessage ? data->pMessage : "";
+  // Loader chatter (type GENERAL) is not a validation finding.
+  if (!(types & (VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                 VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT))) {
+    spdlog::debug("vulkan: {}", text);
+    return VK_FALSE;
+  }
+  if (is_error) {
+    spdlog::error("validation: {}", text);
+  } else {
+    spdlog::warn("validation: {}", text);
+  }
+  std::lock_guard lock(log->mutex);
+  log->messages.push_back({is_error, id, text});
+  return VK_FALSE;
+}
+
+bool has_layer(const vk::raii::Context& context, const char* name) {
+  const auto layers = context.enumerateInstanceLayerProperties();
+  return std::any_of(layers.begin(), layers.end(), [&](const vk::LayerProperties& l) {
+    return std::strcmp(l.layerName.data(), name) == 0;
+  });
+}
+
+void create_instance(Context::Impl& impl, bool validation) {
+  std::vector<const char*> layers;
+  std::vector<const char*> extensions;
+  if (validation) {
+    if (!has_layer(impl.context, kValidationLayer)) {
+      throw Error("validation was requested (VKLOCO_VALIDATION or a debug build) but the "
+                  "Khronos validation layer is not installed (Debian: vulkan-validationlayers)");
+    }
+    layers.push_back(kValidationLayer);
+    extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  }
+  if (impl.context.enumerateInstanceVersion() < kRequiredApi) {
+    throw Error("the Vulkan loader is older than 1.3 (" +
+                api_version_string(impl.context.enumerateInstanceVersion()) + ")");
+  }
+  const vk::ApplicationInfo app{.pApplicationName = "vkloco",
+                                .applicationVersion = VK_MAKE_API_VERSION(0, 0, 1, 0),
+                                .pEngineName = "vkloco",
+                                .engineVersion = VK_MAKE_API_VERSION(0, 0, 1, 0),
+                                .apiVersion = kRequiredApi};
+  impl.validation_log = std::make_unique<ValidationLog>();
+  const vk::DebugUtilsMessengerCreateInfoEXT messenger_info{
+      .messageSeverity = vk::DebugUtilsMessageSeverityFlagBitsEXT::eWarning |
+                         vk::DebugUtilsMessageSeverityFlagBitsEXT::eError,
+      .messageType = vk::DebugUtilsMessageTypeFlagBitsEXT::eGeneral |
+                     vk::DebugUtilsMessageTypeFlagBitsEXT::eValidation |
+                     vk::DebugUtilsMessageTypeFlagBitsEXT::ePerformance,
+      .pfnUserCallback = on_validation_message,
+      .pUserData = impl.validation_log.get()};
+  const std::array sync_validation{vk::ValidationFeatureEnableEXT::eSynchronizationValidation};
+  const vk::ValidationFeaturesEXT features{
+      .pNext = &messenger_info,
+      .enabledValidationFeatureCount = static_cast<std::uint32_t>(sync_validation.size()),
+      .pEnabledValidationFeatures = sync_validation.data()};
+  const vk::InstanceCreateInfo info{
+      .pNext = validation ? static_cast<const void*>(&features) : nullptr,
+      .pApplicationInfo = &app,
+      .enabledLayerCount = static_cast<std::uint32_t>(layers.size()),
+      .ppEnabledLayerNames = layers.data(),
+      .enabledExtensionCount = static_cast<std::uint32_t>(extensions.size()),
+      .ppEnabledExtensionNames = extensions.data()};
+  impl.instance = vk::raii::Instance(impl.context, info);
+  if (validation) impl.messenger = vk::raii::DebugUtilsMessengerEXT(impl.instance, messenger_info);
+}
+
+void create_device(Context::Impl& impl) {
+  impl.queue_family = *find_queue_family(impl.physical_device);
+  const auto families = impl.physical_device.getQueueFamilyProperties();
+  impl.timestamp_valid_bits = families[impl.queue_family].timestampValidBits;
+  const float priority = 1.0f;
+  const vk::DeviceQueueCreateInfo queue_info{.queueFamilyIndex = impl.queue_family,
+                                             .queueCount = 1,
+                                             .pQueuePriorities = &priority};
+  vk::PhysicalDeviceVulkan13Features f13{.synchronization2 = VK_TRUE,
+                                         .dynamicRendering = VK_TRUE,
+                                         .maintenance4 = VK_TRUE};
+  vk::PhysicalDeviceVulkan12Features f12{.pNext = &f13, .hostQueryReset = VK_FALSE};
+  const vk::PhysicalDeviceFeatures2 features{.pNext = &f12};
+  const vk::DeviceCreateInfo info{.pNext = &features,
+                                  .queueCreateInfoCount = 1,
+                                  .pQueueCreateInfos = &queue_info};
+  impl.device = vk::raii::Device(impl.physical_device, info);
+  impl.queue = vk::raii::Queue(impl.device, impl.queue_family, 0);
+  impl.transient_pool = vk::raii::CommandPool(
+      impl.device, vk::CommandPoolCreateInfo{.flags = vk::CommandPoolCreateFlagBits::eTransient,
+                                             .queueFamilyIndex = impl.queue_family});
+}
+
+std::vector<DeviceInfo> describe_all(const vk::raii::PhysicalDevices& devices) {
+  std::vector<DeviceInfo> infos;
+  for (std::uint32_t i = 0; i < devices.size(); ++i) infos.push_back(describe(devices[i], i));
+  return infos;
+}
+
+[[noreturn]] void rethrow_init_failure(const vk::SystemError& e) {
+  if (e.code() == vk::Result::eErrorIncompatibleDriver) {
+    throw Error("no Vulkan device found: the loader has no usable driver (Debian: "
+                "mesa-vulkan-drivers provides lavapipe; check VK_ICD_FILENAMES)");
+  }
+  throw Error(std::string("Vulkan initialisation failed: ") + e.what());
+}
+
+}  // namespace
+
+std::uint32_t Context::Impl::find_memory_type(std::uint32_t type_bits,
+                                              vk::MemoryPropertyFlags required,
+                                              vk::MemoryPropertyFlags preferred) const {
+  std::optional<std::uint32_t> fallback;
+  for (std::uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
+    if (!(type_bits & (1u << i))) continue;
+    const auto flags = memory.memoryTypes[i].propertyFlags;
+    if ((flags & required) != required) continue;
+    if ((flags & preferred) == preferred) return i;
+    if (!fallback) fallback = i;
+  }
+  if (!fallback) throw Error("the GPU has no memory type for a " + vk::to_string(required) + " allocation");
+  return *fallback;
+}
+
+void Context::Impl::submit_and_wait(const vk::raii::CommandBuffer& commands) const {
+  const vk::raii::Fence fence(device, vk::FenceCreateInfo{});
+  const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *commands};
+  queue.submit2(vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &command_info},
+                *fence);
+  const auto timeout_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kSubmitTimeout).count();
+  if (device.waitForFences(*fence, VK_TRUE, static_cast<std::uint64_t>(timeout_ns)) !=
+      vk::Result::eSuccess) {
+    throw Error("the GPU did not finish its work within " +
+                std::to_string(kSubmitTimeout.count()) + " s (" + info.name + ")");
+  }
+}
+
+Context Context::create(const ContextOptions& options) {
+  const bool validation = options.validation.value_or(
+      env_flag("VKLOCO_VALIDATION", VKLOCO_VALIDATION_DEFAULT != 0));
+  std::string selector = options.device_selector;
+  if (selector.empty()) {
+    if (const char* env = std::getenv("VKLOCO_DEVICE")) selector = env;
+  }
+  VulkanLibrary library = VulkanLibrary::open();
+  const auto get_proc = library.get_instance_proc_addr();
+  auto impl = std::make_shared<Impl>(std::move(library), get_proc);
+  try {
+    create_instance(*impl, validation);
+    vk::raii::PhysicalDevices devices(impl->instance);
+    const std::vector<DeviceInfo> infos = describe_all(devices);
+    const std::size_t chosen = choose_device(infos, selector);
+    impl->physical_device = std::move(devices[chosen]);
+    impl->info = infos[chosen];
+    impl->limits = impl->physical_device.getProperties().limits;
+    impl->memory = impl->physical_device.getMemoryProperties();
+    create_device(*impl);
+  } catch (const vk::SystemError& e) {
+    rethrow_init_failure(e);
+  }
+  spdlog::info("GPU: {} ({}, {}, Vulkan {}), validation {}", impl->info.name,
+               to_string(impl->info.type), impl->info.driver_name,
+               api_version_string(impl->info.api_version), validation ? "on" : "off");
+  return Context(std::move(impl));
+}
+
+const DeviceInfo& Context::device() const { return impl_->info; }
+
+bool Context::validation_enabled() const { return bool(*impl_->messenger); }
+
+std::vector<ValidationMessage> Context::validation_messages() const {
+  std::lock_guard lock(impl_->validation_log->mutex);
+  return impl_->validation_log->messages;
+}
+
+void Context::wait_idle() const { impl_->device.waitIdle(); }
+
+std::vector<DeviceInfo> list_devices() {
+  VulkanLibrary library = VulkanLibrary::open();
+  try {
+    const vk::raii::Context context(library.get_instance_proc_addr());
+    const vk::ApplicationInfo app{.pApplicationName = "vkloco", .apiVersion = kRequiredApi};
+    const vk::raii::Instance instance(context, vk::InstanceCreateInfo{.pApplicationInfo = &app});
+    vk::raii::PhysicalDevices devices(instance);
+    return describe_all(devices);
+  } catch (const vk::SystemError& e) {
+    rethrow_init_failure(e);
+  }
+}
+
+}  // namespace vkloco::gpu

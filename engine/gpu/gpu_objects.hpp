@@ -1,0 +1,125 @@
+#pragma once
+// Definitions of the public GPU types' implementations, shared by engine/gpu's sources.
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkloco/gpu/buffer.hpp"
+#include "vkloco/gpu/command_stream.hpp"
+#include "vkloco/gpu/context.hpp"
+#include "vkloco/gpu/image.hpp"
+#include "vkloco/gpu/pipeline.hpp"
+#include "vulkan.hpp"
+#include "vulkan_library.hpp"
+
+namespace vkloco::gpu {
+
+// Collects what the validation layer reports; it outlives the messenger that feeds it.
+struct ValidationLog {
+  mutable std::mutex mutex;
+  std::vector<ValidationMessage> messages;
+};
+
+struct Context::Impl {
+  VulkanLibrary library;
+  vk::raii::Context context;
+  vk::raii::Instance instance = nullptr;
+  std::unique_ptr<ValidationLog> validation_log;
+  vk::raii::DebugUtilsMessengerEXT messenger = nullptr;
+  vk::raii::PhysicalDevice physical_device = nullptr;
+  DeviceInfo info;
+  vk::PhysicalDeviceLimits limits;
+  vk::PhysicalDeviceMemoryProperties memory;
+  std::uint32_t queue_family = 0;
+  std::uint32_t timestamp_valid_bits = 0;
+  vk::raii::Device device = nullptr;
+  vk::raii::Queue queue = nullptr;
+  vk::raii::CommandPool transient_pool = nullptr;  // one-off set-up copies
+
+  Impl(VulkanLibrary lib, PFN_vkGetInstanceProcAddr get_proc)
+      : library(std::move(lib)), context(get_proc) {}
+
+  std::uint32_t find_memory_type(std::uint32_t type_bits, vk::MemoryPropertyFlags required,
+                                 vk::MemoryPropertyFlags preferred) const;
+  // Records with `record`, submits and waits; for set-up work only.
+  template <class Record>
+  void run_one_off(Record&& record) const;
+  void submit_and_wait(const vk::raii::CommandBuffer& commands) const;
+};
+
+struct Buffer::Impl {
+  std::shared_ptr<Context::Impl> context;
+  BufferKind kind = BufferKind::device;
+  std::size_t size_bytes = 0;
+  vk::raii::DeviceMemory memory = nullptr;
+  vk::raii::Buffer buffer = nullptr;
+  void* mapped = nullptr;  // host kinds only
+};
+
+struct Image::Impl {
+  std::shared_ptr<Context::Impl> context;
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  ImageFormat format = ImageFormat::r32_float;
+  vk::raii::DeviceMemory memory = nullptr;
+  vk::raii::Image image = nullptr;
+  vk::raii::ImageView view = nullptr;
+  vk::raii::Sampler sampler = nullptr;  // for sampled_image bindings
+};
+
+struct Pipeline::Impl {
+  std::shared_ptr<Context::Impl> context;
+  std::string name;
+  std::vector<BindingType> bindings;
+  std::uint32_t push_constant_bytes = 0;
+  vk::PipelineBindPoint bind_point = vk::PipelineBindPoint::eCompute;
+  vk::ShaderStageFlags stages;
+  vk::raii::DescriptorSetLayout set_layout = nullptr;
+  vk::raii::PipelineLayout layout = nullptr;
+  vk::raii::Pipeline pipeline = nullptr;
+};
+
+struct DescriptorSet::Impl {
+  std::shared_ptr<Context::Impl> context;
+  std::shared_ptr<Pipeline::Impl> pipeline;
+  vk::raii::DescriptorPool pool = nullptr;
+  vk::raii::DescriptorSet set = nullptr;
+  std::vector<bool> bound;
+};
+
+vk::Format to_vk(ImageFormat format);
+vk::ImageSubresourceRange whole_image(ImageFormat format);
+vk::BufferImageCopy whole_image_copy(const Image::Impl& image);
+void record_layout_change(const vk::raii::CommandBuffer& commands, const Image::Impl& image,
+                          vk::ImageLayout from, vk::ImageLayout to);
+void record_copy_to_image(const vk::raii::CommandBuffer& commands, vk::Buffer src,
+                          const Image::Impl& dst);
+void record_copy_from_image(const vk::raii::CommandBuffer& commands, const Image::Impl& src,
+                            vk::Buffer dst);
+
+// Orders everything this command buffer does after all earlier submissions on the queue,
+// so that each recording only needs barriers between its own commands.
+void record_submission_start(const vk::raii::CommandBuffer& commands);
+// Makes the recording's transfer and shader writes visible to host reads after the wait.
+void record_host_readback_barrier(const vk::raii::CommandBuffer& commands);
+
+template <class Record>
+void Context::Impl::run_one_off(Record&& record) const {
+  vk::raii::CommandBuffers buffers(
+      device, vk::CommandBufferAllocateInfo{.commandPool = *transient_pool,
+                                            .level = vk::CommandBufferLevel::ePrimary,
+                                            .commandBufferCount = 1});
+  const vk::raii::CommandBuffer& commands = buffers.front();
+  commands.begin(vk::CommandBufferBeginInfo{
+      .flags = vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
+  record_submission_start(commands);
+  record(commands);
+  record_host_readback_barrier(commands);
+  commands.end();
+  submit_and_wait(commands);
+}
+
+}  // namespace vkloco::gpu

@@ -1,0 +1,92 @@
+#pragma once
+// Records GPU work into one command buffer, submits it and waits. Synchronization is
+// explicit: work that reads what earlier work wrote needs a barrier() between them.
+// Named regions are timed with GPU timestamps.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "vkloco/gpu/buffer.hpp"
+#include "vkloco/gpu/context.hpp"
+#include "vkloco/gpu/image.hpp"
+#include "vkloco/gpu/pipeline.hpp"
+
+namespace vkloco::gpu {
+
+// Pipeline stages a barrier orders; combine with |.
+enum class Stage : std::uint32_t {
+  compute = 1u << 0,
+  transfer = 1u << 1,
+  graphics = 1u << 2,  // vertex input, shaders and attachments of a render pass
+  host = 1u << 3,
+};
+constexpr Stage operator|(Stage a, Stage b) {
+  return static_cast<Stage>(static_cast<std::uint32_t>(a) | static_cast<std::uint32_t>(b));
+}
+
+struct RegionTime {
+  std::string name;
+  double ms = 0.0;
+};
+
+struct RenderTarget {
+  std::vector<const Image*> color;
+  std::vector<std::array<float, 4>> clear_color;  // one per colour image
+  const Image* depth = nullptr;
+  float clear_depth = 1.0f;
+};
+
+class CommandStream {
+ public:
+  struct Impl;
+
+  // `max_regions` bounds the timestamp regions of one recording.
+  static CommandStream create(const Context& context, std::uint32_t max_regions = 64);
+
+  // Starts a new recording; the previous one must have been submitted and waited for.
+  void begin();
+
+  void barrier(Stage from, Stage to);
+
+  void copy(const Buffer& src, const Buffer& dst, std::size_t size_bytes,
+            std::size_t src_offset_bytes = 0, std::size_t dst_offset_bytes = 0);
+  void copy(const Buffer& src, const Image& dst);
+  void copy(const Image& src, const Buffer& dst);
+  void fill(const Buffer& dst, std::uint32_t value);
+
+  void dispatch(const Pipeline& pipeline, const DescriptorSet& set,
+                std::span<const std::byte> push_constants, std::uint32_t groups_x,
+                std::uint32_t groups_y = 1, std::uint32_t groups_z = 1);
+  template <class T>
+  void dispatch(const Pipeline& pipeline, const DescriptorSet& set, const T& push_constants,
+                std::uint32_t groups_x, std::uint32_t groups_y = 1, std::uint32_t groups_z = 1) {
+    dispatch(pipeline, set, std::as_bytes(std::span(&push_constants, 1)), groups_x, groups_y,
+             groups_z);
+  }
+
+  void begin_rendering(const RenderTarget& target);
+  void draw_indexed(const Pipeline& pipeline, const DescriptorSet* set,
+                    std::span<const std::byte> push_constants, const Buffer& vertices,
+                    const Buffer& indices_u32, std::uint32_t index_count);
+  void end_rendering();
+
+  void begin_region(const std::string& name);
+  void end_region();
+
+  // Submits, waits (bounded: a device that does not finish in time is an error, not a
+  // hang) and reads the region timestamps.
+  void submit_and_wait();
+  // Times of the regions of the last submitted recording, in recording order.
+  const std::vector<RegionTime>& region_times() const;
+
+ private:
+  explicit CommandStream(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace vkloco::gpu

@@ -1,0 +1,57 @@
+#pragma once
+// The Vulkan instance, the chosen device and its queue. Every other GPU object is made
+// from a Context and keeps the device alive for as long as it lives.
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkloco/gpu/device_selection.hpp"
+
+namespace vkloco::gpu {
+
+struct ContextOptions {
+  // Empty: VKLOCO_DEVICE if set, else the default choice of choose_device().
+  std::string device_selector;
+  // Khronos validation layer; unset: VKLOCO_VALIDATION (1/0) if set, else on in debug
+  // builds. Asking for it without the layer installed is an error.
+  std::optional<bool> validation;
+};
+
+// A message the validation layer reported at warning or error severity.
+struct ValidationMessage {
+  bool is_error = false;
+  std::string id;
+  std::string text;
+};
+
+class Context {
+ public:
+  struct Impl;
+
+  // Creates the instance and the logical device; throws vkloco::Error when the loader,
+  // the device or a required feature is missing.
+  static Context create(const ContextOptions& options = {});
+
+  const DeviceInfo& device() const;
+  bool validation_enabled() const;
+  // Warnings and errors reported by the validation layer so far.
+  std::vector<ValidationMessage> validation_messages() const;
+  // Blocks until the device is idle.
+  void wait_idle() const;
+
+  // For engine/gpu's own types, which share the device.
+  explicit Context(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
+  const std::shared_ptr<Impl>& impl() const { return impl_; }
+
+ private:
+  std::shared_ptr<Impl> impl_;
+};
+
+// Every physical device the loader reports, usable or not (for `vkloco devices`).
+// Throws vkloco::Error when there is no Vulkan loader.
+std::vector<DeviceInfo> list_devices();
+
+}  // namespace vkloco::gpu

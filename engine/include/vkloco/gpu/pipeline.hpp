@@ -1,0 +1,84 @@
+#pragma once
+// Compute and graphics pipelines from embedded SPIR-V (shaders/, by module name), and
+// the descriptor sets that bind buffers and images to them. Each pipeline has one
+// descriptor set (set 0) whose bindings 0..n-1 are declared in order.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkloco/gpu/buffer.hpp"
+#include "vkloco/gpu/context.hpp"
+#include "vkloco/gpu/image.hpp"
+
+namespace vkloco::gpu {
+
+enum class BindingType { storage_buffer, uniform_buffer, storage_image, sampled_image };
+
+struct ComputePipelineDesc {
+  std::string shader;  // module name, e.g. "gpu/reduce_sum_partials.comp"
+  std::vector<BindingType> bindings;
+  std::uint32_t push_constant_bytes = 0;
+  // Values of specialization constants 0..n-1 (e.g. a workgroup size chosen at run time).
+  std::vector<std::uint32_t> specialization;
+};
+
+enum class VertexFormat { float32x2, float32x3, float32x4, uint32x1 };
+
+struct VertexAttribute {
+  std::uint32_t location = 0;
+  VertexFormat format = VertexFormat::float32x3;
+  std::uint32_t offset_bytes = 0;
+};
+
+enum class CullMode { none, back, front };
+
+struct GraphicsPipelineDesc {
+  std::string vertex_shader;
+  std::string fragment_shader;
+  std::vector<BindingType> bindings;  // visible to both stages
+  std::uint32_t push_constant_bytes = 0;
+  std::uint32_t vertex_stride_bytes = 0;
+  std::vector<VertexAttribute> vertex_attributes;
+  std::vector<ImageFormat> color_formats;
+  std::optional<ImageFormat> depth_format;  // depth test LESS and write when set
+  CullMode cull = CullMode::none;
+};
+
+class Pipeline {
+ public:
+  struct Impl;
+
+  // Throws vkloco::Error if the shader is not embedded or the driver rejects it.
+  static Pipeline create_compute(const Context& context, const ComputePipelineDesc& desc);
+  static Pipeline create_graphics(const Context& context, const GraphicsPipelineDesc& desc);
+
+  const std::string& name() const;
+  const std::shared_ptr<Impl>& impl() const { return impl_; }
+
+ private:
+  explicit Pipeline(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
+  std::shared_ptr<Impl> impl_;
+};
+
+// The resources bound to one pipeline's set 0. Bind every binding before the first use;
+// a binding may be re-pointed while no submitted command uses the set.
+class DescriptorSet {
+ public:
+  struct Impl;
+
+  static DescriptorSet create(const Context& context, const Pipeline& pipeline);
+
+  DescriptorSet& bind(std::uint32_t binding, const Buffer& buffer);
+  DescriptorSet& bind(std::uint32_t binding, const Image& image);
+
+  const std::shared_ptr<Impl>& impl() const { return impl_; }
+
+ private:
+  explicit DescriptorSet(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace vkloco::gpu

@@ -1,0 +1,39 @@
+#pragma once
+// A float sum over a device buffer with the two-pass fixed-order reduction of DESIGN.md
+// (shaders/include/reduction.glsl): bit-identical from run to run on a given device.
+
+#include <cstdint>
+
+#include "vkloco/gpu/buffer.hpp"
+#include "vkloco/gpu/command_stream.hpp"
+#include "vkloco/gpu/context.hpp"
+#include "vkloco/gpu/pipeline.hpp"
+
+namespace vkloco::gpu {
+
+class SumReduction {
+ public:
+  // Number of first-pass workgroups; fixed so that the order of additions is fixed.
+  static constexpr std::uint32_t kPartialGroups = 128;
+
+  // Sums the first `count` floats of `input` (a device buffer).
+  static SumReduction create(const Context& context, const Buffer& input, std::uint32_t count);
+
+  // Records both passes into `stream`; the sum is in result() after submit_and_wait().
+  void record(CommandStream& stream) const;
+  float result() const;
+
+ private:
+  SumReduction(Pipeline partials, Pipeline final_pass, DescriptorSet partial_set,
+               DescriptorSet final_set, Buffer partial_buffer, Buffer total_buffer,
+               std::uint32_t count);
+  Pipeline partials_;
+  Pipeline final_;
+  DescriptorSet partial_set_;
+  DescriptorSet final_set_;
+  Buffer partial_buffer_;
+  Buffer total_buffer_;
+  std::uint32_t count_;
+};
+
+}  // namespace vkloco::gpu

@@ -1,0 +1,11 @@
+# GLSL sources of every GPU stage. shaders/include holds what GLSL and C++ share: the
+# layout headers (*.h, included by both) and GLSL libraries such as camera.glsl.
+add_library(vkloco_shader_layouts INTERFACE)
+target_include_directories(vkloco_shader_layouts INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+vkloco_add_shaders(vkloco_shaders SOURCES
+  gpu/reduce_sum_partials.comp
+  gpu/reduce_sum_final.comp
+  gpu/self_check_triangle.vert
+  gpu/self_check_triangle.frag
+)

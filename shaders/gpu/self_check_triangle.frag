@@ -1,0 +1,4 @@
+#version 460
+layout(location = 0) out float coverage;
+
+void main() { coverage = 1.0; }

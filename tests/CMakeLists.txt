@@ -1,0 +1,23 @@
+# One GoogleTest binary per engine folder, tests/<folder>/*.cpp. GPU suites run on
+# lavapipe with the Khronos validation layer on (see tests/support/gpu_fixture.hpp).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(VKLOCO_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(VKLOCO_ASSETS_DIR ${PROJECT_SOURCE_DIR}/assets)
+
+function(vkloco_test_suite name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  add_executable(vkloco_${name}_tests ${sources})
+  target_include_directories(vkloco_${name}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(vkloco_${name}_tests PRIVATE
+    VKLOCO_TEST_DATA_DIR="${VKLOCO_TEST_DATA_DIR}"
+    VKLOCO_ASSETS_DIR="${VKLOCO_ASSETS_DIR}")
+  target_link_libraries(vkloco_${name}_tests PRIVATE ${ARG_LIBS} vkloco_warnings GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(vkloco_${name}_tests
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+endfunction()
+
+vkloco_test_suite(camera LIBS vkloco_camera)

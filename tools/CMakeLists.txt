@@ -1,0 +1,5 @@
+# The vkloco command-line program: one file per subcommand in tools/vkloco/.
+file(GLOB vkloco_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vkloco/*.cpp)
+add_executable(vkloco ${vkloco_cli_sources})
+target_link_libraries(vkloco PRIVATE vkloco::engine CLI11::CLI11 spdlog::spdlog
+                                     nlohmann_json::nlohmann_json vkloco_warnings)

@@ -1,0 +1,20 @@
+#pragma once
+// Each subcommand registers itself on the CLI11 app and returns what main() runs.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace vkloco::cli {
+
+using Run = std::function<int()>;
+
+// Options every subcommand shares.
+struct GlobalOptions {
+  std::string device;  // --device: index or name substring
+  bool json = false;   // --json: machine-readable output on stdout
+};
+
+void add_devices_command(CLI::App& app, const GlobalOptions& global, Run& run);
+void add_selfcheck_command(CLI::App& app, const GlobalOptions& global, Run& run);
+
+}  // namespace vkloco::cli

@@ -1,0 +1,61 @@
+// vkloco: perception for humanoid loco-manipulation of large objects.
+#include <malloc.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "vkloco/error.hpp"
+
+namespace {
+
+// llvmpipe frees and re-maps its per-frame raster memory unless these are raised; without
+// them rendering is 3-4x slower and not repeatable (reference/lavapipe.md, pitfall 1).
+void keep_driver_memory_mapped() {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
+
+void set_up_logging(const std::string& level) {
+  auto logger = spdlog::stderr_color_mt("vkloco");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("[%^%l%$] %v");
+  spdlog::set_level(spdlog::level::from_str(level));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  keep_driver_memory_mapped();
+  CLI::App app{"vkloco: dense wide-angle model tracking on Vulkan, object masking for RGB-D "
+               "SLAM and task-level control for humanoid loco-manipulation"};
+  app.require_subcommand(1);
+  vkloco::cli::GlobalOptions global;
+  std::string log_level = "warn";
+  app.add_option("--device", global.device,
+                 "GPU to use: index or name substring (default: VKLOCO_DEVICE, else the first "
+                 "discrete GPU, else integrated, else CPU)");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.add_flag("--json", global.json, "machine-readable JSON on stdout");
+  vkloco::cli::Run run;
+  vkloco::cli::add_devices_command(app, global, run);
+  vkloco::cli::add_selfcheck_command(app, global, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  set_up_logging(log_level);
+  try {
+    return run();
+  } catch (const vkloco::Error& e) {
+    std::fprintf(stderr, "vkloco: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vkloco: internal error: %s\n", e.what());
+    return 3;
+  }
+}
