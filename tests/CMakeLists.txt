@@ -20,4 +20,8 @@ function(vkloco_test_suite name)
     PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
 endfunction()
 
+vkloco_test_suite(gpu LIBS vkloco_gpu vkloco_camera)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/camera/camera_model_test.cpp)
 vkloco_test_suite(camera LIBS vkloco_camera)
+endif()
+add_subdirectory(cli)

@@ -137,6 +137,7 @@ void create_instance(Context::Impl& impl, bool validation) {
     }
     layers.push_back(kValidationLayer);
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
   }
   if (impl.context.enumerateInstanceVersion() < kRequiredApi) {
     throw Error("the Vulkan loader is older than 1.3 (" +

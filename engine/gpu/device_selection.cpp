@@ -4,6 +4,7 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <optional>
 
 #include "vkloco/error.hpp"
 
@@ -79,11 +80,13 @@ std::size_t choose_device(std::span<const DeviceInfo> devices, std::string_view 
                 device_list(devices));
   }
   const std::string wanted = lower(selector);
+  std::optional<std::size_t> first_match;
   for (std::size_t i = 0; i < devices.size(); ++i) {
-    if (lower(devices[i].name).find(wanted) != std::string::npos) {
-      return require_usable(devices, i, selector);
-    }
+    if (lower(devices[i].name).find(wanted) == std::string::npos) continue;
+    if (devices[i].unsupported_reason.empty()) return i;
+    if (!first_match) first_match = i;
   }
+  if (first_match) return require_usable(devices, *first_match, selector);
   throw Error("no Vulkan device name contains '" + std::string(selector) + "'; devices:" +
               device_list(devices));
 }

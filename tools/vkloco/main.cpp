@@ -31,7 +31,6 @@ int main(int argc, char** argv) {
   keep_driver_memory_mapped();
   CLI::App app{"vkloco: dense wide-angle model tracking on Vulkan, object masking for RGB-D "
                "SLAM and task-level control for humanoid loco-manipulation"};
-  app.require_subcommand(1);
   vkloco::cli::GlobalOptions global;
   std::string log_level = "warn";
   app.add_option("--device", global.device,
@@ -43,10 +42,17 @@ int main(int argc, char** argv) {
   vkloco::cli::Run run;
   vkloco::cli::add_devices_command(app, global, run);
   vkloco::cli::add_selfcheck_command(app, global, run);
+  for (CLI::App* sub : app.get_subcommands({})) sub->fallthrough();  // global options may follow it
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (!run) {
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+    std::fprintf(stderr, "vkloco: error: a subcommand is required (%s); see vkloco --help\n", names.c_str());
+    return 2;
   }
   set_up_logging(log_level);
   try {

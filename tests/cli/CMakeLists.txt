@@ -1,0 +1,31 @@
+# The vkloco program as a user runs it: exit status and messages, good input and bad.
+function(vkloco_cli_test name)
+  cmake_parse_arguments(ARG "" "EXPECT_RC;EXPECT_OUTPUT" "ARGS;ENV" ${ARGN})
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:vkloco>;${ARG_ARGS}"
+                   -DEXPECT_RC=${ARG_EXPECT_RC} "-DEXPECT_OUTPUT=${ARG_EXPECT_OUTPUT}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(cli.${name} PROPERTIES
+    ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2;${ARG_ENV}")
+endfunction()
+
+vkloco_cli_test(DevicesListsLavapipe ARGS devices EXPECT_RC 0 EXPECT_OUTPUT "llvmpipe.*subgroup size")
+vkloco_cli_test(DevicesAsJson ARGS devices --json EXPECT_RC 0 EXPECT_OUTPUT "\"subgroup_size\"")
+vkloco_cli_test(SelfcheckPassesValidationClean ARGS selfcheck EXPECT_RC 0
+                EXPECT_OUTPUT "ok   validation 0 validation messages.*self-check passed")
+vkloco_cli_test(SelfcheckJson ARGS selfcheck --json EXPECT_RC 0 EXPECT_OUTPUT "\"passed\": true")
+vkloco_cli_test(DeviceByName ARGS --device llvm selfcheck EXPECT_RC 0 EXPECT_OUTPUT "self-check passed")
+vkloco_cli_test(DeviceNameMatchingNothing ARGS --device nosuchgpu selfcheck EXPECT_RC 1
+                EXPECT_OUTPUT "error: no Vulkan device name contains 'nosuchgpu'; devices:")
+vkloco_cli_test(DeviceIndexOutOfRange ARGS selfcheck --device 9 EXPECT_RC 1
+                EXPECT_OUTPUT "error: device index 9 does not exist")
+vkloco_cli_test(DeviceFromEnvironment ARGS selfcheck ENV "VKLOCO_DEVICE=nosuchgpu" EXPECT_RC 1
+                EXPECT_OUTPUT "'nosuchgpu'")
+vkloco_cli_test(NoVulkanDriver ARGS selfcheck ENV "VK_ICD_FILENAMES=/nonexistent/icd.json"
+                EXPECT_RC 1 EXPECT_OUTPUT "error: no Vulkan device found")
+vkloco_cli_test(NoVulkanLoader ARGS devices ENV "VKLOCO_VULKAN_LIBRARY=/nonexistent/libvulkan.so.1"
+                EXPECT_RC 1 EXPECT_OUTPUT "error: no Vulkan loader: cannot open /nonexistent/libvulkan.so.1")
+vkloco_cli_test(BadValidationSetting ARGS selfcheck ENV "VKLOCO_VALIDATION=maybe" EXPECT_RC 1
+                EXPECT_OUTPUT "VKLOCO_VALIDATION must be 1 or 0, got 'maybe'")
+vkloco_cli_test(UnknownSubcommand ARGS frobnicate EXPECT_RC nonzero EXPECT_OUTPUT "frobnicate")
+vkloco_cli_test(HelpListsSubcommands ARGS --help EXPECT_RC 0 EXPECT_OUTPUT "devices.*selfcheck")
