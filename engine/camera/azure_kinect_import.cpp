@@ -184,7 +184,9 @@ Calibration read_factory_calibration(const JsonField& root, DepthMode depth_mode
 
 }  // namespace
 
-std::string_view to_string(DepthMode mode) { return kDepthModeNames[static_cast<std::size_t>(mode)]; }
+std::string_view to_string(DepthMode mode) {
+  return kDepthModeNames[static_cast<std::size_t>(mode)];
+}
 
 std::string_view to_string(ColorResolution resolution) {
   return kColorResolutionNames[static_cast<std::size_t>(resolution)];

@@ -121,7 +121,8 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& color) { return "res_" + std::string(to_string(color.param.resolution)); });
 
 TEST(AzureKinectImport, ColourCameraRoundTripsOverItsImage) {
-  const Calibration calibration = import_sdk_unit(DepthMode::wfov_2x2_binned, ColorResolution::res_720p);
+  const Calibration calibration =
+      import_sdk_unit(DepthMode::wfov_2x2_binned, ColorResolution::res_720p);
   const CameraModel<double> color(*calibration.color);
   for (int v = 0; v < 720; v += 40) {
     for (int u = 0; u < 1280; u += 40) {
@@ -133,7 +134,8 @@ TEST(AzureKinectImport, ColourCameraRoundTripsOverItsImage) {
 }
 
 TEST(AzureKinectImport, ColourExtrinsicIsAbout32MillimetresFromTheDepthCamera) {
-  const Calibration calibration = import_sdk_unit(DepthMode::wfov_2x2_binned, ColorResolution::res_720p);
+  const Calibration calibration =
+      import_sdk_unit(DepthMode::wfov_2x2_binned, ColorResolution::res_720p);
   ASSERT_TRUE(calibration.color_T_depth);
   // shared/reference/azure_kinect.md: about 32 mm baseline, slightly tilted.
   EXPECT_NEAR(calibration.color_T_depth->translation().norm(), 0.032, 0.002);
@@ -147,7 +149,8 @@ TEST(AzureKinectImport, ColourExtrinsicIsAbout32MillimetresFromTheDepthCamera) {
 // Rt_PV0 * Rt_D0^-1. In this file the reference frame is rotated and moved away from D0;
 // the colour camera relative to the depth camera is that of azure_kinect_sdk_test_unit.json.
 TEST(AzureKinectImport, ComposesTheExtrinsicsThroughTheReferenceFrame) {
-  const Calibration reference = import_sdk_unit(DepthMode::wfov_2x2_binned, ColorResolution::res_720p);
+  const Calibration reference =
+      import_sdk_unit(DepthMode::wfov_2x2_binned, ColorResolution::res_720p);
   const Calibration rotated = import_azure_kinect_calibration(
       calibration_file("azure_kinect_rotated_reference_frame.json"), DepthMode::wfov_2x2_binned,
       ColorResolution::res_720p);

@@ -125,7 +125,8 @@ TEST_F(CalibrationFile, WriteRejectsAnInvalidCalibrationAndLeavesNoFile) {
     write_calibration(calibration, path);
     FAIL() << "no error";
   } catch (const Error& error) {
-    EXPECT_THAT(error.what(), HasSubstr("calibration.json: color_T_depth is given but color is not"));
+    EXPECT_THAT(error.what(),
+                HasSubstr("calibration.json: color_T_depth is given but color is not"));
   }
   EXPECT_TRUE(std::filesystem::is_empty(folder_));
 }

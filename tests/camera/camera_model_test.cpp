@@ -44,7 +44,8 @@ double radius_error_px(const Intrinsics& intrinsics, double r, double expected_p
     const double angle = i * M_PI / 4.0;
     // Just inside, so the metric radius itself rounds to a valid projection.
     const double radius = std::min(r, effective_metric_radius(intrinsics) * (1.0 - 1e-12));
-    const auto uv = model.project_normalized(radius * Eigen::Vector2d(std::cos(angle), std::sin(angle)));
+    const Eigen::Vector2d direction(std::cos(angle), std::sin(angle));
+    const auto uv = model.project_normalized(radius * direction);
     if (!uv) return INFINITY;
     worst_px = std::max(worst_px, std::abs((*uv - centre).norm() - expected_px));
   }
