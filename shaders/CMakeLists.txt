@@ -8,4 +8,7 @@ vkloco_add_shaders(vkloco_shaders SOURCES
   gpu/reduce_sum_final.comp
   gpu/self_check_triangle.vert
   gpu/self_check_triangle.frag
+  camera/project_points.comp
+  render/depth.vert
+  render/depth.frag
 )

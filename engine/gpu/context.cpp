@@ -58,6 +58,11 @@ std::string unsupported_reason(const vk::raii::PhysicalDevice& device,
   const auto chain = device.getFeatures2<vk::PhysicalDeviceFeatures2,
                                          vk::PhysicalDeviceVulkan13Features>();
   const auto& f13 = chain.get<vk::PhysicalDeviceVulkan13Features>();
+  // The depth renderer reads gl_PrimitiveID in its fragment shader, which Vulkan ties to
+  // the geometry shader feature.
+  if (!chain.get<vk::PhysicalDeviceFeatures2>().features.geometryShader) {
+    return "no geometryShader feature (needed for gl_PrimitiveID in fragment shaders)";
+  }
   if (!f13.synchronization2 || !f13.dynamicRendering || !f13.maintenance4) {
     return "missing a Vulkan 1.3 feature (synchronization2, dynamicRendering, maintenance4)";
   }
@@ -185,7 +190,8 @@ void create_device(Context::Impl& impl) {
                                          .dynamicRendering = VK_TRUE,
                                          .maintenance4 = VK_TRUE};
   vk::PhysicalDeviceVulkan12Features f12{.pNext = &f13, .hostQueryReset = VK_FALSE};
-  const vk::PhysicalDeviceFeatures2 features{.pNext = &f12};
+  const vk::PhysicalDeviceFeatures2 features{.pNext = &f12,
+                                             .features = {.geometryShader = VK_TRUE}};
   const vk::DeviceCreateInfo info{.pNext = &features,
                                   .queueCreateInfoCount = 1,
                                   .pQueueCreateInfos = &queue_info};

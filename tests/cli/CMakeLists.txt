@@ -29,3 +29,28 @@ vkloco_cli_test(BadValidationSetting ARGS selfcheck ENV "VKLOCO_VALIDATION=maybe
                 EXPECT_OUTPUT "VKLOCO_VALIDATION must be 1 or 0, got 'maybe'")
 vkloco_cli_test(UnknownSubcommand ARGS frobnicate EXPECT_RC nonzero EXPECT_OUTPUT "frobnicate")
 vkloco_cli_test(HelpListsSubcommands ARGS --help EXPECT_RC 0 EXPECT_OUTPUT "devices.*selfcheck")
+
+set(calibrations ${PROJECT_SOURCE_DIR}/tests/data/calibrations)
+vkloco_cli_test(CalibrationShowsTheDefaultWfovCamera
+                ARGS calibration show ${PROJECT_SOURCE_DIR}/assets/calibrations/azure_kinect_wfov_2x2binned.json
+                EXPECT_RC 0 EXPECT_OUTPUT "depth brown_conrady 512x512.*valid pixels 78\\.[0-9] %")
+vkloco_cli_test(CalibrationImportsAzureKinectJson
+                ARGS calibration import --azure ${calibrations}/azure_kinect_sdk_test_unit.json
+                     --mode wfov-2x2-binned --out ${CMAKE_CURRENT_BINARY_DIR}/imported_calibration.json
+                EXPECT_RC 0 EXPECT_OUTPUT "512x512 fx 252.324 fy 252.379 cx 256.619 cy 256.419")
+vkloco_cli_test(CalibrationImportRejectsAnUnknownMode
+                ARGS calibration import --azure ${calibrations}/azure_kinect_sdk_test_unit.json
+                     --mode wfov --out ${CMAKE_CURRENT_BINARY_DIR}/never_written.json
+                EXPECT_RC 1 EXPECT_OUTPUT "unknown depth mode \"wfov\", expected one of: .*wfov-2x2-binned")
+vkloco_cli_test(CalibrationMissingFile ARGS calibration show /nonexistent/calibration.json
+                EXPECT_RC 1 EXPECT_OUTPUT "/nonexistent/calibration.json: no such file")
+vkloco_cli_test(CalibrationNegativeFocalLength ARGS calibration show ${calibrations}/invalid/fx_negative.json
+                EXPECT_RC 1 EXPECT_OUTPUT "fx_negative.json: depth.fx must be > 0, got -3.2")
+vkloco_cli_test(CalibrationMalformedJson ARGS calibration show ${calibrations}/invalid/malformed_missing_comma.json
+                EXPECT_RC 1 EXPECT_OUTPUT "malformed JSON.*line 9")
+vkloco_cli_test(CalibrationZeroRadius ARGS calibration show ${calibrations}/invalid/metric_radius_zero.json
+                EXPECT_RC 1 EXPECT_OUTPUT "depth.metric_radius must be > 0.0001")
+vkloco_cli_test(CalibrationWrongParameterCount ARGS calibration show ${calibrations}/invalid/k_has_five_numbers.json
+                EXPECT_RC 1 EXPECT_OUTPUT "depth.k must have 6 numbers, got 5")
+vkloco_cli_test(CalibrationNotANumber ARGS calibration show ${calibrations}/invalid/fy_is_null.json
+                EXPECT_RC 1 EXPECT_OUTPUT "depth.fy must be a number, got null")

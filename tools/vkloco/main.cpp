@@ -25,6 +25,14 @@ void set_up_logging(const std::string& level) {
   spdlog::set_level(spdlog::level::from_str(level));
 }
 
+// Global options (--device, --json, ...) may follow the subcommands too.
+void allow_global_options_anywhere(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands({})) {
+    sub->fallthrough();
+    allow_global_options_anywhere(*sub);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -42,7 +50,8 @@ int main(int argc, char** argv) {
   vkloco::cli::Run run;
   vkloco::cli::add_devices_command(app, global, run);
   vkloco::cli::add_selfcheck_command(app, global, run);
-  for (CLI::App* sub : app.get_subcommands({})) sub->fallthrough();  // global options may follow it
+  vkloco::cli::add_calibration_command(app, global, run);
+  allow_global_options_anywhere(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,24 @@
+#pragma once
+// The CPU reference of DepthRenderer: casts every valid pixel's ray (ray table) against
+// the posed triangles and keeps the nearest hit. Slow and exact; tests hold the GPU
+// renderer against it.
+
+#include <Eigen/Core>
+#include <span>
+
+#include "vkloco/camera/ray_table.hpp"
+#include "vkloco/render/depth_renderer.hpp"
+
+namespace vkloco::render {
+
+struct TriangleMesh {
+  std::span<const Eigen::Vector3f> positions_m;
+  std::span<const std::uint32_t> triangle_indices;
+};
+
+// Depth (metres along z) and object id per pixel, as DepthRenderer would render
+// `instances`, whose `mesh` index `meshes`. Throws vkloco::Error for a bad mesh index.
+DepthFrame ray_cast(const camera::RayTable& rays, std::span<const TriangleMesh> meshes,
+                    std::span<const MeshInstance> instances, const DepthRenderOptions& options = {});
+
+}  // namespace vkloco::render

@@ -1,0 +1,202 @@
+#include "vkloco/render/depth_renderer.hpp"
+
+#include <cmath>
+
+#include "render_layout.h"
+#include "vkloco/camera/camera_model.hpp"
+#include "vkloco/error.hpp"
+#include "vkloco/gpu/buffer.hpp"
+#include "vkloco/gpu/pipeline.hpp"
+
+namespace vkloco::render {
+namespace {
+
+namespace layout = vkloco::shader_layout;
+
+struct GpuMesh {
+  gpu::Buffer vertices;
+  gpu::Buffer indices;
+  std::uint32_t index_count = 0;
+  std::uint32_t first_triangle = 0;  // into the shared plane buffer
+};
+
+layout::mat4 to_mat4(const Eigen::Isometry3d& pose) {
+  const Eigen::Matrix4f m = pose.matrix().cast<float>();
+  layout::mat4 out{};
+  for (int c = 0; c < 4; ++c) out.columns[c] = {m(0, c), m(1, c), m(2, c), m(3, c)};
+  return out;
+}
+
+// Planes n . p + w = 0 of each triangle in its object frame (unit n; zero for degenerate
+// triangles, whose fragments the shader then rejects).
+std::vector<layout::vec4> triangle_planes(std::span<const Eigen::Vector3f> positions,
+                                          std::span<const std::uint32_t> indices) {
+  std::vector<layout::vec4> planes;
+  planes.reserve(indices.size() / 3);
+  for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+    const Eigen::Vector3d a = positions[indices[t]].cast<double>();
+    const Eigen::Vector3d b = positions[indices[t + 1]].cast<double>();
+    const Eigen::Vector3d c = positions[indices[t + 2]].cast<double>();
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    const double norm = n.norm();
+    n = norm > 0.0 ? Eigen::Vector3d(n / norm) : Eigen::Vector3d::Zero();
+    planes.push_back({float(n.x()), float(n.y()), float(n.z()), float(-n.dot(a))});
+  }
+  return planes;
+}
+
+std::vector<Eigen::Vector2f> rays_for_gpu(const camera::RayTable& rays) {
+  std::vector<Eigen::Vector2f> out(rays.rays().begin(), rays.rays().end());
+  const auto valid = rays.validity();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (!valid[i]) out[i] = Eigen::Vector2f::Constant(float(VKLOCO_INVALID_RAY));
+  }
+  return out;
+}
+
+}  // namespace
+
+struct DepthRenderer::State {
+  gpu::Context context;
+  camera::Intrinsics intrinsics;
+  gpu::Pipeline pipeline;
+  gpu::Buffer uniforms;
+  gpu::Buffer rays;
+  gpu::Image depth;
+  gpu::Image ids;
+  gpu::Image z_buffer;
+  std::vector<GpuMesh> meshes;
+  std::vector<layout::vec4> planes;      // all meshes' triangles, in add order
+  std::optional<gpu::Buffer> plane_buffer;
+  std::optional<gpu::DescriptorSet> set;
+};
+
+DepthRenderer::DepthRenderer(std::unique_ptr<State> state) : state_(std::move(state)) {}
+DepthRenderer::~DepthRenderer() = default;
+DepthRenderer::DepthRenderer(DepthRenderer&&) noexcept = default;
+DepthRenderer& DepthRenderer::operator=(DepthRenderer&&) noexcept = default;
+
+DepthRenderer DepthRenderer::create(const gpu::Context& context,
+                                    const camera::Intrinsics& intrinsics,
+                                    const camera::RayTable& rays,
+                                    const DepthRenderOptions& options) {
+  camera::validate(intrinsics, "depth camera");
+  if (rays.width() != intrinsics.width || rays.height() != intrinsics.height) {
+    throw Error("ray table of " + std::to_string(rays.width()) + "x" + std::to_string(rays.height()) +
+                " does not fit the " + std::to_string(intrinsics.width) + "x" +
+                std::to_string(intrinsics.height) + " camera");
+  }
+  if (!(options.near_m > 0.0 && options.far_m > options.near_m && std::isfinite(options.far_m))) {
+    throw Error("depth render range must satisfy 0 < near_m < far_m, got near_m " +
+                std::to_string(options.near_m) + ", far_m " + std::to_string(options.far_m));
+  }
+  using gpu::BindingType;
+  gpu::Pipeline pipeline = gpu::Pipeline::create_graphics(
+      context, {.vertex_shader = "render/depth.vert",
+                .fragment_shader = "render/depth.frag",
+                .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer,
+                             BindingType::storage_buffer},
+                .push_constant_bytes = sizeof(layout::DrawPush),
+                .vertex_stride_bytes = sizeof(Eigen::Vector3f),
+                .vertex_attributes = {{.location = 0, .format = gpu::VertexFormat::float32x3}},
+                .color_formats = {gpu::ImageFormat::r32_float, gpu::ImageFormat::r32_uint},
+                .depth_format = gpu::ImageFormat::depth32_float});
+  const layout::RenderUniforms u{
+      .camera = camera::to_gpu_params(intrinsics),
+      .depth_range = {float(options.near_m), float(options.far_m), float(1.0 / options.far_m), 0.0f}};
+  gpu::Buffer uniforms = gpu::Buffer::create(context, sizeof u, gpu::BufferKind::device);
+  uniforms.upload(std::as_bytes(std::span(&u, 1)));
+  const std::vector<Eigen::Vector2f> ray_values = rays_for_gpu(rays);
+  gpu::Buffer ray_buffer = gpu::Buffer::create(context, ray_values.size() * sizeof(Eigen::Vector2f),
+                                               gpu::BufferKind::device);
+  ray_buffer.upload_span(std::span<const Eigen::Vector2f>(ray_values));
+  const auto w = static_cast<std::uint32_t>(intrinsics.width);
+  const auto h = static_cast<std::uint32_t>(intrinsics.height);
+  auto state = std::make_unique<State>(State{
+      .context = context,
+      .intrinsics = intrinsics,
+      .pipeline = std::move(pipeline),
+      .uniforms = std::move(uniforms),
+      .rays = std::move(ray_buffer),
+      .depth = gpu::Image::create(context, w, h, gpu::ImageFormat::r32_float),
+      .ids = gpu::Image::create(context, w, h, gpu::ImageFormat::r32_uint),
+      .z_buffer = gpu::Image::create(context, w, h, gpu::ImageFormat::depth32_float)});
+  return DepthRenderer(std::move(state));
+}
+
+std::uint32_t DepthRenderer::add_mesh(std::span<const Eigen::Vector3f> positions_m,
+                                      std::span<const std::uint32_t> triangle_indices) {
+  if (positions_m.empty() || triangle_indices.empty() || triangle_indices.size() % 3 != 0) {
+    throw Error("a rendered mesh needs vertices and a multiple of 3 indices, got " +
+                std::to_string(positions_m.size()) + " vertices and " +
+                std::to_string(triangle_indices.size()) + " indices");
+  }
+  for (std::uint32_t i : triangle_indices) {
+    if (i >= positions_m.size()) {
+      throw Error("mesh index " + std::to_string(i) + " out of range for " +
+                  std::to_string(positions_m.size()) + " vertices");
+    }
+  }
+  State& s = *state_;
+  GpuMesh mesh{
+      .vertices = gpu::Buffer::create(s.context, positions_m.size_bytes(), gpu::BufferKind::device),
+      .indices = gpu::Buffer::create(s.context, triangle_indices.size_bytes(), gpu::BufferKind::device),
+      .index_count = static_cast<std::uint32_t>(triangle_indices.size()),
+      .first_triangle = static_cast<std::uint32_t>(s.planes.size())};
+  mesh.vertices.upload_span(positions_m);
+  mesh.indices.upload_span(triangle_indices);
+  const std::vector<layout::vec4> planes = triangle_planes(positions_m, triangle_indices);
+  s.planes.insert(s.planes.end(), planes.begin(), planes.end());
+  // The plane buffer holds every mesh's triangles, so it is rebuilt when one is added
+  // (set-up time, not per frame).
+  s.plane_buffer.emplace(gpu::Buffer::create(s.context, s.planes.size() * sizeof(layout::vec4),
+                                             gpu::BufferKind::device));
+  s.plane_buffer->upload_span(std::span<const layout::vec4>(s.planes));
+  s.set.emplace(gpu::DescriptorSet::create(s.context, s.pipeline));
+  s.set->bind(0, s.uniforms).bind(1, s.rays).bind(2, *s.plane_buffer);
+  s.meshes.push_back(std::move(mesh));
+  return static_cast<std::uint32_t>(s.meshes.size() - 1);
+}
+
+void DepthRenderer::record(gpu::CommandStream& stream, std::span<const MeshInstance> instances) const {
+  const State& s = *state_;
+  stream.begin_rendering({.color = {&s.depth, &s.ids},
+                          .clear_color = {{0, 0, 0, 0}, {0, 0, 0, 0}},
+                          .depth = &s.z_buffer,
+                          .clear_depth = 1.0f});
+  for (const MeshInstance& instance : instances) {
+    if (instance.mesh >= s.meshes.size()) {
+      throw Error("mesh handle " + std::to_string(instance.mesh) + " was not added to the renderer");
+    }
+    const GpuMesh& mesh = s.meshes[instance.mesh];
+    const layout::DrawPush push{.c_T_o = to_mat4(instance.c_T_o),
+                                .triangles_object = {mesh.first_triangle, instance.object_id, 0, 0}};
+    stream.draw_indexed(s.pipeline, &*s.set, std::as_bytes(std::span(&push, 1)), mesh.vertices,
+                        mesh.indices, mesh.index_count);
+  }
+  stream.end_rendering();
+}
+
+DepthFrame DepthRenderer::render(std::span<const MeshInstance> instances) const {
+  gpu::CommandStream stream = gpu::CommandStream::create(state_->context);
+  stream.begin();
+  record(stream, instances);
+  stream.submit_and_wait();
+  return download();
+}
+
+const gpu::Image& DepthRenderer::depth_image() const { return state_->depth; }
+const gpu::Image& DepthRenderer::id_image() const { return state_->ids; }
+
+DepthFrame DepthRenderer::download() const {
+  DepthFrame frame;
+  frame.width = state_->intrinsics.width;
+  frame.height = state_->intrinsics.height;
+  frame.depth_m.resize(std::size_t(frame.width) * std::size_t(frame.height));
+  frame.object_id.resize(frame.depth_m.size());
+  state_->depth.download(std::as_writable_bytes(std::span(frame.depth_m)));
+  state_->ids.download(std::as_writable_bytes(std::span(frame.object_id)));
+  return frame;
+}
+
+}  // namespace vkloco::render

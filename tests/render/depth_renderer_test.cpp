@@ -1,0 +1,142 @@
+// The distorted depth renderer against the CPU ray-caster (issue: depth within 0.5 mm on
+// >= 99 % of the pixels both call valid; silhouettes differ only on edge pixels).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "support/gpu_fixture.hpp"
+#include "support/shapes.hpp"
+#include "vkloco/camera/calibration.hpp"
+#include "vkloco/error.hpp"
+#include "vkloco/render/depth_renderer.hpp"
+#include "vkloco/render/ray_caster.hpp"
+
+namespace vkloco::render {
+namespace {
+
+camera::Intrinsics wfov() {
+  return camera::read_calibration(VKLOCO_ASSETS_DIR "/calibrations/azure_kinect_wfov_2x2binned.json").depth;
+}
+
+Eigen::Isometry3d pose(double x, double y, double z, double rx_deg, double ry_deg, double rz_deg) {
+  const double d = M_PI / 180.0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(x, y, z);
+  T.linear() = (Eigen::AngleAxisd(rz_deg * d, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(ry_deg * d, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rx_deg * d, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  return T;
+}
+
+// A pixel at which the reference's object id changes within its 3 x 3 neighbourhood.
+bool is_edge(const DepthFrame& f, int u, int v) {
+  const std::uint32_t id = f.object_id[std::size_t(v) * std::size_t(f.width) + std::size_t(u)];
+  for (int dv = -1; dv <= 1; ++dv) {
+    for (int du = -1; du <= 1; ++du) {
+      const int x = u + du, y = v + dv;
+      if (x < 0 || y < 0 || x >= f.width || y >= f.height) continue;
+      if (f.object_id[std::size_t(y) * std::size_t(f.width) + std::size_t(x)] != id) return true;
+    }
+  }
+  return false;
+}
+
+struct Agreement {
+  std::size_t both_valid = 0;
+  std::size_t within_half_mm = 0;
+  std::size_t silhouette_mismatch_off_edge = 0;
+  std::size_t object_pixels = 0;
+};
+
+Agreement compare(const DepthFrame& gpu, const DepthFrame& cpu) {
+  Agreement a;
+  for (int v = 0; v < cpu.height; ++v) {
+    for (int u = 0; u < cpu.width; ++u) {
+      const std::size_t i = std::size_t(v) * std::size_t(cpu.width) + std::size_t(u);
+      if (cpu.object_id[i] != 0) ++a.object_pixels;
+      if (gpu.object_id[i] != cpu.object_id[i] && !is_edge(cpu, u, v)) ++a.silhouette_mismatch_off_edge;
+      if (gpu.depth_m[i] > 0 && cpu.depth_m[i] > 0) {
+        ++a.both_valid;
+        if (std::abs(gpu.depth_m[i] - cpu.depth_m[i]) <= 0.0005f) ++a.within_half_mm;
+      }
+    }
+  }
+  return a;
+}
+
+class DepthRendering : public test::GpuTest {
+ protected:
+  void expect_agreement(const std::vector<test::Shape>& shapes, const std::vector<MeshInstance>& instances) {
+    const camera::Intrinsics intrinsics = wfov();
+    const camera::RayTable rays(intrinsics);
+    DepthRenderer renderer = DepthRenderer::create(context(), intrinsics, rays);
+    std::vector<TriangleMesh> meshes;
+    for (const test::Shape& s : shapes) {
+      renderer.add_mesh(s.positions, s.indices);
+      meshes.push_back({s.positions, s.indices});
+    }
+    const DepthFrame gpu = renderer.render(instances);
+    const DepthFrame cpu = ray_cast(rays, meshes, instances);
+    const Agreement a = compare(gpu, cpu);
+    ASSERT_GT(a.object_pixels, 2000u) << "the scene must fill part of the image";
+    EXPECT_GE(double(a.within_half_mm), 0.99 * double(a.both_valid))
+        << a.within_half_mm << " of " << a.both_valid << " pixels within 0.5 mm";
+    EXPECT_EQ(a.silhouette_mismatch_off_edge, 0u);
+  }
+};
+
+TEST_F(DepthRendering, TiltedPlaneAt1mMatchesTheRayCaster) {
+  expect_agreement({test::make_plane(1.2f, 60)}, {{.mesh = 0, .c_T_o = pose(0.1, 0.0, 1.0, 20, -30, 10)}});
+}
+
+TEST_F(DepthRendering, BoxAt0_5mMatchesTheRayCaster) {
+  expect_agreement({test::make_box({0.3f, 0.2f, 0.25f}, 16)}, {{.mesh = 0, .c_T_o = pose(0.05, 0.02, 0.5, 30, 40, 0)}});
+}
+
+TEST_F(DepthRendering, CylinderAt2_5mOffAxisMatchesTheRayCaster) {
+  expect_agreement({test::make_cylinder(0.4f, 0.6f, 96, 8)}, {{.mesh = 0, .c_T_o = pose(-1.2, 0.4, 2.5, 10, 0, 70)}});
+}
+
+TEST_F(DepthRendering, SeveralObjectsInOnePassOccludeEachOther) {
+  expect_agreement({test::make_box({0.3f, 0.3f, 0.3f}, 12), test::make_cylinder(0.3f, 1.0f, 96, 8)},
+                   {{.mesh = 0, .c_T_o = pose(0.0, 0.0, 1.0, 10, 20, 0), .object_id = 1},
+                    {.mesh = 1, .c_T_o = pose(0.2, 0.0, 1.6, 0, 0, 90), .object_id = 2},
+                    {.mesh = 0, .c_T_o = pose(-0.6, 0.3, 2.0, 0, 45, 0), .object_id = 3}});
+}
+
+TEST_F(DepthRendering, NothingIsDrawnBeyondTheMetricRadius) {
+  // A wall at 0.5 m fills the whole view; only pixels with a ray may receive depth.
+  const camera::Intrinsics intrinsics = wfov();
+  const camera::RayTable rays(intrinsics);
+  DepthRenderer renderer = DepthRenderer::create(context(), intrinsics, rays);
+  const test::Shape wall = test::make_plane(12.0f, 200);
+  renderer.add_mesh(wall.positions, wall.indices);
+  const std::vector<MeshInstance> instances{{.mesh = 0, .c_T_o = pose(0, 0, 0.5, 0, 0, 0)}};
+  const DepthFrame frame = renderer.render(instances);
+  std::size_t drawn = 0, drawn_without_ray = 0;
+  for (int v = 0; v < frame.height; ++v) {
+    for (int u = 0; u < frame.width; ++u) {
+      const bool has_depth = frame.depth_m[std::size_t(v) * std::size_t(frame.width) + std::size_t(u)] > 0;
+      drawn += has_depth;
+      drawn_without_ray += has_depth && !rays.is_valid(u, v);
+    }
+  }
+  EXPECT_EQ(drawn_without_ray, 0u);
+  EXPECT_GE(double(drawn), 0.99 * double(rays.valid_pixel_count()));
+}
+
+TEST_F(DepthRendering, BadMeshesAndHandlesAreErrors) {
+  const camera::Intrinsics intrinsics = wfov();
+  const camera::RayTable rays(intrinsics);
+  DepthRenderer renderer = DepthRenderer::create(context(), intrinsics, rays);
+  const std::vector<Eigen::Vector3f> positions{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  const std::vector<std::uint32_t> out_of_range{0, 1, 3};
+  EXPECT_THROW(renderer.add_mesh(positions, out_of_range), Error);
+  EXPECT_THROW(renderer.add_mesh({}, {}), Error);
+  const std::vector<MeshInstance> instances{{.mesh = 4, .c_T_o = Eigen::Isometry3d::Identity()}};
+  EXPECT_THROW(renderer.render(instances), Error);
+  EXPECT_THROW(DepthRenderer::create(context(), intrinsics, rays, {.near_m = 2.0, .far_m = 1.0}), Error);
+}
+
+}  // namespace
+}  // namespace vkloco::render
