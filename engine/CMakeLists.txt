@@ -23,7 +23,7 @@ vkloco_engine_module(gpu
 target_compile_definitions(vkloco_gpu PRIVATE
   VULKAN_HPP_NO_CONSTRUCTORS
   VKLOCO_VALIDATION_DEFAULT=$<BOOL:${VKLOCO_VALIDATION_DEFAULT}>)
-vkloco_engine_module(mesh PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS TinyGLTF::TinyGLTF draco::draco PNG::PNG)
+vkloco_engine_module(mesh PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS TinyGLTF::TinyGLTF draco::draco PNG::PNG nlohmann_json::nlohmann_json)
 
 vkloco_engine_module(render
   PUBLIC_DEPS vkloco_camera vkloco_gpu Eigen3::Eigen
