@@ -22,8 +22,6 @@ endfunction()
 
 vkloco_test_suite(gpu LIBS vkloco_gpu vkloco_camera)
 vkloco_test_suite(render LIBS vkloco_render)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/camera/camera_model_test.cpp)
 vkloco_test_suite(camera LIBS vkloco_camera)
-endif()
 vkloco_test_suite(mesh LIBS vkloco_mesh)
 add_subdirectory(cli)

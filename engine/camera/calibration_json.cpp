@@ -195,6 +195,11 @@ void write_text_atomically(const std::string& text, const std::filesystem::path&
 
 Calibration read_calibration(const std::filesystem::path& path) {
   const nlohmann::json document = read_json_file(path);
+  if (document.is_object() && document.contains("CalibrationInformation")) {
+    throw Error(path.string() + ": this is an Azure Kinect calibration JSON, not a vkloco "
+                "calibration.json; convert it with `vkloco calibration import --azure " +
+                path.string() + " --mode wfov-2x2-binned --out calibration.json`");
+  }
   return with_file_name(path, [&] { return read_document(JsonField(document, "")); });
 }
 

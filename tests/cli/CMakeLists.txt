@@ -54,3 +54,6 @@ vkloco_cli_test(CalibrationWrongParameterCount ARGS calibration show ${calibrati
                 EXPECT_RC 1 EXPECT_OUTPUT "depth.k must have 6 numbers, got 5")
 vkloco_cli_test(CalibrationNotANumber ARGS calibration show ${calibrations}/invalid/fy_is_null.json
                 EXPECT_RC 1 EXPECT_OUTPUT "depth.fy must be a number, got null")
+vkloco_cli_test(CalibrationShowPointsAzureFilesToImport
+                ARGS calibration show ${calibrations}/azure_kinect_sdk_test_unit.json
+                EXPECT_RC 1 EXPECT_OUTPUT "Azure Kinect calibration JSON.*vkloco calibration import")

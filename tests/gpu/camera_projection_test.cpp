@@ -1,6 +1,7 @@
 // shaders/include/camera.glsl against engine/camera on every pixel of real calibrations.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "support/gpu_fixture.hpp"
@@ -45,6 +46,13 @@ Projected project_on_gpu(const gpu::Context& context, const Intrinsics& intrinsi
   return out;
 }
 
+bool on_the_rim(const Intrinsics& intrinsics, const Eigen::Vector4f& p) {
+  if (intrinsics.model != LensModel::brown_conrady || !(p.z() > 0.0f)) return false;
+  const double x = double(p.x()) / p.z() - intrinsics.codx, y = double(p.y()) / p.z() - intrinsics.cody;
+  const double r2 = std::pow(effective_metric_radius(intrinsics), 2);
+  return std::abs(x * x + y * y - r2) <= 1e-5 * r2;
+}
+
 // Every pixel's ray at a depth, plus points beyond the metric radius and behind the camera.
 void expect_gpu_matches_cpu(const gpu::Context& context, const Intrinsics& intrinsics) {
   const RayTable rays(intrinsics);
@@ -69,7 +77,9 @@ void expect_gpu_matches_cpu(const gpu::Context& context, const Intrinsics& intri
     const auto cpu = model.project(points[i].head<3>().cast<double>());
     const bool gpu_valid = gpu.pixels[i].z() != 0.0f;
     if (cpu.has_value() != gpu_valid) {
-      ++disagreements;
+      // GPU division may round a few ulps differently (Vulkan allows 2.5 ulp); only a
+      // point that close to the metric radius may come out on the other side.
+      if (!on_the_rim(intrinsics, points[i])) ++disagreements;
       continue;
     }
     if (cpu) worst_px = std::max(worst_px, (cpu->cast<float>() - gpu.pixels[i].head<2>()).cast<double>().norm());
