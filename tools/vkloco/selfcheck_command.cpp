@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -17,6 +18,10 @@
 #include "vkloco/gpu/image.hpp"
 #include "vkloco/gpu/pipeline.hpp"
 #include "vkloco/gpu/sum_reduction.hpp"
+#include "vkloco/camera/calibration.hpp"
+#include "vkloco/camera/ray_table.hpp"
+#include "vkloco/render/depth_renderer.hpp"
+#include "vkloco/render/ray_caster.hpp"
 
 namespace vkloco::cli {
 namespace {
@@ -107,6 +112,50 @@ Check check_render(const gpu::Context& context) {
   return {.passed = covered >= inside && covered <= inside + on_edge, .detail = detail};
 }
 
+// A tilted, finely tessellated square at 1 m rendered through the depth camera's
+// distortion, against the CPU ray-caster: camera.glsl, ray table and raster on the device.
+Check check_distorted_render(const gpu::Context& context, const std::string& calibration_file) {
+  const camera::Intrinsics intrinsics = camera::read_calibration(calibration_file).depth;
+  const camera::RayTable rays(intrinsics);
+  constexpr int kCells = 40;
+  constexpr float kSize_m = 0.8f;
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<std::uint32_t> indices;
+  for (int j = 0; j <= kCells; ++j) {
+    for (int i = 0; i <= kCells; ++i) {
+      positions.emplace_back(kSize_m * (float(i) / kCells - 0.5f), kSize_m * (float(j) / kCells - 0.5f), 0.0f);
+    }
+  }
+  for (std::uint32_t j = 0; j < kCells; ++j) {
+    for (std::uint32_t i = 0; i < kCells; ++i) {
+      const std::uint32_t a = j * (kCells + 1) + i;
+      indices.insert(indices.end(), {a, a + 1, a + kCells + 2, a, a + kCells + 2, a + kCells + 1});
+    }
+  }
+  Eigen::Isometry3d c_T_o = Eigen::Isometry3d::Identity();
+  c_T_o.translate(Eigen::Vector3d(0.3, -0.1, 1.0)).rotate(Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 1, 0).normalized()));
+  const std::vector<render::MeshInstance> instances{{.mesh = 0, .c_T_o = c_T_o}};
+  render::DepthRenderer renderer = render::DepthRenderer::create(context, intrinsics, rays);
+  renderer.add_mesh(positions, indices);
+  const render::DepthFrame gpu = renderer.render(instances);
+  const std::vector<render::TriangleMesh> meshes{{positions, indices}};
+  const render::DepthFrame cpu = render::ray_cast(rays, meshes, instances);
+  std::size_t both = 0, close = 0, object = 0;
+  for (std::size_t i = 0; i < cpu.depth_m.size(); ++i) {
+    object += cpu.object_id[i] != 0;
+    if (gpu.depth_m[i] > 0 && cpu.depth_m[i] > 0) {
+      ++both;
+      close += std::abs(gpu.depth_m[i] - cpu.depth_m[i]) <= 0.0005f;
+    }
+  }
+  const double share = both > 0 ? double(close) / double(both) : 0.0;
+  char detail[200];
+  std::snprintf(detail, sizeof detail,
+                "%dx%d distorted depth of a tilted square: %.2f %% of %zu pixels within 0.5 mm "
+                "of the CPU ray-caster", intrinsics.width, intrinsics.height, 100.0 * share, both);
+  return {.passed = object > 1000 && share >= 0.99, .detail = detail};
+}
+
 Check check_validation(const gpu::Context& context) {
   if (!context.validation_enabled()) return {.passed = true, .detail = "validation layer off"};
   const auto messages = context.validation_messages();
@@ -115,12 +164,13 @@ Check check_validation(const gpu::Context& context) {
   return {.passed = messages.empty(), .detail = detail};
 }
 
-int run_selfcheck(const GlobalOptions& global) {
+int run_selfcheck(const GlobalOptions& global, const std::string& calibration_file) {
   const gpu::Context context = gpu::Context::create({.device_selector = global.device});
   const gpu::DeviceInfo& device = context.device();
   std::vector<Check> checks;
   checks.push_back(timed("compute", [&] { return check_reduction(context); }));
   checks.push_back(timed("render", [&] { return check_render(context); }));
+  checks.push_back(timed("distortion", [&] { return check_distorted_render(context, calibration_file); }));
   context.wait_idle();
   checks.push_back(timed("validation", [&] { return check_validation(context); }));
   bool all_passed = true;
@@ -154,7 +204,12 @@ int run_selfcheck(const GlobalOptions& global) {
 void add_selfcheck_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   CLI::App* cmd = app.add_subcommand(
       "selfcheck", "Compute and render on the chosen device and report what was verified");
-  cmd->callback([&global, &run] { run = [&global] { return run_selfcheck(global); }; });
+  auto calibration = std::make_shared<std::string>(VKLOCO_DEFAULT_CALIBRATION);
+  cmd->add_option("--calibration", *calibration, "depth camera calibration.json to render through")
+      ->capture_default_str();
+  cmd->callback([&global, &run, calibration] {
+    run = [&global, calibration] { return run_selfcheck(global, *calibration); };
+  });
 }
 
 }  // namespace vkloco::cli
