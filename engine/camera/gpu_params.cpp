@@ -1,4 +1,5 @@
 #include "vkloco/camera/camera_model.hpp"
+#include "vkloco/camera/ray_table.hpp"
 
 namespace vkloco::camera {
 
@@ -19,6 +20,15 @@ shader_layout::CameraParams to_gpu_params(const Intrinsics& intrinsics) {
                        pinhole ? VKLOCO_CAMERA_MODEL_PINHOLE : VKLOCO_CAMERA_MODEL_BROWN_CONRADY,
                        0};
   return params;
+}
+
+std::vector<Eigen::Vector2f> to_gpu_rays(const RayTable& rays) {
+  std::vector<Eigen::Vector2f> out(rays.rays().begin(), rays.rays().end());
+  const auto valid = rays.validity();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (!valid[i]) out[i] = Eigen::Vector2f::Constant(static_cast<float>(VKLOCO_INVALID_RAY));
+  }
+  return out;
 }
 
 }  // namespace vkloco::camera

@@ -45,15 +45,6 @@ std::vector<layout::vec4> triangle_planes(std::span<const Eigen::Vector3f> posit
   return planes;
 }
 
-std::vector<Eigen::Vector2f> rays_for_gpu(const camera::RayTable& rays) {
-  std::vector<Eigen::Vector2f> out(rays.rays().begin(), rays.rays().end());
-  const auto valid = rays.validity();
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    if (!valid[i]) out[i] = Eigen::Vector2f::Constant(float(VKLOCO_INVALID_RAY));
-  }
-  return out;
-}
-
 }  // namespace
 
 struct DepthRenderer::State {
@@ -106,7 +97,7 @@ DepthRenderer DepthRenderer::create(const gpu::Context& context,
       .depth_range = {float(options.near_m), float(options.far_m), float(1.0 / options.far_m), 0.0f}};
   gpu::Buffer uniforms = gpu::Buffer::create(context, sizeof u, gpu::BufferKind::device);
   uniforms.upload(std::as_bytes(std::span(&u, 1)));
-  const std::vector<Eigen::Vector2f> ray_values = rays_for_gpu(rays);
+  const std::vector<Eigen::Vector2f> ray_values = camera::to_gpu_rays(rays);
   gpu::Buffer ray_buffer = gpu::Buffer::create(context, ray_values.size() * sizeof(Eigen::Vector2f),
                                                gpu::BufferKind::device);
   ray_buffer.upload_span(std::span<const Eigen::Vector2f>(ray_values));

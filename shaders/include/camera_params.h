@@ -8,19 +8,14 @@
 #define VKLOCO_CAMERA_MODEL_PINHOLE 0
 #define VKLOCO_CAMERA_MODEL_BROWN_CONRADY 1
 
+// Ray-table entries (normalized x, y at z = 1) of pixels the camera cannot unproject
+// carry this value in x and y (engine/camera's to_gpu_rays).
+#define VKLOCO_INVALID_RAY 1.0e30
+
+#include "layout_types.h"
+
 #ifdef __cplusplus
-#include <cstddef>
-#include <cstdint>
-
 namespace vkloco::shader_layout {
-
-struct alignas(16) vec4 {
-  float x, y, z, w;
-};
-
-struct alignas(16) ivec4 {
-  std::int32_t x, y, z, w;
-};
 #endif
 
 struct CameraParams {
@@ -32,8 +27,6 @@ struct CameraParams {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(vec4) == 16 && alignof(vec4) == 16);
-static_assert(sizeof(ivec4) == 16 && alignof(ivec4) == 16);
 static_assert(sizeof(CameraParams) == 80 && alignof(CameraParams) == 16);
 static_assert(offsetof(CameraParams, radial_k1234) == 16);
 static_assert(offsetof(CameraParams, radial_k56_tangent) == 32);

@@ -6,12 +6,6 @@
 
 #ifdef __cplusplus
 namespace vkloco::shader_layout {
-struct alignas(16) mat4 {
-  vec4 columns[4];  // column-major, as GLSL
-};
-struct alignas(16) uvec4 {
-  std::uint32_t x, y, z, w;
-};
 #endif
 
 // Bound once per frame (uniform buffer, binding 0).
@@ -27,13 +21,9 @@ struct DrawPush {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(mat4) == 64);
 static_assert(sizeof(RenderUniforms) == 96);
 static_assert(sizeof(DrawPush) == 80);
 }  // namespace vkloco::shader_layout
 #endif
-
-// Rays of pixels the camera cannot unproject carry this value in x (and y).
-#define VKLOCO_INVALID_RAY 1.0e30
 
 #endif  // VKLOCO_RENDER_LAYOUT_H

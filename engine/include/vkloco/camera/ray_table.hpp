@@ -52,4 +52,8 @@ class RayTable {
   std::size_t valid_pixel_count_ = 0;
 };
 
+// The rays as the GPU reads them (a vec2 per pixel, row-major): invalid pixels carry
+// VKLOCO_INVALID_RAY (shaders/include/camera_params.h), so shaders need no second buffer.
+std::vector<Eigen::Vector2f> to_gpu_rays(const RayTable& rays);
+
 }  // namespace vkloco::camera

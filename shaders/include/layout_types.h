@@ -1,0 +1,34 @@
+#ifndef VKLOCO_LAYOUT_TYPES_H
+#define VKLOCO_LAYOUT_TYPES_H
+// The GLSL vector types that layout headers shared by GLSL and C++ use, as C++ structs.
+// Layout structs use only these 16-byte types, so std140, std430 and C++ agree without
+// padding rules. In GLSL this header defines nothing.
+
+#ifdef __cplusplus
+#include <cstddef>
+#include <cstdint>
+
+namespace vkloco::shader_layout {
+
+struct alignas(16) vec4 {
+  float x, y, z, w;
+};
+struct alignas(16) ivec4 {
+  std::int32_t x, y, z, w;
+};
+struct alignas(16) uvec4 {
+  std::uint32_t x, y, z, w;
+};
+struct alignas(16) mat4 {
+  vec4 columns[4];  // column-major, as GLSL
+};
+
+static_assert(sizeof(vec4) == 16 && alignof(vec4) == 16);
+static_assert(sizeof(ivec4) == 16 && alignof(ivec4) == 16);
+static_assert(sizeof(uvec4) == 16 && alignof(uvec4) == 16);
+static_assert(sizeof(mat4) == 64 && alignof(mat4) == 16);
+
+}  // namespace vkloco::shader_layout
+#endif
+
+#endif  // VKLOCO_LAYOUT_TYPES_H
