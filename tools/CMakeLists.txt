@@ -5,3 +5,5 @@ target_link_libraries(vkloco PRIVATE vkloco::engine CLI11::CLI11 spdlog::spdlog
                                      nlohmann_json::nlohmann_json vkloco_warnings)
 target_compile_definitions(vkloco PRIVATE
   VKLOCO_DEFAULT_CALIBRATION="${PROJECT_SOURCE_DIR}/assets/calibrations/azure_kinect_wfov_2x2binned.json")
+
+add_subdirectory(make_assets)
