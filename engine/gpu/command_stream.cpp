@@ -16,6 +16,7 @@ struct CommandStream::Impl {
   vk::raii::Fence fence = nullptr;
   vk::raii::QueryPool queries = nullptr;
   bool recording = false;
+  bool recorded = false;  // a finished recording that submit_and_wait() may run again
   bool rendering = false;
   std::vector<std::string> region_names;          // in the order they began
   std::vector<std::uint32_t> open_regions;        // indices into region_names
@@ -114,11 +115,11 @@ CommandStream CommandStream::create(const Context& context, std::uint32_t max_re
 void CommandStream::begin() {
   require(!impl_->recording, "begin() while a recording is open");
   impl_->commands.reset();
-  impl_->commands.begin(vk::CommandBufferBeginInfo{
-      .flags = vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
+  impl_->commands.begin(vk::CommandBufferBeginInfo{});
   if (bool(*impl_->queries)) impl_->commands.resetQueryPool(*impl_->queries, 0, 2 * impl_->max_regions);
   record_submission_start(impl_->commands);
   impl_->recording = true;
+  impl_->recorded = false;
   impl_->region_names.clear();
   impl_->open_regions.clear();
 }
@@ -259,11 +260,15 @@ void CommandStream::end_region() {
 }
 
 void CommandStream::submit_and_wait() {
-  require(impl_->recording && !impl_->rendering, "submit_and_wait() without a finished recording");
-  require(impl_->open_regions.empty(), "a timestamp region is still open");
-  record_host_readback_barrier(impl_->commands);
-  impl_->commands.end();
-  impl_->recording = false;
+  require(impl_->recording || impl_->recorded, "submit_and_wait() without a recording");
+  if (impl_->recording) {
+    require(!impl_->rendering, "submit_and_wait() inside rendering");
+    require(impl_->open_regions.empty(), "a timestamp region is still open");
+    record_host_readback_barrier(impl_->commands);
+    impl_->commands.end();
+    impl_->recording = false;
+    impl_->recorded = true;
+  }
   const Context::Impl& ctx = *impl_->context;
   ctx.device.resetFences(*impl_->fence);
   const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *impl_->commands};

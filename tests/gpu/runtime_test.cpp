@@ -113,6 +113,21 @@ TEST_F(GpuRuntime, CopiesThroughStagingBuffersInOneRecording) {
   for (const RegionTime& r : stream.region_times()) EXPECT_GE(r.ms, 0.0);
 }
 
+TEST_F(GpuRuntime, ARecordingRunsAgainWithNewHostInputs) {
+  Buffer upload = Buffer::create(context(), 4, BufferKind::upload);
+  Buffer readback = Buffer::create(context(), 4, BufferKind::readback);
+  CommandStream stream = CommandStream::create(context());
+  stream.begin();
+  stream.copy(upload, readback, 4);
+  for (std::uint32_t value : {3u, 5u, 8u}) {
+    upload.upload_span(std::span<const std::uint32_t>(&value, 1));
+    stream.submit_and_wait();
+    std::uint32_t back = 0;
+    readback.download_span(std::span(&back, 1));
+    EXPECT_EQ(back, value);
+  }
+}
+
 TEST_F(GpuRuntime, CommandStreamMisuseIsAnError) {
   CommandStream stream = CommandStream::create(context());
   EXPECT_THROW(stream.submit_and_wait(), Error);

@@ -78,8 +78,10 @@ class CommandStream {
   void begin_region(const std::string& name);
   void end_region();
 
-  // Submits, waits (bounded: a device that does not finish in time is an error, not a
-  // hang) and reads the region timestamps.
+  // Ends the recording (if still open), submits it, waits (bounded: a device that does
+  // not finish in time is an error, not a hang) and reads the region timestamps. Called
+  // again without begin(), it runs the same recording again: per-iteration work whose
+  // inputs change only in host-written buffers is recorded once.
   void submit_and_wait();
   // Times of the regions of the last submitted recording, in recording order.
   const std::vector<RegionTime>& region_times() const;
