@@ -223,8 +223,9 @@ int property_slot(const PlyElement& element, std::initializer_list<const char*> 
   return -1;
 }
 
+// Where each vertex property sits in a record; -1: absent.
 struct VertexSlots {
-  int x, y, z, nx, ny, nz, u, v;
+  int x = -1, y = -1, z = -1, nx = -1, ny = -1, nz = -1, u = -1, v = -1;
 };
 
 VertexSlots vertex_slots(const PlyElement& vertex, const std::string& file) {
@@ -302,12 +303,11 @@ Model load_ply(const std::filesystem::path& path) {
   for (const PlyElement& element : header.elements) {
     const bool is_vertex = element.name == "vertex";
     const bool is_face = element.name == "face";
-    const std::optional<VertexSlots> slots =
-        is_vertex ? std::optional(vertex_slots(element, file)) : std::nullopt;
+    const VertexSlots slots = is_vertex ? vertex_slots(element, file) : VertexSlots{};
     const std::string list_name = is_face ? face_list_name(element, file) : "";
     for (std::size_t i = 0; i < element.count; ++i) {
       const PlyRecord record = read_record(reader, element, i, list_name);
-      if (is_vertex) add_vertex(mesh, record, *slots);
+      if (is_vertex) add_vertex(mesh, record, slots);
       if (is_face) add_face(mesh, record, i, vertices, file);
     }
   }

@@ -18,13 +18,29 @@ void append_to_vector(png_structp png, png_bytep data, png_size_t length) {
 void flush_nothing(png_structp) {}
 
 // Throwing from libpng's error callback would unwind through its C frames, so the
-// callback jumps back to encode_png's setjmp, which throws.
+// callback jumps back to write_png's setjmp and encode_png throws.
 void raise_png_error(png_structp png, png_const_charp) { png_longjmp(png, 1); }
 
 bool is_opaque(const Texture& texture) {
   for (std::size_t i = 3; i < texture.rgba.size(); i += 4) {
     if (texture.rgba[i] != 255) return false;
   }
+  return true;
+}
+
+// The libpng calls, apart from encode_png's C++ objects: a longjmp back to the setjmp here
+// must not skip destructors or clobber locals. False on a libpng error.
+bool write_png(png_structp png, png_infop info, const Texture& texture, const std::vector<std::uint8_t>& rows,
+               int color_type, std::vector<std::uint8_t>* out) {
+  if (setjmp(png_jmpbuf(png)) != 0) return false;
+  png_set_write_fn(png, out, append_to_vector, flush_nothing);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(texture.width), static_cast<png_uint_32>(texture.height), 8,
+               color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, 9);
+  png_write_info(png, info);
+  const std::size_t row_bytes = rows.size() / static_cast<std::size_t>(texture.height);
+  for (int y = 0; y < texture.height; ++y) png_write_row(png, rows.data() + static_cast<std::size_t>(y) * row_bytes);
+  png_write_end(png, nullptr);
   return true;
 }
 
@@ -41,22 +57,13 @@ std::vector<std::uint8_t> encode_png(const Texture& texture) {
   std::vector<std::uint8_t> out;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, raise_png_error, nullptr);
   png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
-  if (png == nullptr || info == nullptr || setjmp(png_jmpbuf(png)) != 0) {
-    png_destroy_write_struct(&png, &info);
-    throw Error("cannot encode a " + std::to_string(texture.width) + "x" +
-                std::to_string(texture.height) + " texture as PNG");
-  }
-  png_set_write_fn(png, &out, append_to_vector, flush_nothing);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(texture.width), static_cast<png_uint_32>(texture.height), 8,
-               opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(png, 9);
-  png_write_info(png, info);
-  for (int y = 0; y < texture.height; ++y) {
-    png_write_row(png, rows.data() + static_cast<std::size_t>(y) * texture.width * channels);
-  }
-  png_write_end(png, nullptr);
+  const bool written = info != nullptr &&
+                       write_png(png, info, texture, rows, opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGBA, &out);
   png_destroy_write_struct(&png, &info);
+  if (!written) {
+    throw Error("cannot encode a " + std::to_string(texture.width) + "x" + std::to_string(texture.height) +
+                " texture as PNG");
+  }
   return out;
 }
 
