@@ -11,4 +11,10 @@ vkloco_add_shaders(vkloco_shaders SOURCES
   camera/project_points.comp
   render/depth.vert
   render/depth.frag
+  sensor/color.vert
+  sensor/color.frag
+  track/downsample_depth.comp
+  track/vertex_normal.comp
+  track/icp_associate.comp
+  track/icp_reduce.comp
 )

@@ -22,6 +22,7 @@ endfunction()
 
 vkloco_test_suite(gpu LIBS vkloco_gpu vkloco_camera)
 vkloco_test_suite(render LIBS vkloco_render)
+vkloco_test_suite(track LIBS vkloco_track)
 vkloco_test_suite(camera LIBS vkloco_camera)
 vkloco_test_suite(mesh LIBS vkloco_mesh)
 vkloco_test_suite(io LIBS vkloco_io)

@@ -60,7 +60,7 @@ Buffer Buffer::create(const Context& context, std::size_t size_bytes, BufferKind
 std::size_t Buffer::size_bytes() const { return impl_->size_bytes; }
 BufferKind Buffer::kind() const { return impl_->kind; }
 
-void Buffer::upload(std::span<const std::byte> data, std::size_t offset_bytes) {
+void Buffer::upload(std::span<const std::byte> data, std::size_t offset_bytes) const {
   check_range(*impl_, offset_bytes, data.size());
   if (data.empty()) return;
   if (impl_->mapped != nullptr) {

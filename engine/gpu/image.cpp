@@ -177,7 +177,7 @@ vk::BufferImageCopy whole_image_copy(const Image::Impl& image) {
           .imageExtent = {image.width, image.height, 1}};
 }
 
-void Image::upload(std::span<const std::byte> pixels) {
+void Image::upload(std::span<const std::byte> pixels) const {
   if (pixels.size() != size_bytes()) {
     throw Error("image upload of " + std::to_string(pixels.size()) + " bytes, expected " +
                 std::to_string(size_bytes()));

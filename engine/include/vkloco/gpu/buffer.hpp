@@ -28,12 +28,12 @@ class Buffer {
 
   // Copies host data into the buffer at `offset_bytes`. Device buffers go through a
   // one-off staging copy and a wait (set-up time, not per frame).
-  void upload(std::span<const std::byte> data, std::size_t offset_bytes = 0);
+  void upload(std::span<const std::byte> data, std::size_t offset_bytes = 0) const;
   // Copies buffer contents to the host; device buffers through a one-off staging copy.
   void download(std::span<std::byte> data, std::size_t offset_bytes = 0) const;
 
   template <class T>
-  void upload_span(std::span<const T> values, std::size_t offset_bytes = 0) {
+  void upload_span(std::span<const T> values, std::size_t offset_bytes = 0) const {
     upload(std::as_bytes(values), offset_bytes);
   }
   template <class T>

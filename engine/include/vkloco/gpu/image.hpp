@@ -35,7 +35,7 @@ class Image {
   std::size_t size_bytes() const;
 
   // Whole-image copies through a one-off staging buffer (set-up time, not per frame).
-  void upload(std::span<const std::byte> pixels);
+  void upload(std::span<const std::byte> pixels) const;
   void download(std::span<std::byte> pixels) const;
 
   const std::shared_ptr<Impl>& impl() const { return impl_; }

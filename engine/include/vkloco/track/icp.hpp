@@ -1,0 +1,61 @@
+#pragma once
+// Point-to-plane ICP in the distorted image (paper section IV, eq. 3-4; DESIGN.md, tracker
+// step 5): the association gates, the 29 sums one step reduces to, the CPU reference of
+// that reduction, and the 6x6 solve on SE(3).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <optional>
+#include <span>
+
+#include "vkloco/camera/intrinsics.hpp"
+#include "vkloco/track/pyramid.hpp"
+
+namespace vkloco::track {
+
+enum class RobustKernel { none, huber, tukey };
+
+struct IcpOptions {
+  double delta_d_m = 0.05;                   // largest 3-D distance of a correspondence
+  double delta_theta_rad = 45.0 * M_PI / 180.0;  // largest angle between their normals
+  RobustKernel robust = RobustKernel::none;  // weights on the point-to-plane residual
+  double robust_scale_m = 0.01;              // Huber's k or Tukey's c
+};
+
+// Model pixels [x0, x1) x [y0, y1) that one step visits.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  int area() const { return (x1 - x0) * (y1 - y0); }
+};
+
+// The 29 floats of one step: JtJ's upper triangle (21, row by row), Jtr (6), sum of r^2,
+// and the number of correspondences.
+using IcpSums = std::array<float, 29>;
+
+struct NormalEquations {
+  Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> Jtr = Eigen::Matrix<double, 6, 1>::Zero();
+  double sum_r2 = 0.0;
+  double count = 0.0;
+};
+
+NormalEquations to_normal_equations(const IcpSums& sums);
+
+// The CPU reference of shaders/track/icp_associate.comp and its reduction: the sums of one
+// step for model pixels in `rect`, the model moved by `model_to_captured` and projected
+// into `captured` with `captured_camera`. Sums in double, returned as floats.
+IcpSums associate_and_reduce(const PyramidLevel& model, const PyramidLevel& captured,
+                             const camera::Intrinsics& captured_camera,
+                             const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
+                             const IcpOptions& options);
+
+// The increment xi = (translation, rotation) minimizing the linearized energy
+// (JtJ xi = -Jtr, LDLT in double); nullopt when there are fewer than 6 correspondences or
+// the system is singular.
+std::optional<Eigen::Matrix<double, 6, 1>> solve_increment(const NormalEquations& equations);
+
+// exp(xi) on SE(3), xi = (translation, rotation vector): the left update T <- exp(xi) T.
+Eigen::Isometry3d se3_exp(const Eigen::Matrix<double, 6, 1>& xi);
+
+}  // namespace vkloco::track

@@ -1,0 +1,85 @@
+#pragma once
+// Depth, vertex and normal pyramids (DESIGN.md, tracker steps 2 and 4), built alike for the
+// captured frame and for each rendered model: on the GPU, and as a CPU reference of the
+// same math that tests hold the GPU against.
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "vkloco/gpu/buffer.hpp"
+#include "vkloco/gpu/command_stream.hpp"
+#include "vkloco/gpu/context.hpp"
+#include "vkloco/gpu/pipeline.hpp"
+#include "vkloco/track/camera_levels.hpp"
+
+namespace vkloco::track {
+
+struct PyramidOptions {
+  // Depths farther apart than this belong to different surfaces: downsampling does not
+  // average them and normals are not taken across them.
+  double depth_jump_m = 0.05;
+};
+
+// One level: row-major maps; a vertex or normal with w = 0 is invalid, depth 0 is none.
+struct PyramidLevel {
+  int width = 0;
+  int height = 0;
+  std::vector<float> depth_m;
+  std::vector<Eigen::Vector4f> vertices;  // (x, y, z, 1), metres
+  std::vector<Eigen::Vector4f> normals;   // (nx, ny, nz, 1), unit, facing the camera
+};
+
+// The CPU reference of GpuPyramid.
+std::vector<PyramidLevel> build_pyramid(std::span<const float> depth_m, const CameraLevels& cameras,
+                                        const PyramidOptions& options = {});
+
+// The shaders of the pyramid, created once and shared by every GpuPyramid.
+class PyramidKernels {
+ public:
+  static PyramidKernels create(const gpu::Context& context);
+  const gpu::Pipeline& downsample() const { return downsample_; }
+  const gpu::Pipeline& vertex_normal() const { return vertex_normal_; }
+
+ private:
+  PyramidKernels(gpu::Pipeline downsample, gpu::Pipeline vertex_normal)
+      : downsample_(std::move(downsample)), vertex_normal_(std::move(vertex_normal)) {}
+  gpu::Pipeline downsample_;
+  gpu::Pipeline vertex_normal_;
+};
+
+// The GPU maps of one image at every level of `cameras`. The caller fills depth(0) (an
+// upload or a copy of a render) and records record() after it.
+class GpuPyramid {
+ public:
+  static GpuPyramid create(const gpu::Context& context, const PyramidKernels& kernels,
+                           const CameraLevels& cameras, const PyramidOptions& options = {});
+
+  int levels() const { return static_cast<int>(levels_.size()); }
+  const gpu::Buffer& depth(int level) const { return levels_.at(level).depth; }
+  const gpu::Buffer& vertices(int level) const { return levels_.at(level).vertices; }
+  const gpu::Buffer& normals(int level) const { return levels_.at(level).normals; }
+
+  // Records the downsampling of depth(0) and every level's vertex and normal maps.
+  void record(gpu::CommandStream& stream) const;
+
+  // Downloads one level (tests and tools).
+  PyramidLevel download(int level) const;
+
+ private:
+  struct Level {
+    std::uint32_t width, height;
+    gpu::Buffer depth, vertices, normals;
+    gpu::DescriptorSet vertex_normal_set;
+    std::optional<gpu::DescriptorSet> downsample_set;  // from the level above; none at 0
+  };
+  GpuPyramid(PyramidKernels kernels, std::vector<Level> levels, float depth_jump_m)
+      : kernels_(std::move(kernels)), levels_(std::move(levels)), depth_jump_m_(depth_jump_m) {}
+  PyramidKernels kernels_;  // shares the pipelines
+  std::vector<Level> levels_;
+  float depth_jump_m_;
+};
+
+}  // namespace vkloco::track

@@ -1,0 +1,116 @@
+#include "vkloco/track/gpu_icp.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "track_layout.h"
+#include "vkloco/camera/camera_model.hpp"
+#include "vkloco/error.hpp"
+
+namespace vkloco::track {
+namespace {
+
+namespace layout = vkloco::shader_layout;
+
+// Few, large workgroups: a workgroup barrier is what costs on lavapipe (reference/
+// lavapipe.md, pitfall 4; 128 groups at 512 x 512 and 8 at 256 and 128 measured best).
+// Fixed per level, so that the order of additions, and the result, is fixed per device.
+std::uint32_t association_groups(std::uint32_t pixels) {
+  return std::clamp<std::uint32_t>(pixels / 2048, 8, 256);
+}
+
+layout::mat4 to_mat4(const Eigen::Isometry3d& pose) {
+  const Eigen::Matrix4f m = pose.matrix().cast<float>();
+  layout::mat4 out{};
+  for (int c = 0; c < 4; ++c) out.columns[c] = {m(0, c), m(1, c), m(2, c), m(3, c)};
+  return out;
+}
+
+float robust_code(RobustKernel kernel) {
+  switch (kernel) {
+    case RobustKernel::none: return ICP_ROBUST_NONE;
+    case RobustKernel::huber: return ICP_ROBUST_HUBER;
+    case RobustKernel::tukey: return ICP_ROBUST_TUKEY;
+  }
+  return ICP_ROBUST_NONE;
+}
+
+}  // namespace
+
+IcpKernels IcpKernels::create(const gpu::Context& context) {
+  using gpu::BindingType;
+  return IcpKernels(
+      gpu::Pipeline::create_compute(
+          context, {.shader = "track/icp_associate.comp",
+                    .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer,
+                                 BindingType::storage_buffer, BindingType::storage_buffer,
+                                 BindingType::storage_buffer, BindingType::storage_buffer}}),
+      gpu::Pipeline::create_compute(
+          context, {.shader = "track/icp_reduce.comp",
+                    .bindings = {BindingType::storage_buffer, BindingType::storage_buffer},
+                    .push_constant_bytes = sizeof(layout::ReducePush)}));
+}
+
+GpuIcp GpuIcp::create(const gpu::Context& context, const IcpKernels& kernels,
+                      const CameraLevels& cameras, const GpuPyramid& model,
+                      const GpuPyramid& captured, const gpu::Buffer& results,
+                      std::uint32_t result_offset) {
+  if ((result_offset + ICP_SUMS) * sizeof(float) > results.size_bytes()) {
+    throw Error("ICP results buffer too small for offset " + std::to_string(result_offset));
+  }
+  std::vector<Level> levels;
+  for (int l = 0; l < cameras.levels(); ++l) {
+    const camera::Intrinsics& in = cameras.intrinsics(l);
+    const std::uint32_t groups = association_groups(std::uint32_t(in.width * in.height));
+    Level level{
+        .params = gpu::Buffer::create(context, sizeof(layout::IcpParams), gpu::BufferKind::upload),
+        .partials = gpu::Buffer::create(context, groups * ICP_SUMS * sizeof(float), gpu::BufferKind::device),
+        .associate_set = gpu::DescriptorSet::create(context, kernels.associate()),
+        .reduce_set = gpu::DescriptorSet::create(context, kernels.reduce()),
+        .groups = groups,
+        .camera = in};
+    level.associate_set.bind(0, level.params)
+        .bind(1, model.vertices(l))
+        .bind(2, model.normals(l))
+        .bind(3, captured.vertices(l))
+        .bind(4, captured.normals(l))
+        .bind(5, level.partials);
+    level.reduce_set.bind(0, level.partials).bind(1, results);
+    levels.push_back(std::move(level));
+  }
+  GpuIcp icp(kernels, std::move(levels), results, result_offset);
+  for (int l = 0; l < cameras.levels(); ++l) {
+    icp.set_step(l, Eigen::Isometry3d::Identity(), {}, {}, false);
+  }
+  return icp;
+}
+
+void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
+                      const IcpOptions& options, bool active) {
+  Level& l = levels_.at(std::size_t(level));
+  const layout::IcpParams params{
+      .model_to_captured = to_mat4(model_to_captured),
+      .camera = camera::to_gpu_params(l.camera),
+      .gates = {float(options.delta_d_m), float(std::cos(options.delta_theta_rad)),
+                float(options.robust_scale_m), robust_code(options.robust)},
+      .rect = {rect.x0, rect.y0, rect.x1, rect.y1},
+      .size_active = {std::uint32_t(l.camera.width), std::uint32_t(l.camera.height),
+                      active && rect.area() > 0 ? 1u : 0u, 0u}};
+  l.params.upload(std::as_bytes(std::span(&params, 1)));
+}
+
+void GpuIcp::record(gpu::CommandStream& stream, int level) const {
+  const Level& l = levels_.at(std::size_t(level));
+  stream.dispatch(kernels_.associate(), l.associate_set, std::span<const std::byte>{}, l.groups);
+  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  const layout::ReducePush push{.groups_offset = {l.groups, result_offset_, 0, 0}};
+  stream.dispatch(kernels_.reduce(), l.reduce_set, push, 1);
+}
+
+IcpSums GpuIcp::sums() const {
+  IcpSums out{};
+  results_.download_span(std::span<float>(out), result_offset_ * sizeof(float));
+  return out;
+}
+
+}  // namespace vkloco::track

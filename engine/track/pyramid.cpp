@@ -1,0 +1,167 @@
+#include "vkloco/track/pyramid.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+
+#include "track_layout.h"
+#include "vkloco/error.hpp"
+
+namespace vkloco::track {
+namespace {
+
+namespace layout = vkloco::shader_layout;
+
+// The 2 x 2 block average of shaders/track/downsample_depth.comp.
+std::vector<float> downsample(std::span<const float> source, int source_width, int width, int height,
+                              float depth_jump_m) {
+  std::vector<float> out(std::size_t(width) * std::size_t(height), 0.0f);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      float d[4];
+      float nearest = 1.0e30f;
+      for (int k = 0; k < 4; ++k) {
+        d[k] = source[std::size_t(2 * y + (k >> 1)) * std::size_t(source_width) + std::size_t(2 * x + (k & 1))];
+        if (d[k] > 0.0f) nearest = std::min(nearest, d[k]);
+      }
+      float sum = 0.0f, count = 0.0f;
+      for (float v : d) {
+        if (v > 0.0f && v - nearest <= depth_jump_m) {
+          sum += v;
+          count += 1.0f;
+        }
+      }
+      out[std::size_t(y) * std::size_t(width) + std::size_t(x)] = count > 0.0f ? sum / count : 0.0f;
+    }
+  }
+  return out;
+}
+
+// The vertex and normal maps of shaders/track/vertex_normal.comp.
+void vertex_normal(PyramidLevel& level, const camera::RayTable& rays, float depth_jump_m) {
+  const auto vertex_at = [&](int x, int y) -> Eigen::Vector4f {
+    const float d = level.depth_m[std::size_t(y) * std::size_t(level.width) + std::size_t(x)];
+    const auto ray = rays.ray(x, y);
+    if (!(d > 0.0f) || !ray) return Eigen::Vector4f::Zero();
+    return {ray->x() * d, ray->y() * d, d, 1.0f};
+  };
+  const std::size_t count = level.depth_m.size();
+  level.vertices.assign(count, Eigen::Vector4f::Zero());
+  level.normals.assign(count, Eigen::Vector4f::Zero());
+  for (int y = 0; y < level.height; ++y) {
+    for (int x = 0; x < level.width; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(level.width) + std::size_t(x);
+      const Eigen::Vector4f v = vertex_at(x, y);
+      level.vertices[i] = v;
+      if (v.w() == 0.0f || x + 1 >= level.width || y + 1 >= level.height) continue;
+      const Eigen::Vector4f right = vertex_at(x + 1, y), down = vertex_at(x, y + 1);
+      if (right.w() == 0.0f || down.w() == 0.0f || std::abs(right.z() - v.z()) > depth_jump_m ||
+          std::abs(down.z() - v.z()) > depth_jump_m) {
+        continue;
+      }
+      const Eigen::Vector3f c = (down - v).head<3>().cross((right - v).head<3>());
+      const float length = c.norm();
+      if (length > 0.0f) level.normals[i] << c / length, 1.0f;
+    }
+  }
+}
+
+layout::PyramidPush push_for(std::uint32_t width, std::uint32_t height, std::uint32_t source_width,
+                             std::uint32_t source_height, float depth_jump_m) {
+  return {.size = {width, height, source_width, source_height},
+          .thresholds = {depth_jump_m, 0.0f, 0.0f, 0.0f}};
+}
+
+std::uint32_t groups_for(std::uint32_t pixels) { return (pixels + 15) / 16; }
+
+}  // namespace
+
+std::vector<PyramidLevel> build_pyramid(std::span<const float> depth_m, const CameraLevels& cameras,
+                                        const PyramidOptions& options) {
+  const camera::Intrinsics& top = cameras.intrinsics(0);
+  if (depth_m.size() != std::size_t(top.width) * std::size_t(top.height)) {
+    throw Error("depth image of " + std::to_string(depth_m.size()) + " pixels, expected " +
+                std::to_string(top.width) + "x" + std::to_string(top.height));
+  }
+  const auto jump = static_cast<float>(options.depth_jump_m);
+  std::vector<PyramidLevel> levels(std::size_t(cameras.levels()));
+  for (int l = 0; l < cameras.levels(); ++l) {
+    PyramidLevel& level = levels[std::size_t(l)];
+    level.width = cameras.intrinsics(l).width;
+    level.height = cameras.intrinsics(l).height;
+    level.depth_m = l == 0 ? std::vector<float>(depth_m.begin(), depth_m.end())
+                           : downsample(levels[std::size_t(l - 1)].depth_m, levels[std::size_t(l - 1)].width,
+                                        level.width, level.height, jump);
+    vertex_normal(level, cameras.rays(l), jump);
+  }
+  return levels;
+}
+
+PyramidKernels PyramidKernels::create(const gpu::Context& context) {
+  using gpu::BindingType;
+  const auto bytes = std::uint32_t{sizeof(layout::PyramidPush)};
+  return PyramidKernels(
+      gpu::Pipeline::create_compute(context, {.shader = "track/downsample_depth.comp",
+                                              .bindings = {BindingType::storage_buffer, BindingType::storage_buffer},
+                                              .push_constant_bytes = bytes}),
+      gpu::Pipeline::create_compute(context, {.shader = "track/vertex_normal.comp",
+                                              .bindings = {BindingType::storage_buffer, BindingType::storage_buffer,
+                                                           BindingType::storage_buffer, BindingType::storage_buffer},
+                                              .push_constant_bytes = bytes}));
+}
+
+GpuPyramid GpuPyramid::create(const gpu::Context& context, const PyramidKernels& kernels,
+                              const CameraLevels& cameras, const PyramidOptions& options) {
+  std::vector<Level> levels;
+  for (int l = 0; l < cameras.levels(); ++l) {
+    const auto w = static_cast<std::uint32_t>(cameras.intrinsics(l).width);
+    const auto h = static_cast<std::uint32_t>(cameras.intrinsics(l).height);
+    const std::size_t pixels = std::size_t(w) * h;
+    Level level{.width = w, .height = h,
+                .depth = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::device),
+                .vertices = gpu::Buffer::create(context, pixels * 16, gpu::BufferKind::device),
+                .normals = gpu::Buffer::create(context, pixels * 16, gpu::BufferKind::device),
+                .vertex_normal_set = gpu::DescriptorSet::create(context, kernels.vertex_normal()),
+                .downsample_set = std::nullopt};
+    level.vertex_normal_set.bind(0, level.depth).bind(1, cameras.gpu_rays(l)).bind(2, level.vertices).bind(3, level.normals);
+    if (l > 0) {
+      level.downsample_set.emplace(gpu::DescriptorSet::create(context, kernels.downsample()));
+      level.downsample_set->bind(0, levels.back().depth).bind(1, level.depth);
+    }
+    levels.push_back(std::move(level));
+  }
+  return GpuPyramid(kernels, std::move(levels), static_cast<float>(options.depth_jump_m));
+}
+
+void GpuPyramid::record(gpu::CommandStream& stream) const {
+  // Downsampling first, level by level; then every level's maps without barriers between.
+  for (std::size_t l = 1; l < levels_.size(); ++l) {
+    const Level& level = levels_[l];
+    const Level& source = levels_[l - 1];
+    stream.barrier(gpu::Stage::compute | gpu::Stage::transfer, gpu::Stage::compute);
+    stream.dispatch(kernels_.downsample(), *level.downsample_set,
+                    push_for(level.width, level.height, source.width, source.height, depth_jump_m_),
+                    groups_for(level.width), groups_for(level.height));
+  }
+  stream.barrier(gpu::Stage::compute | gpu::Stage::transfer, gpu::Stage::compute);
+  for (const Level& level : levels_) {
+    stream.dispatch(kernels_.vertex_normal(), level.vertex_normal_set,
+                    push_for(level.width, level.height, level.width, level.height, depth_jump_m_),
+                    groups_for(level.width), groups_for(level.height));
+  }
+}
+
+PyramidLevel GpuPyramid::download(int level) const {
+  const Level& l = levels_.at(std::size_t(level));
+  PyramidLevel out{.width = int(l.width), .height = int(l.height)};
+  const std::size_t pixels = std::size_t(l.width) * l.height;
+  out.depth_m.resize(pixels);
+  out.vertices.resize(pixels);
+  out.normals.resize(pixels);
+  l.depth.download_span(std::span(out.depth_m));
+  l.vertices.download_span(std::span(out.vertices));
+  l.normals.download_span(std::span(out.normals));
+  return out;
+}
+
+}  // namespace vkloco::track

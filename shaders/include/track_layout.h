@@ -1,0 +1,45 @@
+#ifndef VKLOCO_TRACK_LAYOUT_H
+#define VKLOCO_TRACK_LAYOUT_H
+// What the tracker's shaders (shaders/track/*) and engine/track share.
+
+#include "camera_params.h"
+
+#ifdef __cplusplus
+namespace vkloco::shader_layout {
+#endif
+
+// Pyramid kernels (push constants).
+struct PyramidPush {
+  uvec4 size;        // width, height of the level written; width, height of its source
+  vec4 thresholds;   // depth jump (m) that separates surfaces, 0, 0, 0
+};
+
+// One object's ICP step at one pyramid level (uniform buffer, written by the host before
+// each submission so that the recorded commands can be run again).
+struct IcpParams {
+  mat4 model_to_captured;  // the current guess: model (rendered) camera into the captured one
+  CameraParams camera;     // the captured camera at this level
+  vec4 gates;              // delta_d (m), cos(delta_theta), robust scale (m), robust kernel
+  ivec4 rect;              // model pixels x0, y0, x1, y1 (exclusive) at this level
+  uvec4 size_active;       // level width, height, 1 if the object still iterates, 0
+};
+
+// Final reduction of partial sums (push constants).
+struct ReducePush {
+  uvec4 groups_offset;  // partial groups, first output float, 0, 0
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(PyramidPush) == 32);
+static_assert(sizeof(IcpParams) == 192);
+static_assert(sizeof(ReducePush) == 16);
+}  // namespace vkloco::shader_layout
+#endif
+
+// The 29 sums of one point-to-plane step: JtJ upper triangle (21), Jtr (6), sum of r^2, count.
+#define ICP_SUMS 29
+#define ICP_ROBUST_NONE 0
+#define ICP_ROBUST_HUBER 1
+#define ICP_ROBUST_TUKEY 2
+
+#endif  // VKLOCO_TRACK_LAYOUT_H

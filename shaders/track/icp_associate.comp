@@ -1,0 +1,84 @@
+#version 460
+// One point-to-plane ICP step at one pyramid level (DESIGN.md, tracker step 5; paper
+// eq. 3-4): every model pixel with a vertex and a normal is moved by the current guess,
+// projected with the distorted captured camera, and kept if the captured pixel there has
+// a vertex within delta_d and a normal within delta_theta facing the same way. Kept pixels
+// add their row [n, p x n] to the 29 sums, which the workgroups reduce in a fixed order.
+#extension GL_GOOGLE_include_directive : require
+#include "camera.glsl"
+#include "track_layout.h"
+#define REDUCTION_WIDTH ICP_SUMS
+#include "reduction.glsl"
+
+layout(local_size_x = REDUCTION_WORKGROUP_SIZE) in;
+
+layout(std140, set = 0, binding = 0) uniform Params { IcpParams p; };
+layout(std430, set = 0, binding = 1) readonly buffer ModelVertices { vec4 model_vertices[]; };
+layout(std430, set = 0, binding = 2) readonly buffer ModelNormals { vec4 model_normals[]; };
+layout(std430, set = 0, binding = 3) readonly buffer CapturedVertices { vec4 captured_vertices[]; };
+layout(std430, set = 0, binding = 4) readonly buffer CapturedNormals { vec4 captured_normals[]; };
+layout(std430, set = 0, binding = 5) writeonly buffer Partials { float partials[]; };
+
+float robust_weight(float r) {
+  float scale = p.gates.z;
+  int kernel = int(p.gates.w);
+  float a = abs(r);
+  if (kernel == ICP_ROBUST_HUBER) return a <= scale ? 1.0 : scale / a;
+  if (kernel == ICP_ROBUST_TUKEY) {
+    float t = a / scale;
+    return t < 1.0 ? (1.0 - t * t) * (1.0 - t * t) : 0.0;
+  }
+  return 1.0;
+}
+
+void add_pixel(uint i, inout float sums[ICP_SUMS]) {
+  vec4 vm = model_vertices[i];
+  vec4 nm = model_normals[i];
+  if (vm.w == 0.0 || nm.w == 0.0) return;
+  vec3 pc = (p.model_to_captured * vec4(vm.xyz, 1.0)).xyz;
+  vec2 uv;
+  if (!camera_project(p.camera, pc, uv)) return;
+  ivec2 q = ivec2(floor(uv + 0.5));
+  if (q.x < 0 || q.y < 0 || q.x >= int(p.size_active.x) || q.y >= int(p.size_active.y)) return;
+  uint j = uint(q.y) * p.size_active.x + uint(q.x);
+  vec4 vc = captured_vertices[j];
+  vec4 nc = captured_normals[j];
+  if (vc.w == 0.0 || nc.w == 0.0) return;
+  vec3 d = pc - vc.xyz;
+  if (dot(d, d) > p.gates.x * p.gates.x) return;
+  vec3 n_moved = mat3(p.model_to_captured) * nm.xyz;
+  if (dot(n_moved, nc.xyz) < p.gates.y) return;
+  float r = dot(d, nc.xyz);
+  float w = robust_weight(r);
+  float jac[6] = float[6](nc.x, nc.y, nc.z, 0.0, 0.0, 0.0);
+  vec3 pxn = cross(pc, nc.xyz);
+  jac[3] = pxn.x;
+  jac[4] = pxn.y;
+  jac[5] = pxn.z;
+  int k = 0;
+  for (int a = 0; a < 6; ++a) {
+    for (int b = a; b < 6; ++b) sums[k++] += w * jac[a] * jac[b];
+  }
+  for (int a = 0; a < 6; ++a) sums[21 + a] += w * jac[a] * r;
+  sums[27] += r * r;
+  sums[28] += 1.0;
+}
+
+void main() {
+  float sums[ICP_SUMS];
+  for (int k = 0; k < ICP_SUMS; ++k) sums[k] = 0.0;
+  if (p.size_active.z != 0u) {
+    uint rect_w = uint(p.rect.z - p.rect.x);
+    uint rect_h = uint(p.rect.w - p.rect.y);
+    uint stride = gl_NumWorkGroups.x * REDUCTION_WORKGROUP_SIZE;
+    for (uint k = gl_GlobalInvocationID.x; k < rect_w * rect_h; k += stride) {
+      uint x = uint(p.rect.x) + k % rect_w;
+      uint y = uint(p.rect.y) + k / rect_w;
+      add_pixel(y * p.size_active.x + x, sums);
+    }
+  }
+  float total = workgroup_reduce(sums);
+  if (gl_LocalInvocationIndex < ICP_SUMS) {
+    partials[gl_WorkGroupID.x * ICP_SUMS + gl_LocalInvocationIndex] = total;
+  }
+}

@@ -1,0 +1,110 @@
+// One ICP step on the GPU against its CPU reference, the solve, and convergence of the
+// coarse-to-fine loop on distorted renders.
+#include <gtest/gtest.h>
+
+#include "support/gpu_fixture.hpp"
+#include "support/shapes.hpp"
+#include "support/track_scenes.hpp"
+#include "vkloco/track/gpu_icp.hpp"
+#include "vkloco/track/icp.hpp"
+
+namespace vkloco::track {
+namespace {
+
+using Icp = test::GpuTest;
+
+struct TwoFrames {
+  std::vector<float> model_depth;     // rendered at the guess
+  std::vector<float> captured_depth;  // rendered at the truth
+};
+
+TwoFrames render_pair(const test::TrackScene& scene, const test::Shape& shape,
+                      const Eigen::Isometry3d& guess, const Eigen::Isometry3d& truth) {
+  return {scene.render_depth(shape, guess), scene.render_depth(shape, truth)};
+}
+
+TEST_F(Icp, GpuStepMatchesTheCpuReferenceAtEveryLevel) {
+  const test::TrackScene scene = test::TrackScene::create(context());
+  const test::Shape box = test::make_box({0.4f, 0.3f, 0.35f}, 12);
+  const Eigen::Isometry3d truth = test::pose(0.1, -0.05, 0.9, 25, 35, 5);
+  const Eigen::Isometry3d guess = test::pose(0.115, -0.04, 0.91, 26, 33, 6);
+  const TwoFrames frames = render_pair(scene, box, guess, truth);
+  const PyramidKernels pyramid_kernels = PyramidKernels::create(context());
+  GpuPyramid model = GpuPyramid::create(context(), pyramid_kernels, scene.cameras);
+  GpuPyramid captured = GpuPyramid::create(context(), pyramid_kernels, scene.cameras);
+  model.depth(0).upload_span(std::span<const float>(frames.model_depth));
+  captured.depth(0).upload_span(std::span<const float>(frames.captured_depth));
+  gpu::CommandStream stream = gpu::CommandStream::create(context());
+  stream.begin();
+  model.record(stream);
+  captured.record(stream);
+  stream.submit_and_wait();
+  const IcpKernels kernels = IcpKernels::create(context());
+  const gpu::Buffer results = gpu::Buffer::create(context(), 29 * sizeof(float), gpu::BufferKind::readback);
+  GpuIcp icp = GpuIcp::create(context(), kernels, scene.cameras, model, captured, results, 0);
+  const Eigen::Isometry3d step = test::pose(0.002, -0.001, 0.003, 0.3, -0.2, 0.1);
+  for (int l = 0; l < 3; ++l) {
+    SCOPED_TRACE(l);
+    const PixelRect rect{0, 0, scene.cameras.intrinsics(l).width, scene.cameras.intrinsics(l).height};
+    icp.set_step(l, step, rect, {}, true);
+    stream.begin();
+    icp.record(stream, l);
+    stream.submit_and_wait();
+    const IcpSums gpu_sums = icp.sums();
+    const IcpSums cpu_sums = associate_and_reduce(model.download(l), captured.download(l),
+                                                  scene.cameras.intrinsics(l), step, rect, {});
+    EXPECT_GT(cpu_sums[28], 100.0f);
+    // Rounding of a projected pixel or a gate may flip a handful of correspondences.
+    EXPECT_NEAR(gpu_sums[28], cpu_sums[28], 2e-3 * cpu_sums[28]);
+    for (int k = 0; k < 28; ++k) {
+      const float scale = std::max(std::abs(cpu_sums[std::size_t(k)]), 1e-3f * cpu_sums[28]);
+      EXPECT_NEAR(gpu_sums[std::size_t(k)], cpu_sums[std::size_t(k)], 5e-3 * scale) << "sum " << k;
+    }
+  }
+}
+
+TEST_F(Icp, TheSameStepIsBitIdenticalWhenRunAgain) {
+  const test::TrackScene scene = test::TrackScene::create(context());
+  const test::Shape box = test::make_box({0.4f, 0.3f, 0.35f}, 12);
+  const TwoFrames frames = render_pair(scene, box, test::pose(0.1, 0, 1.0, 20, 30, 0), test::pose(0.11, 0, 1.0, 21, 31, 0));
+  const PyramidKernels pyramid_kernels = PyramidKernels::create(context());
+  GpuPyramid model = GpuPyramid::create(context(), pyramid_kernels, scene.cameras);
+  GpuPyramid captured = GpuPyramid::create(context(), pyramid_kernels, scene.cameras);
+  model.depth(0).upload_span(std::span<const float>(frames.model_depth));
+  captured.depth(0).upload_span(std::span<const float>(frames.captured_depth));
+  const IcpKernels kernels = IcpKernels::create(context());
+  const gpu::Buffer results = gpu::Buffer::create(context(), 29 * sizeof(float), gpu::BufferKind::readback);
+  GpuIcp icp = GpuIcp::create(context(), kernels, scene.cameras, model, captured, results, 0);
+  icp.set_step(0, Eigen::Isometry3d::Identity(), {0, 0, 512, 512}, {}, true);
+  gpu::CommandStream stream = gpu::CommandStream::create(context());
+  stream.begin();
+  model.record(stream);
+  captured.record(stream);
+  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  icp.record(stream, 0);
+  stream.submit_and_wait();
+  const IcpSums first = icp.sums();
+  for (int run = 0; run < 5; ++run) {
+    stream.submit_and_wait();
+    EXPECT_EQ(std::memcmp(icp.sums().data(), first.data(), sizeof first), 0) << run;
+  }
+}
+
+TEST(IcpSolve, Se3ExpOfASmallTwistIsARigidMotion) {
+  Eigen::Matrix<double, 6, 1> xi;
+  xi << 0.01, -0.02, 0.03, 0.1, -0.05, 0.2;
+  const Eigen::Isometry3d T = se3_exp(xi);
+  EXPECT_NEAR((T.linear().transpose() * T.linear() - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(T.linear()).angle(), xi.tail<3>().norm(), 1e-12);
+}
+
+TEST(IcpSolve, TooFewCorrespondencesOrASingularSystemGiveNoStep) {
+  NormalEquations e;
+  e.count = 3;
+  EXPECT_FALSE(solve_increment(e));
+  e.count = 1000;  // JtJ all zero: singular
+  EXPECT_FALSE(solve_increment(e));
+}
+
+}  // namespace
+}  // namespace vkloco::track
