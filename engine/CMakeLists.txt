@@ -30,7 +30,7 @@ vkloco_engine_module(render
   PRIVATE_DEPS vkloco_shader_layouts)
 
 vkloco_engine_module(track
-  PUBLIC_DEPS vkloco_render vkloco_camera vkloco_gpu Eigen3::Eigen
+  PUBLIC_DEPS vkloco_render vkloco_mesh vkloco_camera vkloco_gpu Eigen3::Eigen
   PRIVATE_DEPS vkloco_shader_layouts)
 
 vkloco_engine_module(io PUBLIC_DEPS vkloco_camera Eigen3::Eigen PRIVATE_DEPS PNG::PNG)

@@ -1,0 +1,104 @@
+#pragma once
+// The dense model-based tracker of the paper (section IV) on Vulkan: for each captured
+// wide-angle depth frame, every object is rendered at its predicted pose through the real
+// camera's distortion, both pyramids are built, and a coarse-to-fine point-to-plane ICP
+// in the distorted image aligns the render to the capture (DESIGN.md, "The tracker, step
+// by step"). Each object gets a pose c_T_o and a state that says whether the data support
+// it, so that a controller never acts on a confident wrong pose.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "vkloco/camera/intrinsics.hpp"
+#include "vkloco/gpu/context.hpp"
+#include "vkloco/mesh/mesh.hpp"
+#include "vkloco/track/icp.hpp"
+#include "vkloco/track/pyramid.hpp"
+
+namespace vkloco::track {
+
+struct TrackerOptions {
+  // ICP iterations per pyramid level, coarsest first (the paper's 10 / 5 / 4); the number
+  // of entries is the number of levels (1 to 4).
+  std::vector<int> iterations_coarse_to_fine{10, 5, 4};
+  IcpOptions icp;
+  PyramidOptions pyramid;
+  // A level stops early once a step moves less than both of these.
+  double stop_translation_m = 1e-5;
+  double stop_rotation_rad = 1e-5;
+  // Tracking state from the final pose's inliers over the rendered silhouette's pixels
+  // and the RMS point-to-plane residual.
+  double tracking_min_inlier_ratio = 0.5;
+  double degraded_min_inlier_ratio = 0.25;
+  double tracking_max_rms_m = 0.01;
+  int min_model_pixels = 200;  // fewer rendered pixels: too little to track (lost)
+  double render_near_m = 0.05;
+  double render_far_m = 20.0;
+};
+
+enum class TrackingState { uninitialized, tracking, degraded, lost };
+
+std::string_view to_string(TrackingState state);
+
+struct ObjectEstimate {
+  Eigen::Isometry3d c_T_o = Eigen::Isometry3d::Identity();
+  TrackingState state = TrackingState::uninitialized;
+  int model_pixels = 0;  // rendered pixels with a vertex and a normal (level 0)
+  int inliers = 0;       // of those, pixels with a correspondence at the final pose
+  double inlier_ratio = 0.0;
+  double rms_m = 0.0;    // RMS point-to-plane residual of the inliers
+  int iterations = 0;    // ICP steps run over all levels
+};
+
+struct FrameTimings {
+  double prepare_ms = 0.0;  // upload, renders and all pyramids (one submission, wall clock)
+  double icp_ms = 0.0;      // every ICP step and the final evaluation (wall clock)
+  double total_ms = 0.0;
+  int submissions = 0;
+  // GPU timestamps of the preparing submission's regions (on lavapipe they are CPU times
+  // and can be wrong: reference/lavapipe.md, pitfall 6).
+  std::vector<std::pair<std::string, double>> gpu_regions_ms;
+};
+
+using ObjectId = std::uint32_t;
+
+class Tracker {
+ public:
+  // Set-up for one depth camera: ray tables, pyramids and pipelines. Throws vkloco::Error
+  // for invalid intrinsics or options.
+  static Tracker create(const gpu::Context& context, const camera::Intrinsics& depth_camera,
+                        const TrackerOptions& options = {});
+
+  // Adds an object to track (model in metres, its own frame); it stays uninitialized until
+  // initialize(). Throws vkloco::Error for an empty model.
+  ObjectId add_object(const mesh::Mesh& model, const std::string& name);
+
+  // Sets (or resets, e.g. from the map after a loss) an object's pose in the camera.
+  void initialize(ObjectId object, const Eigen::Isometry3d& c_T_o);
+
+  // Tracks every initialized object in one captured depth frame (row-major, the camera's
+  // size, `depth_scale` metres per unit, 0 = no measurement). An object whose final pose
+  // is not supported by the data is reported lost and keeps its last good pose, from
+  // which the next frames try again.
+  const FrameTimings& track(std::span<const std::uint16_t> depth, double depth_scale);
+
+  std::size_t object_count() const;
+  const std::string& name(ObjectId object) const;
+  const ObjectEstimate& estimate(ObjectId object) const;
+
+  ~Tracker();
+  Tracker(Tracker&&) noexcept;
+  Tracker& operator=(Tracker&&) noexcept;
+
+ private:
+  struct State;
+  explicit Tracker(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace vkloco::track

@@ -1,0 +1,377 @@
+#include "vkloco/track/tracker.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "track_layout.h"
+#include "vkloco/camera/camera_model.hpp"
+#include "vkloco/error.hpp"
+#include "vkloco/gpu/command_stream.hpp"
+#include "vkloco/render/depth_renderer.hpp"
+#include "vkloco/track/camera_levels.hpp"
+#include "vkloco/track/gpu_icp.hpp"
+
+namespace vkloco::track {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Points on the faces of the model's bounding box: their projections bound the model's
+// pixels, so ICP steps visit a rectangle around the object instead of the whole image.
+std::vector<Eigen::Vector3d> box_samples(const Eigen::AlignedBox3f& box) {
+  constexpr int kPerEdge = 6;
+  std::vector<Eigen::Vector3d> samples;
+  const Eigen::Vector3d lo = box.min().cast<double>(), size = box.sizes().cast<double>();
+  for (int i = 0; i <= kPerEdge; ++i) {
+    for (int j = 0; j <= kPerEdge; ++j) {
+      for (int k = 0; k <= kPerEdge; ++k) {
+        const bool on_face = i == 0 || j == 0 || k == 0 || i == kPerEdge || j == kPerEdge || k == kPerEdge;
+        if (on_face) {
+          samples.push_back(lo + size.cwiseProduct(Eigen::Vector3d(i, j, k) / double(kPerEdge)));
+        }
+      }
+    }
+  }
+  return samples;
+}
+
+PixelRect level_rect(const PixelRect& r0, int level, const camera::Intrinsics& at_level) {
+  const int s = 1 << level;
+  return {std::clamp(r0.x0 / s, 0, at_level.width), std::clamp(r0.y0 / s, 0, at_level.height),
+          std::clamp((r0.x1 + s - 1) / s, 0, at_level.width), std::clamp((r0.y1 + s - 1) / s, 0, at_level.height)};
+}
+
+void validate(const TrackerOptions& o) {
+  if (o.iterations_coarse_to_fine.empty() || o.iterations_coarse_to_fine.size() > 4) {
+    throw Error("tracker iterations must list 1 to 4 pyramid levels, got " +
+                std::to_string(o.iterations_coarse_to_fine.size()));
+  }
+  for (int n : o.iterations_coarse_to_fine) {
+    if (n < 0 || n > 100) throw Error("tracker iterations per level must be 0 to 100, got " + std::to_string(n));
+  }
+  if (!(o.icp.delta_d_m > 0.0) || !(o.icp.delta_theta_rad > 0.0 && o.icp.delta_theta_rad <= M_PI)) {
+    throw Error("ICP gates must be delta_d_m > 0 and 0 < delta_theta_rad <= pi");
+  }
+  if (o.icp.robust != RobustKernel::none && !(o.icp.robust_scale_m > 0.0)) {
+    throw Error("robust_scale_m must be > 0, got " + std::to_string(o.icp.robust_scale_m));
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(TrackingState state) {
+  switch (state) {
+    case TrackingState::uninitialized: return "uninitialized";
+    case TrackingState::tracking: return "tracking";
+    case TrackingState::degraded: return "degraded";
+    case TrackingState::lost: return "lost";
+  }
+  return "?";
+}
+
+struct Tracker::State {
+  gpu::Context context;
+  camera::Intrinsics intrinsics;
+  TrackerOptions options;
+  CameraLevels cameras;
+  PyramidKernels pyramid_kernels;
+  IcpKernels icp_kernels;
+  gpu::Pipeline count_pipeline;
+  gpu::Pipeline count_reduce_pipeline;
+  GpuPyramid captured;
+  gpu::Buffer captured_upload;  // float metres, written by the host each frame
+  gpu::CommandStream prepare_stream;
+  std::vector<gpu::CommandStream> level_streams;  // recorded once per set of objects
+  bool level_streams_recorded = false;
+  std::vector<float> depth_m;  // conversion scratch
+  FrameTimings timings;        // of the last frame
+
+  struct Object {
+    std::string name;
+    std::vector<Eigen::Vector3d> box_samples;
+    render::DepthRenderer renderer;
+    GpuPyramid model;
+    gpu::Buffer results;
+    GpuIcp icp;
+    gpu::Buffer count_partials;
+    gpu::Buffer count_total;
+    gpu::DescriptorSet count_set;
+    gpu::DescriptorSet count_reduce_set;
+    ObjectEstimate estimate;
+    // Per frame:
+    bool active = false;
+    PixelRect rect;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // rendered camera into captured
+    bool failed = false;
+  };
+  std::vector<Object> objects;
+
+  int levels() const { return int(options.iterations_coarse_to_fine.size()); }
+  PixelRect model_rect(const Object& o) const;
+  void record_prepare();
+  void record_level_streams();
+  void run_level(int level, int iterations);
+  void evaluate_and_decide();
+};
+
+static constexpr std::uint32_t kCountGroups = 64;
+
+PixelRect Tracker::State::model_rect(const Object& o) const {
+  const camera::CameraModel<double> model(intrinsics);
+  double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
+  for (const Eigen::Vector3d& p : o.box_samples) {
+    const auto uv = model.project(o.estimate.c_T_o * p);
+    // A sample behind the camera or beyond the metric radius: the object may reach the
+    // image's rim, so visit the whole image.
+    if (!uv) return {0, 0, intrinsics.width, intrinsics.height};
+    x0 = std::min(x0, uv->x()), y0 = std::min(y0, uv->y());
+    x1 = std::max(x1, uv->x()), y1 = std::max(y1, uv->y());
+  }
+  constexpr double kMarginPx = 2.0;
+  return {std::clamp(int(std::floor(x0 - kMarginPx)), 0, intrinsics.width),
+          std::clamp(int(std::floor(y0 - kMarginPx)), 0, intrinsics.height),
+          std::clamp(int(std::ceil(x1 + kMarginPx)) + 1, 0, intrinsics.width),
+          std::clamp(int(std::ceil(y1 + kMarginPx)) + 1, 0, intrinsics.height)};
+}
+
+void Tracker::State::record_prepare() {
+  gpu::CommandStream& s = prepare_stream;
+  s.begin();
+  s.begin_region("upload");
+  s.copy(captured_upload, captured.depth(0), captured_upload.size_bytes());
+  s.end_region();
+  s.begin_region("captured pyramid");
+  captured.record(s);
+  s.end_region();
+  s.begin_region("render");
+  for (Object& o : objects) {
+    if (!o.active) continue;
+    const std::vector<render::MeshInstance> instance{{.mesh = 0, .c_T_o = o.estimate.c_T_o}};
+    o.renderer.record(s, instance);
+  }
+  s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
+  for (Object& o : objects) {
+    if (o.active) s.copy(o.renderer.depth_image(), o.model.depth(0));
+  }
+  s.end_region();
+  s.begin_region("model pyramids");
+  for (Object& o : objects) {
+    if (o.active) o.model.record(s);
+  }
+  s.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  for (Object& o : objects) {
+    if (!o.active) continue;
+    struct {
+      shader_layout::uvec4 size;
+      shader_layout::ivec4 rect;
+    } push{{std::uint32_t(intrinsics.width), std::uint32_t(intrinsics.height), 0, 0},
+           {o.rect.x0, o.rect.y0, o.rect.x1, o.rect.y1}};
+    s.dispatch(count_pipeline, o.count_set, push, kCountGroups);
+  }
+  s.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  for (Object& o : objects) {
+    if (o.active) s.dispatch(count_reduce_pipeline, o.count_reduce_set, kCountGroups, 1);
+  }
+  s.end_region();
+}
+
+void Tracker::State::record_level_streams() {
+  level_streams.clear();
+  for (int l = 0; l < levels(); ++l) {
+    gpu::CommandStream& s = level_streams.emplace_back(gpu::CommandStream::create(context));
+    s.begin();
+    for (const Object& o : objects) o.icp.record(s, l);
+    // Ending the recording now lets every later submit_and_wait() run it again.
+    s.submit_and_wait();
+  }
+  level_streams_recorded = true;
+}
+
+void Tracker::State::run_level(int level, int iterations) {
+  std::vector<bool> moving(objects.size());
+  for (std::size_t i = 0; i < objects.size(); ++i) moving[i] = objects[i].active && !objects[i].failed;
+  for (int it = 0; it < iterations; ++it) {
+    bool any = false;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      Object& o = objects[i];
+      o.icp.set_step(level, o.T, level_rect(o.rect, level, cameras.intrinsics(level)), options.icp, moving[i]);
+      any = any || moving[i];
+    }
+    if (!any) return;
+    level_streams[std::size_t(level)].submit_and_wait();
+    ++timings.submissions;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      if (!moving[i]) continue;
+      Object& o = objects[i];
+      const auto xi = solve_increment(to_normal_equations(o.icp.sums()));
+      ++o.estimate.iterations;
+      if (!xi) {
+        o.failed = true;
+        moving[i] = false;
+        continue;
+      }
+      o.T = se3_exp(*xi) * o.T;
+      if (xi->head<3>().norm() < options.stop_translation_m && xi->tail<3>().norm() < options.stop_rotation_rad) {
+        moving[i] = false;
+      }
+    }
+  }
+}
+
+void Tracker::State::evaluate_and_decide() {
+  for (Object& o : objects) {
+    o.icp.set_step(0, o.T, o.rect, options.icp, o.active && !o.failed);
+  }
+  level_streams[0].submit_and_wait();
+  ++timings.submissions;
+  for (Object& o : objects) {
+    if (!o.active) continue;
+    ObjectEstimate& e = o.estimate;
+    float model_pixels = 0.0f;
+    o.count_total.download_span(std::span(&model_pixels, 1));
+    e.model_pixels = int(model_pixels);
+    const NormalEquations final_step = to_normal_equations(o.icp.sums());
+    e.inliers = o.failed ? 0 : int(final_step.count);
+    e.inlier_ratio = e.model_pixels > 0 ? double(e.inliers) / double(e.model_pixels) : 0.0;
+    e.rms_m = e.inliers > 0 ? std::sqrt(final_step.sum_r2 / final_step.count) : 0.0;
+    const bool enough = !o.failed && e.model_pixels >= options.min_model_pixels;
+    if (enough && e.inlier_ratio >= options.tracking_min_inlier_ratio && e.rms_m <= options.tracking_max_rms_m) {
+      e.state = TrackingState::tracking;
+    } else if (enough && e.inlier_ratio >= options.degraded_min_inlier_ratio && e.rms_m <= options.tracking_max_rms_m) {
+      e.state = TrackingState::degraded;
+    } else {
+      e.state = TrackingState::lost;
+    }
+    // A lost object keeps its last good pose; the data do not support the new one.
+    if (e.state != TrackingState::lost) e.c_T_o = o.T * e.c_T_o;
+  }
+}
+
+Tracker::Tracker(std::unique_ptr<State> state) : state_(std::move(state)) {}
+Tracker::~Tracker() = default;
+Tracker::Tracker(Tracker&&) noexcept = default;
+Tracker& Tracker::operator=(Tracker&&) noexcept = default;
+
+Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& depth_camera,
+                        const TrackerOptions& options) {
+  validate(options);
+  camera::validate(depth_camera, "depth camera");
+  const int levels = int(options.iterations_coarse_to_fine.size());
+  CameraLevels cameras = CameraLevels::create(context, depth_camera, levels);
+  PyramidKernels pyramid_kernels = PyramidKernels::create(context);
+  using gpu::BindingType;
+  GpuPyramid captured = GpuPyramid::create(context, pyramid_kernels, cameras, options.pyramid);
+  const std::size_t pixels = std::size_t(depth_camera.width) * std::size_t(depth_camera.height);
+  auto state = std::unique_ptr<State>(new State{
+      .context = context,
+      .intrinsics = depth_camera,
+      .options = options,
+      .cameras = std::move(cameras),
+      .pyramid_kernels = pyramid_kernels,
+      .icp_kernels = IcpKernels::create(context),
+      .count_pipeline = gpu::Pipeline::create_compute(
+          context, {.shader = "track/count_model_pixels.comp",
+                    .bindings = {BindingType::storage_buffer, BindingType::storage_buffer, BindingType::storage_buffer},
+                    .push_constant_bytes = 32}),
+      .count_reduce_pipeline = gpu::Pipeline::create_compute(
+          context, {.shader = "gpu/reduce_sum_final.comp",
+                    .bindings = {BindingType::storage_buffer, BindingType::storage_buffer},
+                    .push_constant_bytes = sizeof(std::uint32_t)}),
+      .captured = std::move(captured),
+      .captured_upload = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::upload),
+      .prepare_stream = gpu::CommandStream::create(context),
+      .level_streams = {},
+      .depth_m = std::vector<float>(pixels),
+      .timings = {},
+      .objects = {}});
+  return Tracker(std::move(state));
+}
+
+ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name) {
+  State& s = *state_;
+  if (model.positions.empty() || model.indices.size() < 3) {
+    throw Error("object '" + name + "': the model has no triangles");
+  }
+  render::DepthRenderer renderer = render::DepthRenderer::create(
+      s.context, s.intrinsics, s.cameras.rays(0), {.near_m = s.options.render_near_m, .far_m = s.options.render_far_m});
+  renderer.add_mesh(model.positions, model.indices);
+  GpuPyramid pyramid = GpuPyramid::create(s.context, s.pyramid_kernels, s.cameras, s.options.pyramid);
+  gpu::Buffer results = gpu::Buffer::create(s.context, ICP_SUMS * sizeof(float), gpu::BufferKind::readback);
+  GpuIcp icp = GpuIcp::create(s.context, s.icp_kernels, s.cameras, pyramid, s.captured, results, 0);
+  gpu::Buffer partials = gpu::Buffer::create(s.context, kCountGroups * sizeof(float), gpu::BufferKind::device);
+  gpu::Buffer total = gpu::Buffer::create(s.context, sizeof(float), gpu::BufferKind::readback);
+  gpu::DescriptorSet count_set = gpu::DescriptorSet::create(s.context, s.count_pipeline);
+  count_set.bind(0, pyramid.vertices(0)).bind(1, pyramid.normals(0)).bind(2, partials);
+  gpu::DescriptorSet count_reduce_set = gpu::DescriptorSet::create(s.context, s.count_reduce_pipeline);
+  count_reduce_set.bind(0, partials).bind(1, total);
+  s.objects.push_back(State::Object{.name = name,
+                                    .box_samples = box_samples(mesh::bounding_box(model)),
+                                    .renderer = std::move(renderer),
+                                    .model = std::move(pyramid),
+                                    .results = std::move(results),
+                                    .icp = std::move(icp),
+                                    .count_partials = std::move(partials),
+                                    .count_total = std::move(total),
+                                    .count_set = std::move(count_set),
+                                    .count_reduce_set = std::move(count_reduce_set)});
+  s.level_streams_recorded = false;
+  return ObjectId(s.objects.size() - 1);
+}
+
+void Tracker::initialize(ObjectId object, const Eigen::Isometry3d& c_T_o) {
+  if (object >= state_->objects.size()) throw Error("no tracked object " + std::to_string(object));
+  if (!c_T_o.matrix().allFinite()) throw Error("initial pose of '" + state_->objects[object].name + "' is not finite");
+  ObjectEstimate& e = state_->objects[object].estimate;
+  e = ObjectEstimate{};
+  e.c_T_o = c_T_o;
+  e.state = TrackingState::tracking;
+}
+
+const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double depth_scale) {
+  State& s = *state_;
+  FrameTimings& timings = s.timings;
+  timings = {};
+  const auto start = Clock::now();
+  if (depth.size() != s.depth_m.size()) {
+    throw Error("depth frame of " + std::to_string(depth.size()) + " pixels, expected " +
+                std::to_string(s.intrinsics.width) + "x" + std::to_string(s.intrinsics.height));
+  }
+  if (!(depth_scale > 0.0) || !std::isfinite(depth_scale)) {
+    throw Error("depth_scale must be > 0 metres per unit, got " + std::to_string(depth_scale));
+  }
+  for (std::size_t i = 0; i < depth.size(); ++i) s.depth_m[i] = float(double(depth[i]) * depth_scale);
+  s.captured_upload.upload_span(std::span<const float>(s.depth_m));
+  if (!s.level_streams_recorded) s.record_level_streams();
+  for (State::Object& o : s.objects) {
+    o.active = o.estimate.state != TrackingState::uninitialized;
+    o.failed = false;
+    o.T = Eigen::Isometry3d::Identity();
+    o.estimate.iterations = 0;
+    if (o.active) o.rect = s.model_rect(o);
+  }
+  s.record_prepare();
+  s.prepare_stream.submit_and_wait();
+  ++timings.submissions;
+  timings.prepare_ms = ms_since(start);
+  for (const gpu::RegionTime& r : s.prepare_stream.region_times()) timings.gpu_regions_ms.emplace_back(r.name, r.ms);
+  const auto icp_start = Clock::now();
+  for (int level = s.levels() - 1; level >= 0; --level) {
+    s.run_level(level, s.options.iterations_coarse_to_fine[std::size_t(s.levels() - 1 - level)]);
+  }
+  s.evaluate_and_decide();
+  timings.icp_ms = ms_since(icp_start);
+  timings.total_ms = ms_since(start);
+  return timings;
+}
+
+std::size_t Tracker::object_count() const { return state_->objects.size(); }
+const std::string& Tracker::name(ObjectId object) const { return state_->objects.at(object).name; }
+const ObjectEstimate& Tracker::estimate(ObjectId object) const { return state_->objects.at(object).estimate; }
+
+}  // namespace vkloco::track

@@ -1,0 +1,150 @@
+// The tracker on distorted WFOV renders of the CAD models: accuracy on motion, the lost
+// state on a bad start, several objects at once.
+#include <gtest/gtest.h>
+
+#include "support/gpu_fixture.hpp"
+#include "support/track_scenes.hpp"
+#include "vkloco/error.hpp"
+#include "vkloco/mesh/load_model.hpp"
+#include "vkloco/track/tracker.hpp"
+
+namespace vkloco::track {
+namespace {
+
+using TrackerTest = test::GpuTest;
+
+mesh::Mesh load(const char* name) {
+  return mesh::merge_meshes(mesh::load_model(std::string(VKLOCO_ASSETS_DIR "/models/") + name));
+}
+
+// The bobbin upright in front of the camera, its axle `axle_deg` from the image's x axis.
+Eigen::Isometry3d bobbin_in_camera(double x, double y, double z, double axle_deg, double roll_deg) {
+  const double a = axle_deg * M_PI / 180.0;
+  Eigen::Matrix3d R;
+  R.col(1) = Eigen::Vector3d(std::cos(a), 0, std::sin(a));  // axle
+  R.col(2) = Eigen::Vector3d(0, -1, 0);                     // object up = image up
+  R.col(0) = R.col(1).cross(R.col(2));
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R * Eigen::AngleAxisd(roll_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+std::vector<std::uint16_t> to_millimetres(const std::vector<float>& depth_m) {
+  std::vector<std::uint16_t> out(depth_m.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = std::uint16_t(std::lround(depth_m[i] * 1000.0f));
+  return out;
+}
+
+struct PoseError {
+  double translation_m;
+  double rotation_deg;
+};
+
+PoseError error_between(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  const Eigen::Isometry3d d = a.inverse() * b;
+  return {d.translation().norm(), Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI};
+}
+
+class Scene {
+ public:
+  explicit Scene(const gpu::Context& context) : scene_(test::TrackScene::create(context)) {}
+  const test::TrackScene& scene() const { return scene_; }
+
+  std::vector<std::uint16_t> capture(const std::vector<std::pair<const mesh::Mesh*, Eigen::Isometry3d>>& objects) const {
+    render::DepthRenderer renderer = render::DepthRenderer::create(scene_.context, scene_.intrinsics, scene_.cameras.rays(0));
+    std::vector<render::MeshInstance> instances;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      renderer.add_mesh(objects[i].first->positions, objects[i].first->indices);
+      instances.push_back({.mesh = std::uint32_t(i), .c_T_o = objects[i].second, .object_id = std::uint32_t(i + 1)});
+    }
+    return to_millimetres(renderer.render(instances).depth_m);
+  }
+
+ private:
+  test::TrackScene scene_;
+};
+
+TEST_F(TrackerTest, FollowsARollingTurningBobbinToAMillimetre) {
+  const Scene scene(context());
+  const mesh::Mesh bobbin = load("bobbin.glb");
+  Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
+  const ObjectId id = tracker.add_object(bobbin, "bobbin");
+  tracker.initialize(id, bobbin_in_camera(0.0, 0.15, 1.6, 40, 0));
+  for (int frame = 1; frame <= 8; ++frame) {
+    // 1.5 cm and 1.5 deg of roll per frame plus a turn of the axle: about 2 cm / 2 deg.
+    const Eigen::Isometry3d truth = bobbin_in_camera(0.015 * frame, 0.15, 1.6 - 0.01 * frame, 40 + 0.8 * frame, 1.5 * frame);
+    tracker.track(scene.capture({{&bobbin, truth}}), 0.001);
+    const ObjectEstimate& e = tracker.estimate(id);
+    const PoseError err = error_between(e.c_T_o, truth);
+    SCOPED_TRACE(frame);
+    EXPECT_EQ(e.state, TrackingState::tracking) << "inlier ratio " << e.inlier_ratio << ", rms " << e.rms_m;
+    EXPECT_LT(err.translation_m, 0.002);
+    EXPECT_LT(err.rotation_deg, 0.2);
+    EXPECT_GT(e.inlier_ratio, 0.8);
+  }
+}
+
+TEST_F(TrackerTest, ReportsLostWhenStartIs25cmAnd20degOff) {
+  const Scene scene(context());
+  const mesh::Mesh bobbin = load("bobbin.glb");
+  Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
+  const ObjectId id = tracker.add_object(bobbin, "bobbin");
+  const Eigen::Isometry3d truth = bobbin_in_camera(0.0, 0.15, 1.6, 40, 0);
+  const Eigen::Isometry3d wrong = bobbin_in_camera(0.25, 0.15, 1.6, 60, 0);
+  tracker.initialize(id, wrong);
+  const std::vector<std::uint16_t> frame = scene.capture({{&bobbin, truth}});
+  for (int i = 0; i < 3; ++i) {
+    tracker.track(frame, 0.001);
+    const ObjectEstimate& e = tracker.estimate(id);
+    const PoseError err = error_between(e.c_T_o, truth);
+    // Either it is reported lost, or it really found the bobbin: never confident and wrong.
+    if (e.state != TrackingState::lost) {
+      EXPECT_LT(err.translation_m, 0.01) << "confident wrong pose, state " << to_string(e.state);
+    }
+    EXPECT_EQ(e.state, TrackingState::lost) << "inlier ratio " << e.inlier_ratio;
+  }
+  tracker.initialize(id, truth);
+  tracker.track(frame, 0.001);
+  EXPECT_EQ(tracker.estimate(id).state, TrackingState::tracking) << "re-initialized from an external pose";
+}
+
+TEST_F(TrackerTest, TracksTheBobbinAndTheUnwinderTogether) {
+  const Scene scene(context());
+  const mesh::Mesh bobbin = load("bobbin.glb");
+  const mesh::Mesh unwinder = load("unwinder.glb");
+  Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
+  const ObjectId b = tracker.add_object(bobbin, "bobbin");
+  const ObjectId u = tracker.add_object(unwinder, "unwinder");
+  // The unwinder 2.4 m ahead on the floor, its slot facing the camera; the bobbin nearer.
+  Eigen::Isometry3d unwinder_truth = Eigen::Isometry3d::Identity();
+  unwinder_truth.linear() << 0, 1, 0, 0, 0, -1, -1, 0, 0;  // x_u towards camera, z_u up
+  unwinder_truth.translation() = Eigen::Vector3d(0.2, 0.9, 2.6);
+  const Eigen::Isometry3d bobbin_start = bobbin_in_camera(-0.5, 0.25, 1.3, 30, 0);
+  tracker.initialize(b, bobbin_start);
+  Eigen::Isometry3d unwinder_guess = unwinder_truth;
+  unwinder_guess.translation() += Eigen::Vector3d(0.015, -0.01, 0.01);
+  tracker.initialize(u, unwinder_guess);
+  for (int frame = 1; frame <= 4; ++frame) {
+    const Eigen::Isometry3d bobbin_truth = bobbin_in_camera(-0.5 + 0.015 * frame, 0.25, 1.3, 30, 1.5 * frame);
+    tracker.track(scene.capture({{&bobbin, bobbin_truth}, {&unwinder, unwinder_truth}}), 0.001);
+    SCOPED_TRACE(frame);
+    EXPECT_LT(error_between(tracker.estimate(b).c_T_o, bobbin_truth).translation_m, 0.002);
+    EXPECT_LT(error_between(tracker.estimate(u).c_T_o, unwinder_truth).translation_m, 0.003);
+    EXPECT_NE(tracker.estimate(b).state, TrackingState::lost);
+    EXPECT_NE(tracker.estimate(u).state, TrackingState::lost);
+  }
+}
+
+TEST_F(TrackerTest, BadInputIsAnError) {
+  const Scene scene(context());
+  Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
+  EXPECT_THROW(tracker.track(std::vector<std::uint16_t>(100), 0.001), Error);
+  EXPECT_THROW(tracker.track(std::vector<std::uint16_t>(512 * 512), 0.0), Error);
+  EXPECT_THROW(tracker.add_object(mesh::Mesh{}, "empty"), Error);
+  EXPECT_THROW(tracker.initialize(7, Eigen::Isometry3d::Identity()), Error);
+  EXPECT_THROW(Tracker::create(context(), scene.scene().intrinsics, {.iterations_coarse_to_fine = {}}), Error);
+}
+
+}  // namespace
+}  // namespace vkloco::track
