@@ -40,6 +40,7 @@ void prepare_folder(const fs::path& folder, bool overwrite) {
       if (error) throw Error((folder / entry).string() + ": cannot remove it: " + error.message());
     }
   }
+  create_folder(folder);
   create_folder(folder / "depth");
 }
 

@@ -57,3 +57,30 @@ vkloco_cli_test(CalibrationNotANumber ARGS calibration show ${calibrations}/inva
 vkloco_cli_test(CalibrationShowPointsAzureFilesToImport
                 ARGS calibration show ${calibrations}/azure_kinect_sdk_test_unit.json
                 EXPECT_RC 1 EXPECT_OUTPUT "Azure Kinect calibration JSON.*vkloco calibration import")
+
+# vkloco synth: small frame counts keep these to a few seconds each.
+set(synth_out ${CMAKE_CURRENT_BINARY_DIR}/synth)
+vkloco_cli_test(SynthWritesASequenceFolder
+                ARGS synth --scenario unwinder-orbit --frames 3 --out ${synth_out}/orbit --overwrite
+                EXPECT_RC 0 EXPECT_OUTPUT "synth unwinder-orbit: 3 frames in [0-9.]+ s \\([0-9.]+ frames/s\\), [0-9.]+ MB.*synth: 3/3 frames")
+vkloco_cli_test(SynthJsonSummary
+                ARGS --json synth --scenario bobbin-robot --frames 2 --out ${synth_out}/robot --overwrite --depth-only
+                EXPECT_RC 0 EXPECT_OUTPUT "\"fps\": [0-9.]+.*\"frames\": 2")
+vkloco_cli_test(SynthUnknownScenario ARGS synth --scenario moon-walk --frames 2 --out ${synth_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "error: unknown scenario \"moon-walk\", expected one of: lab-walk, bobbin-handheld")
+vkloco_cli_test(SynthBadFrameCount ARGS synth --scenario lab-walk --frames 0 --out ${synth_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "error: --frames must be at least 1, got 0")
+vkloco_cli_test(SynthFrameCountNotANumber ARGS synth --scenario lab-walk --frames many --out ${synth_out}/never
+                EXPECT_RC nonzero EXPECT_OUTPUT "--frames")
+vkloco_cli_test(SynthBadCalibration
+                ARGS synth --scenario lab-walk --frames 1 --out ${synth_out}/never
+                     --calibration ${PROJECT_SOURCE_DIR}/tests/data/calibrations/invalid/fx_negative.json
+                EXPECT_RC 1 EXPECT_OUTPUT "fx_negative.json: depth.fx must be > 0, got -3.2")
+vkloco_cli_test(SynthUnwritableOutput ARGS synth --scenario lab-walk --frames 1 --out /proc/vkloco_synth
+                EXPECT_RC 1 EXPECT_OUTPUT "/proc/vkloco_synth: cannot create the output folder")
+vkloco_cli_test(SynthRefusesANonEmptyFolder
+                ARGS synth --scenario lab-walk --frames 1 --out ${PROJECT_SOURCE_DIR}/tests/data
+                EXPECT_RC 1 EXPECT_OUTPUT "tests/data: the output folder is not empty; choose another --out or pass --overwrite")
+add_test(NAME cli.SynthSameSeedSameFiles
+         COMMAND sh -c "for run in a b; do $<TARGET_FILE:vkloco> synth --scenario bobbin-handheld --frames 2 --seed 5 --out ${synth_out}/seed_$run --overwrite || exit 1; done; diff -r ${synth_out}/seed_a ${synth_out}/seed_b")
+set_tests_properties(cli.SynthSameSeedSameFiles PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")

@@ -1,0 +1,43 @@
+#pragma once
+// Scripted scenes for the synthetic Azure Kinect (`vkloco synth`): the models of a scene
+// and a smooth camera and object motion, as a function of time. Paths move at most about
+// 2 cm and 2 deg per frame at 30 Hz, and keep the bobbin 0.6-2 m from the camera.
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vkloco/mesh/mesh.hpp"
+
+namespace vkloco::sensor {
+
+struct ScenarioModel {
+  std::string name;  // objects.txt name when ground_truth is set
+  mesh::Model model;  // subdivided for the depth camera's distortion
+  bool ground_truth = false;
+};
+
+// Where everything is at one instant.
+struct ScenarioPoses {
+  Eigen::Isometry3d w_T_c = Eigen::Isometry3d::Identity();  // depth camera in world
+  std::vector<Eigen::Isometry3d> w_T_o;  // one per ScenarioModel, same order
+};
+
+struct Scenario {
+  std::string name;
+  std::vector<ScenarioModel> models;
+  std::function<ScenarioPoses(double t_s)> poses_at;
+};
+
+// "lab-walk", "bobbin-handheld", "unwinder-orbit", "fuselage-walkin", "bobbin-robot".
+const std::vector<std::string>& scenario_names();
+
+// Loads the scenario's models from `models_folder` (assets/models: lab.glb, unwinder.glb,
+// bobbin.glb, fuselage.glb) and subdivides them. Throws vkloco::Error listing the names
+// for an unknown scenario, or naming the model file that cannot be loaded.
+Scenario make_scenario(std::string_view name, const std::filesystem::path& models_folder);
+
+}  // namespace vkloco::sensor

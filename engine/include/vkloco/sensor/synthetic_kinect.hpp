@@ -1,0 +1,86 @@
+#pragma once
+// A synthetic Azure Kinect: renders a scene of posed models through a depth calibration
+// (default WFOV 2x2 binned) with the sensor's measurement errors (depth_noise.hpp), and
+// through its colour camera (own intrinsics, distortion, extrinsic color_T_depth). Every
+// frame carries its ground truth: the camera in the world and each named object in the
+// depth camera. Frames are a pure function of (seed, frame index, poses).
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "vkloco/camera/calibration.hpp"
+#include "vkloco/gpu/context.hpp"
+#include "vkloco/io/image.hpp"
+#include "vkloco/mesh/mesh.hpp"
+#include "vkloco/sensor/color_renderer.hpp"
+#include "vkloco/sensor/depth_noise.hpp"
+
+namespace vkloco::sensor {
+
+struct SensorOptions {
+  DepthNoiseOptions noise;
+  std::uint64_t seed = 0;
+  // Render the colour camera; needs the calibration's color and color_T_depth.
+  bool color = true;
+  ColorRenderOptions color_render;
+  // Direction towards the scene's distant light in the world (z up: from above).
+  Eigen::Vector3d light_w{0.3, 0.5, 1.0};
+};
+
+// A model in the world for one frame. Objects with a name are reported in the frame's
+// ground truth (static machines too); unnamed ones (hands, the lab) are scenery.
+struct Placement {
+  std::uint32_t model = 0;  // from SyntheticKinect::add_model()
+  Eigen::Isometry3d w_T_o = Eigen::Isometry3d::Identity();
+  std::string name;
+};
+
+struct ObjectTruth {
+  std::string name;
+  Eigen::Isometry3d c_T_o;  // in the depth camera
+};
+
+struct SensorFrame {
+  std::uint64_t index = 0;
+  io::DepthImage depth;               // measured, units of the calibration's depth_scale
+  std::optional<io::ColorImage> rgb;  // RGB8 of the colour camera
+  std::vector<float> exact_depth_m;   // the noiseless render, metres along z, 0 = nothing
+  Eigen::Isometry3d w_T_c;            // depth camera in world
+  std::vector<ObjectTruth> objects;
+};
+
+class SyntheticKinect {
+ public:
+  // Set-up for one calibration. Throws vkloco::Error for invalid options or when colour
+  // is asked for and the calibration has no colour camera or no color_T_depth.
+  static SyntheticKinect create(const gpu::Context& context, const camera::Calibration& calibration,
+                                const SensorOptions& options = {});
+
+  // Uploads a model (all its meshes, for depth and colour) and returns its handle;
+  // vkloco::Error for an invalid model.
+  std::uint32_t add_model(const mesh::Model& model);
+
+  // Renders frame `index` with the depth camera at w_T_c; the same index, poses and seed
+  // always give the same bytes.
+  SensorFrame capture(std::uint64_t index, const Eigen::Isometry3d& w_T_c,
+                      std::span<const Placement> scene);
+
+  const camera::Calibration& calibration() const;
+  const SensorOptions& options() const;
+
+  ~SyntheticKinect();
+  SyntheticKinect(SyntheticKinect&&) noexcept;
+  SyntheticKinect& operator=(SyntheticKinect&&) noexcept;
+
+ private:
+  struct State;
+  explicit SyntheticKinect(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace vkloco::sensor

@@ -1,0 +1,34 @@
+#include "vkloco/sensor/scenario.hpp"
+
+#include "scenarios.hpp"
+#include "vkloco/error.hpp"
+#include "vkloco/mesh/load_model.hpp"
+#include "vkloco/mesh/subdivide.hpp"
+
+namespace vkloco::sensor {
+
+const std::vector<std::string>& scenario_names() {
+  static const std::vector<std::string> names{"lab-walk", "bobbin-handheld", "unwinder-orbit", "fuselage-walkin",
+                                              "bobbin-robot"};
+  return names;
+}
+
+mesh::Model load_scene_model(const std::filesystem::path& models_folder, const std::string& file,
+                             double max_edge_m) {
+  // The renderers distort vertices, not pixels: long edges are split so that their images
+  // bend with the lens (DESIGN.md, tracker step 3).
+  return mesh::subdivide_long_edges(mesh::load_model(models_folder / file), {.max_edge_m = max_edge_m});
+}
+
+Scenario make_scenario(std::string_view name, const std::filesystem::path& models_folder) {
+  if (name == "lab-walk") return make_lab_walk(models_folder);
+  if (name == "bobbin-handheld") return make_bobbin_handheld(models_folder);
+  if (name == "unwinder-orbit") return make_unwinder_orbit(models_folder);
+  if (name == "fuselage-walkin") return make_fuselage_walkin(models_folder);
+  if (name == "bobbin-robot") return make_bobbin_robot(models_folder);
+  std::string known;
+  for (const std::string& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
+  throw Error("unknown scenario \"" + std::string(name) + "\", expected one of: " + known);
+}
+
+}  // namespace vkloco::sensor

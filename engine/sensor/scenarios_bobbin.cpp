@@ -1,0 +1,88 @@
+// The bobbin scenarios: a bobbin rolled and turned on the lab floor, seen from the head of
+// whoever rolls it (paper Sec. V), with their arms in view in front of the rims.
+#include <cmath>
+#include <numbers>
+
+#include "arm_models.hpp"
+#include "scenarios.hpp"
+#include "scene_motion.hpp"
+
+namespace vkloco::sensor {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A head behind the bobbin, in its heading frame (x forward, z up, origin on the axle):
+// 1.0 m behind and 0.95 m above the axle puts the bobbin's centre 1.4 m from the camera.
+struct Head {
+  double behind_m = 1.0;
+  double above_axle_m = 0.95;
+};
+
+// The camera on the head, looking at a point just above the axle; `sway` (in the
+// heading frame) and `yaw_rad` are the head's own motion.
+Eigen::Isometry3d head_camera(const Eigen::Isometry3d& w_T_heading, const Head& head,
+                              const Eigen::Vector3d& sway, double yaw_rad) {
+  const Eigen::Vector3d eye = w_T_heading * (Eigen::Vector3d(-head.behind_m, 0.0, head.above_axle_m) + sway);
+  const Eigen::Vector3d look = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
+                               Eigen::Vector3d(head.behind_m, 0.0, 0.1 - head.above_axle_m);
+  return look_at(eye, eye + w_T_heading.linear() * look);
+}
+
+std::vector<ScenarioModel> bobbin_scene(const std::filesystem::path& models_folder, const ArmOptions& arms) {
+  std::vector<ScenarioModel> models;
+  models.push_back({"lab", load_scene_model(models_folder, "lab.glb", kSceneMaxEdgeM)});
+  models.push_back({"bobbin", load_scene_model(models_folder, "bobbin.glb", kObjectMaxEdgeM), true});
+  models.push_back({"arms", make_arms(arms)});
+  return models;
+}
+
+}  // namespace
+
+Scenario make_bobbin_handheld(const std::filesystem::path& models_folder) {
+  // A person rolls the bobbin at 0.3 m/s (1 cm and 0.9 deg of rolling per frame) on a
+  // 1.9 m circle, weaving left and right, hands on the rims' upper back.
+  const RollingPath path{
+      .speed_mps = [](double t) { return 0.3 * (1.0 - std::exp(-t)); },
+      .turn_rate_radps = [](double t) { return 2.0 * kPi / 40.0 + 0.12 * std::sin(2.0 * kPi * t / 9.0); },
+      .start_w = {0.0, -1.9}};
+  Scenario s{.name = "bobbin-handheld", .models = bobbin_scene(models_folder, {})};
+  s.poses_at = [path](double t) {
+    const RolledPose bobbin = rolled_pose(path, t);
+    const Eigen::Vector3d sway(0.0, 0.02 * std::sin(2.0 * kPi * 0.9 * t), 0.01 * std::sin(2.0 * kPi * 1.8 * t));
+    const double yaw = 0.08 * std::sin(2.0 * kPi * t / 5.0);
+    return ScenarioPoses{.w_T_c = head_camera(bobbin.w_T_heading, {}, sway, yaw),
+                         .w_T_o = {Eigen::Isometry3d::Identity(), bobbin.w_T_o, bobbin.w_T_heading}};
+  };
+  return s;
+}
+
+Scenario make_bobbin_robot(const std::filesystem::path& models_folder) {
+  // A humanoid alternates 4 s pushes (up to 0.2 m/s) and 4 s turns (up to 0.3 rad/s) as
+  // StraightObject / TurnObject do; its head sways with its steps (4 cm sideways at half
+  // the step rate, 1.5 cm up and down, 3 deg of yaw). Grey arms, grippers on the rims.
+  const RollingPath path{
+      .speed_mps = [](double t) {
+        const double phase = std::fmod(t, 8.0);
+        return phase < 4.0 ? 0.2 * std::pow(std::sin(kPi * phase / 4.0), 2) : 0.03;
+      },
+      .turn_rate_radps = [](double t) {
+        const double phase = std::fmod(t, 8.0);
+        return phase < 4.0 ? 0.0 : 0.3 * std::pow(std::sin(kPi * (phase - 4.0) / 4.0), 2);
+      },
+      .start_w = {-0.5, -1.0}};
+  const ArmOptions arms{.grip = {-0.45, 0.18, 0.45}, .shoulder = {-0.80, 0.24, 0.65},
+                        .hand_size = {0.12, 0.06, 0.12}, .arm_thickness_m = 0.10, .color = {0.30f, 0.31f, 0.33f, 1.0f}};
+  Scenario s{.name = "bobbin-robot", .models = bobbin_scene(models_folder, arms)};
+  s.poses_at = [path](double t) {
+    const RolledPose bobbin = rolled_pose(path, t);
+    const double step = 2.0 * kPi * 1.25 * t;  // 1.25 steps per second
+    const Eigen::Vector3d sway(0.0, 0.04 * std::sin(0.5 * step), 0.015 * std::sin(step));
+    const double yaw = 0.05 * std::sin(0.5 * step);
+    return ScenarioPoses{.w_T_c = head_camera(bobbin.w_T_heading, {.behind_m = 0.95, .above_axle_m = 0.85}, sway, yaw),
+                         .w_T_o = {Eigen::Isometry3d::Identity(), bobbin.w_T_o, bobbin.w_T_heading}};
+  };
+  return s;
+}
+
+}  // namespace vkloco::sensor

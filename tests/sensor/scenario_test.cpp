@@ -1,0 +1,74 @@
+// The scripted scenarios stay within what the brief and the tracker expect: smooth motion
+// (about 2 cm and 2 deg per 30 Hz frame at most) and the bobbin 0.6-2 m from the camera.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "vkloco/error.hpp"
+#include "vkloco/sensor/scenario.hpp"
+
+namespace vkloco::sensor {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::filesystem::path kModels = VKLOCO_ASSETS_DIR "/models";
+
+double angle_deg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle() * 180.0 / M_PI;
+}
+
+class EveryScenario : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryScenario, MovesSmoothlyAndKeepsTheBobbinInRange) {
+  const Scenario s = make_scenario(GetParam(), kModels);
+  EXPECT_EQ(s.name, GetParam());
+  int bobbin = -1;
+  for (std::size_t m = 0; m < s.models.size(); ++m) {
+    if (s.models[m].name == "bobbin") bobbin = int(m);
+  }
+  ScenarioPoses previous = s.poses_at(0.0);
+  // 60 s, every third frame checked against the frame before it.
+  for (int frame = 1; frame < 1800; frame += 3) {
+    const ScenarioPoses before = s.poses_at((frame - 1) / 30.0);
+    const ScenarioPoses now = s.poses_at(frame / 30.0);
+    ASSERT_EQ(now.w_T_o.size(), s.models.size());
+    EXPECT_LE((now.w_T_c.translation() - before.w_T_c.translation()).norm(), 0.021) << "frame " << frame;
+    EXPECT_LE(angle_deg(now.w_T_c, before.w_T_c), 2.0) << "frame " << frame;
+    if (bobbin < 0) continue;
+    const Eigen::Isometry3d c_T_b = now.w_T_c.inverse() * now.w_T_o[std::size_t(bobbin)];
+    const Eigen::Isometry3d w_T_b_before = before.w_T_o[std::size_t(bobbin)];
+    EXPECT_GE(c_T_b.translation().norm(), 0.6) << "frame " << frame;
+    EXPECT_LE(c_T_b.translation().norm(), 2.0) << "frame " << frame;
+    EXPECT_GT(c_T_b.translation().z(), 0.0) << "the bobbin is in front of the camera";
+    EXPECT_LE((now.w_T_o[std::size_t(bobbin)].translation() - w_T_b_before.translation()).norm(), 0.021);
+    EXPECT_LE(angle_deg(now.w_T_o[std::size_t(bobbin)], w_T_b_before), 2.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenario, EveryScenario, ::testing::ValuesIn(scenario_names()),
+                         [](const auto& param_info) {
+                           std::string name = param_info.param;
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
+
+TEST(Scenario, UnknownNameListsTheKnownOnes) {
+  try {
+    make_scenario("moon-walk", kModels);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("unknown scenario \"moon-walk\", expected one of: lab-walk, bobbin-handheld"));
+  }
+}
+
+TEST(Scenario, MissingModelFolderNamesTheFile) {
+  try {
+    make_scenario("lab-walk", "/nonexistent/models");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent/models/lab.glb"));
+  }
+}
+
+}  // namespace
+}  // namespace vkloco::sensor

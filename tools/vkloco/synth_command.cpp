@@ -1,0 +1,157 @@
+// `vkloco synth`: writes a sequence folder of synthetic Azure Kinect frames with ground
+// truth for one of the scripted scenarios (engine/sensor/scenario.hpp), at 30 Hz.
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <future>
+#include <memory>
+
+#include "commands.hpp"
+#include "vkloco/camera/calibration.hpp"
+#include "vkloco/error.hpp"
+#include "vkloco/gpu/context.hpp"
+#include "vkloco/io/sequence.hpp"
+#include "vkloco/sensor/scenario.hpp"
+#include "vkloco/sensor/synthetic_kinect.hpp"
+
+namespace vkloco::cli {
+namespace {
+
+constexpr double kFrameRateHz = 30.0;
+
+struct SynthOptions {
+  std::string scenario;
+  int frames = 0;
+  std::string out;
+  std::uint64_t seed = 0;
+  std::string calibration = VKLOCO_DEFAULT_CALIBRATION;
+  // assets/models, beside the default calibration's assets/calibrations.
+  std::string models = (std::filesystem::path(VKLOCO_DEFAULT_CALIBRATION).parent_path().parent_path() / "models").string();
+  double noise_at_1m_mm = 1.5;
+  bool depth_only = false;
+  bool overwrite = false;
+};
+
+// A bar that redraws itself on a terminal; one line per tenth of the run otherwise (logs).
+class Progress {
+ public:
+  explicit Progress(int total) : total_(total), terminal_(::isatty(STDERR_FILENO) == 1) {}
+
+  void frame_done(int done, double seconds) {
+    const double fps = seconds > 0.0 ? done / seconds : 0.0;
+    if (terminal_) {
+      constexpr int kWidth = 30;
+      const int filled = done * kWidth / total_;
+      std::fprintf(stderr, "\r[%s%s] %d/%d frames, %.1f fps", std::string(std::size_t(filled), '#').c_str(),
+                   std::string(std::size_t(kWidth - filled), '.').c_str(), done, total_, fps);
+      if (done == total_) std::fprintf(stderr, "\n");
+    } else if (done == total_ || done * 10 / total_ != (done - 1) * 10 / total_) {
+      std::fprintf(stderr, "synth: %d/%d frames, %.1f fps\n", done, total_, fps);
+    }
+  }
+
+ private:
+  int total_;
+  bool terminal_;
+};
+
+void check_output_folder(const SynthOptions& o) {
+  std::error_code error;
+  if (!o.overwrite && std::filesystem::is_directory(o.out, error) && !std::filesystem::is_empty(o.out, error)) {
+    throw Error(o.out + ": the output folder is not empty; choose another --out or pass --overwrite to replace "
+                "the sequence in it (other files are kept)");
+  }
+}
+
+void write_frame(io::SequenceWriter& writer, const sensor::SensorFrame& frame, double timestamp_s) {
+  writer.add_depth(timestamp_s, frame.depth);
+  if (frame.rgb) writer.add_rgb(timestamp_s, *frame.rgb);
+  writer.add_groundtruth(timestamp_s, frame.w_T_c);
+  for (const sensor::ObjectTruth& object : frame.objects) writer.add_object(timestamp_s, object.name, object.c_T_o);
+}
+
+std::vector<sensor::Placement> placements(const sensor::Scenario& scenario, const std::vector<std::uint32_t>& handles,
+                                          const sensor::ScenarioPoses& poses) {
+  std::vector<sensor::Placement> scene;
+  for (std::size_t m = 0; m < scenario.models.size(); ++m) {
+    const sensor::ScenarioModel& model = scenario.models[m];
+    scene.push_back({.model = handles[m], .w_T_o = poses.w_T_o[m], .name = model.ground_truth ? model.name : ""});
+  }
+  return scene;
+}
+
+void print_summary(const SynthOptions& o, const GlobalOptions& global, double seconds, std::uintmax_t bytes) {
+  const double fps = o.frames / seconds;
+  if (global.json) {
+    const nlohmann::json summary{{"scenario", o.scenario}, {"frames", o.frames}, {"out", o.out},
+                                 {"seed", o.seed}, {"seconds", seconds}, {"fps", fps}, {"bytes", bytes}};
+    std::printf("%s\n", summary.dump(2).c_str());
+  } else {
+    std::printf("synth %s: %d frames in %.2f s (%.1f frames/s), %.1f MB in %s\n", o.scenario.c_str(), o.frames,
+                seconds, fps, double(bytes) / 1e6, o.out.c_str());
+  }
+}
+
+int run_synth(const SynthOptions& o, const GlobalOptions& global) {
+  if (o.frames < 1) throw Error("--frames must be at least 1, got " + std::to_string(o.frames));
+  const sensor::Scenario scenario = sensor::make_scenario(o.scenario, o.models);
+  const camera::Calibration calibration = camera::read_calibration(o.calibration);
+  check_output_folder(o);
+  const gpu::Context context = gpu::Context::create({.device_selector = global.device});
+  sensor::SyntheticKinect kinect = sensor::SyntheticKinect::create(
+      context, calibration,
+      {.noise = {.sigma_at_1m_m = o.noise_at_1m_mm / 1000.0}, .seed = o.seed, .color = !o.depth_only});
+  std::vector<std::uint32_t> handles;
+  for (const sensor::ScenarioModel& model : scenario.models) handles.push_back(kinect.add_model(model.model));
+  io::SequenceWriter writer = io::SequenceWriter::create(o.out, calibration, {.overwrite = o.overwrite});
+
+  Progress progress(o.frames);
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  // Frame i is encoded and written while frame i + 1 renders: PNG compression would
+  // otherwise leave the device idle for as long as it renders.
+  std::future<void> writing;
+  for (int i = 0; i < o.frames; ++i) {
+    const double t = i / kFrameRateHz;
+    const sensor::ScenarioPoses poses = scenario.poses_at(t);
+    auto frame = std::make_shared<sensor::SensorFrame>(
+        kinect.capture(std::uint64_t(i), poses.w_T_c, placements(scenario, handles, poses)));
+    if (writing.valid()) {
+      writing.get();
+      progress.frame_done(i, elapsed_s());
+    }
+    writing = std::async(std::launch::async, [&writer, frame, t] { write_frame(writer, *frame, t); });
+  }
+  writing.get();
+  progress.frame_done(o.frames, elapsed_s());
+  writer.finish();
+  print_summary(o, global, elapsed_s(), writer.bytes_written());
+  return 0;
+}
+
+}  // namespace
+
+void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run) {
+  CLI::App* cmd = app.add_subcommand(
+      "synth", "Write a synthetic Azure Kinect sequence folder (depth, RGB, ground truth) for a scripted scenario");
+  auto o = std::make_shared<SynthOptions>();
+  std::string names;
+  for (const std::string& n : sensor::scenario_names()) names += (names.empty() ? "" : ", ") + n;
+  cmd->add_option("--scenario", o->scenario, "scene and motion: " + names)->required();
+  cmd->add_option("--frames", o->frames, "number of frames at 30 Hz (>= 1)")->required();
+  cmd->add_option("--out", o->out, "sequence folder to write")->required();
+  cmd->add_option("--seed", o->seed, "noise seed: the same seed gives the same files")->capture_default_str();
+  cmd->add_option("--calibration", o->calibration, "calibration.json of the depth (and colour) camera")
+      ->capture_default_str();
+  cmd->add_option("--models", o->models, "folder of the scenarios' models")->capture_default_str();
+  cmd->add_option("--noise-at-1m-mm", o->noise_at_1m_mm,
+                  "depth noise std at 1 m in mm; it grows with depth squared")->capture_default_str();
+  cmd->add_flag("--depth-only", o->depth_only, "render no colour images (no rgb.txt)");
+  cmd->add_flag("--overwrite", o->overwrite, "replace the sequence in a non-empty output folder");
+  cmd->callback([&global, &run, o] { run = [&global, o] { return run_synth(*o, global); }; });
+}
+
+}  // namespace vkloco::cli
