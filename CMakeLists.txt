@@ -7,7 +7,6 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(VKLOCO_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(VKLOCO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(VKLOCO_VALIDATION_DEFAULT "Enable the Khronos validation layer unless VKLOCO_VALIDATION=0" OFF)
 option(VKLOCO_WERROR "Treat compiler warnings as errors" OFF)
 
@@ -27,6 +26,7 @@ find_package(CLI11 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(draco REQUIRED)
 find_package(PNG REQUIRED)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core rgbd)
 find_program(GLSLC glslc REQUIRED)
 find_program(SPIRV_DIS spirv-dis REQUIRED)
 

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <thread>
 
 #include "gpu_objects.hpp"
 #include "vkloco/error.hpp"
@@ -19,6 +20,15 @@ constexpr std::uint32_t kRequiredApi = VK_API_VERSION_1_3;
 // (shaders/include/reduction.glsl), so it needs subgroups of at least 4 invocations.
 constexpr std::uint32_t kMinSubgroupSize = 4;
 constexpr auto kSubmitTimeout = std::chrono::seconds(60);
+
+// lavapipe runs LP_NUM_THREADS workers, one per core by default.
+std::uint32_t cpu_worker_threads() {
+  if (const char* env = std::getenv("LP_NUM_THREADS")) {
+    const int n = std::atoi(env);
+    if (n > 0) return std::uint32_t(n);
+  }
+  return std::max(1u, std::thread::hardware_concurrency());
+}
 
 bool env_flag(const char* name, bool fallback) {
   const char* value = std::getenv(name);
@@ -285,6 +295,12 @@ std::vector<ValidationMessage> Context::validation_messages() const {
 }
 
 void Context::wait_idle() const { impl_->device.waitIdle(); }
+
+std::uint32_t Context::grid_stride_groups(std::uint32_t items) const {
+  const std::uint32_t needed = std::max<std::uint32_t>(1, (items + 255) / 256);
+  if (impl_->info.type == DeviceType::cpu) return std::min(needed, cpu_worker_threads());
+  return std::min<std::uint32_t>(needed, std::clamp<std::uint32_t>(items / 2048, 8, 256));
+}
 
 std::vector<DeviceInfo> list_devices() {
   VulkanLibrary library = VulkanLibrary::open();

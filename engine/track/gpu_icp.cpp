@@ -12,13 +12,6 @@ namespace {
 
 namespace layout = vkloco::shader_layout;
 
-// Few, large workgroups: a workgroup barrier is what costs on lavapipe (reference/
-// lavapipe.md, pitfall 4; 128 groups at 512 x 512 and 8 at 256 and 128 measured best).
-// Fixed per level, so that the order of additions, and the result, is fixed per device.
-std::uint32_t association_groups(std::uint32_t pixels) {
-  return std::clamp<std::uint32_t>(pixels / 2048, 8, 256);
-}
-
 layout::mat4 to_mat4(const Eigen::Isometry3d& pose) {
   const Eigen::Matrix4f m = pose.matrix().cast<float>();
   layout::mat4 out{};
@@ -61,7 +54,7 @@ GpuIcp GpuIcp::create(const gpu::Context& context, const IcpKernels& kernels,
   std::vector<Level> levels;
   for (int l = 0; l < cameras.levels(); ++l) {
     const camera::Intrinsics& in = cameras.intrinsics(l);
-    const std::uint32_t groups = association_groups(std::uint32_t(in.width * in.height));
+    const std::uint32_t groups = context.grid_stride_groups(std::uint32_t(in.width * in.height));
     Level level{
         .params = gpu::Buffer::create(context, sizeof(layout::IcpParams), gpu::BufferKind::upload),
         .partials = gpu::Buffer::create(context, groups * ICP_SUMS * sizeof(float), gpu::BufferKind::device),

@@ -84,6 +84,7 @@ struct Tracker::State {
   IcpKernels icp_kernels;
   gpu::Pipeline count_pipeline;
   gpu::Pipeline count_reduce_pipeline;
+  std::uint32_t count_groups;
   GpuPyramid captured;
   gpu::Buffer captured_upload;  // float metres, written by the host each frame
   gpu::CommandStream prepare_stream;
@@ -119,8 +120,6 @@ struct Tracker::State {
   void run_level(int level, int iterations);
   void evaluate_and_decide();
 };
-
-static constexpr std::uint32_t kCountGroups = 64;
 
 PixelRect Tracker::State::model_rect(const Object& o) const {
   const camera::CameraModel<double> model(intrinsics);
@@ -172,11 +171,11 @@ void Tracker::State::record_prepare() {
       shader_layout::ivec4 rect;
     } push{{std::uint32_t(intrinsics.width), std::uint32_t(intrinsics.height), 0, 0},
            {o.rect.x0, o.rect.y0, o.rect.x1, o.rect.y1}};
-    s.dispatch(count_pipeline, o.count_set, push, kCountGroups);
+    s.dispatch(count_pipeline, o.count_set, push, count_groups);
   }
   s.barrier(gpu::Stage::compute, gpu::Stage::compute);
   for (Object& o : objects) {
-    if (o.active) s.dispatch(count_reduce_pipeline, o.count_reduce_set, kCountGroups, 1);
+    if (o.active) s.dispatch(count_reduce_pipeline, o.count_reduce_set, count_groups, 1);
   }
   s.end_region();
 }
@@ -283,6 +282,7 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
           context, {.shader = "gpu/reduce_sum_final.comp",
                     .bindings = {BindingType::storage_buffer, BindingType::storage_buffer},
                     .push_constant_bytes = sizeof(std::uint32_t)}),
+      .count_groups = context.grid_stride_groups(std::uint32_t(pixels)),
       .captured = std::move(captured),
       .captured_upload = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::upload),
       .prepare_stream = gpu::CommandStream::create(context),
@@ -304,7 +304,7 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name) {
   GpuPyramid pyramid = GpuPyramid::create(s.context, s.pyramid_kernels, s.cameras, s.options.pyramid);
   gpu::Buffer results = gpu::Buffer::create(s.context, ICP_SUMS * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(s.context, s.icp_kernels, s.cameras, pyramid, s.captured, results, 0);
-  gpu::Buffer partials = gpu::Buffer::create(s.context, kCountGroups * sizeof(float), gpu::BufferKind::device);
+  gpu::Buffer partials = gpu::Buffer::create(s.context, s.count_groups * sizeof(float), gpu::BufferKind::device);
   gpu::Buffer total = gpu::Buffer::create(s.context, sizeof(float), gpu::BufferKind::readback);
   gpu::DescriptorSet count_set = gpu::DescriptorSet::create(s.context, s.count_pipeline);
   count_set.bind(0, pyramid.vertices(0)).bind(1, pyramid.normals(0)).bind(2, partials);

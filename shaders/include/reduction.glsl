@@ -12,6 +12,7 @@
 
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_EXT_control_flow_attributes : require
 
 #ifndef REDUCTION_WIDTH
 #error "define REDUCTION_WIDTH before including reduction.glsl"
@@ -26,7 +27,7 @@ shared float reduction_slots[REDUCTION_WIDTH][REDUCTION_MAX_SUBGROUPS];
 // the workgroup's total of value k, which reduction_total(k) returns; the return value
 // in other invocations is undefined. Every invocation of the workgroup must call it.
 float workgroup_reduce(float values[REDUCTION_WIDTH]) {
-  for (int k = 0; k < REDUCTION_WIDTH; ++k) {
+  [[unroll]] for (int k = 0; k < REDUCTION_WIDTH; ++k) {
     float subgroup_total = subgroupAdd(values[k]);
     if (subgroupElect()) reduction_slots[k][gl_SubgroupID] = subgroup_total;
   }

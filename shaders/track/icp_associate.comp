@@ -5,6 +5,9 @@
 // a vertex within delta_d and a normal within delta_theta facing the same way. Kept pixels
 // add their row [n, p x n] to the 29 sums, which the workgroups reduce in a fixed order.
 #extension GL_GOOGLE_include_directive : require
+// Constant indices keep the 29 sums in registers; a dynamically indexed array would live
+// in memory.
+#extension GL_EXT_control_flow_attributes : require
 #include "camera.glsl"
 #include "track_layout.h"
 #define REDUCTION_WIDTH ICP_SUMS
@@ -50,23 +53,46 @@ void add_pixel(uint i, inout float sums[ICP_SUMS]) {
   if (dot(n_moved, nc.xyz) < p.gates.y) return;
   float r = dot(d, nc.xyz);
   float w = robust_weight(r);
-  float jac[6] = float[6](nc.x, nc.y, nc.z, 0.0, 0.0, 0.0);
-  vec3 pxn = cross(pc, nc.xyz);
-  jac[3] = pxn.x;
-  jac[4] = pxn.y;
-  jac[5] = pxn.z;
-  int k = 0;
-  for (int a = 0; a < 6; ++a) {
-    for (int b = a; b < 6; ++b) sums[k++] += w * jac[a] * jac[b];
-  }
-  for (int a = 0; a < 6; ++a) sums[21 + a] += w * jac[a] * r;
+  // The row J = [n, p x n] with n the captured normal; JtJ's upper triangle row by row,
+  // written out so that every index is a constant.
+  vec3 n = nc.xyz;
+  vec3 c = cross(pc, n);
+  vec3 wn = w * n;
+  vec3 wc = w * c;
+  sums[0] += wn.x * n.x;
+  sums[1] += wn.x * n.y;
+  sums[2] += wn.x * n.z;
+  sums[3] += wn.x * c.x;
+  sums[4] += wn.x * c.y;
+  sums[5] += wn.x * c.z;
+  sums[6] += wn.y * n.y;
+  sums[7] += wn.y * n.z;
+  sums[8] += wn.y * c.x;
+  sums[9] += wn.y * c.y;
+  sums[10] += wn.y * c.z;
+  sums[11] += wn.z * n.z;
+  sums[12] += wn.z * c.x;
+  sums[13] += wn.z * c.y;
+  sums[14] += wn.z * c.z;
+  sums[15] += wc.x * c.x;
+  sums[16] += wc.x * c.y;
+  sums[17] += wc.x * c.z;
+  sums[18] += wc.y * c.y;
+  sums[19] += wc.y * c.z;
+  sums[20] += wc.z * c.z;
+  sums[21] += wn.x * r;
+  sums[22] += wn.y * r;
+  sums[23] += wn.z * r;
+  sums[24] += wc.x * r;
+  sums[25] += wc.y * r;
+  sums[26] += wc.z * r;
   sums[27] += r * r;
   sums[28] += 1.0;
 }
 
 void main() {
   float sums[ICP_SUMS];
-  for (int k = 0; k < ICP_SUMS; ++k) sums[k] = 0.0;
+  [[unroll]] for (int k = 0; k < ICP_SUMS; ++k) sums[k] = 0.0;
   if (p.size_active.z != 0u) {
     uint rect_w = uint(p.rect.z - p.rect.x);
     uint rect_h = uint(p.rect.w - p.rect.y);

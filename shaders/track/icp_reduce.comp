@@ -2,6 +2,7 @@
 // Second pass of the ICP reduction: one workgroup adds the per-workgroup sums in a fixed
 // order and writes the object's 29 floats, the only data that leaves the GPU.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "track_layout.h"
 #define REDUCTION_WIDTH ICP_SUMS
 #include "reduction.glsl"
@@ -14,9 +15,9 @@ layout(push_constant) uniform Push { ReducePush p; };
 
 void main() {
   float sums[ICP_SUMS];
-  for (int k = 0; k < ICP_SUMS; ++k) sums[k] = 0.0;
+  [[unroll]] for (int k = 0; k < ICP_SUMS; ++k) sums[k] = 0.0;
   for (uint g = gl_LocalInvocationIndex; g < p.groups_offset.x; g += REDUCTION_WORKGROUP_SIZE) {
-    for (int k = 0; k < ICP_SUMS; ++k) sums[k] += partials[g * ICP_SUMS + k];
+    [[unroll]] for (int k = 0; k < ICP_SUMS; ++k) sums[k] += partials[g * ICP_SUMS + k];
   }
   float total = workgroup_reduce(sums);
   if (gl_LocalInvocationIndex < ICP_SUMS) sums_out[p.groups_offset.y + gl_LocalInvocationIndex] = total;

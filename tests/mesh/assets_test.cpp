@@ -52,7 +52,8 @@ TEST(Assets, WheelbarrowIs170By68By66cm) {
 }
 
 TEST(Assets, UnwinderSlotLeaves50cmBetweenItsSideFrames) {
-  const Mesh& frame = mesh_named(load_model(asset("unwinder.glb")), "frame");
+  const Model unwinder = load_model(asset("unwinder.glb"));
+  const Mesh& frame = mesh_named(unwinder, "frame");
   int in_slot_length = 0;
   for (const Eigen::Vector3f& p : frame.positions) {
     if (p.x() > -0.899f && p.x() <= 0.5f) {

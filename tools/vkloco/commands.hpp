@@ -17,6 +17,7 @@ struct GlobalOptions {
 void add_devices_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_selfcheck_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_calibration_command(CLI::App& app, const GlobalOptions& global, Run& run);
+void add_bench_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run);
 
 }  // namespace vkloco::cli

@@ -13,9 +13,6 @@ namespace vkloco::gpu {
 
 class SumReduction {
  public:
-  // Number of first-pass workgroups; fixed so that the order of additions is fixed.
-  static constexpr std::uint32_t kPartialGroups = 128;
-
   // Sums the first `count` floats of `input` (a device buffer).
   static SumReduction create(const Context& context, const Buffer& input, std::uint32_t count);
 
@@ -26,7 +23,7 @@ class SumReduction {
  private:
   SumReduction(Pipeline partials, Pipeline final_pass, DescriptorSet partial_set,
                DescriptorSet final_set, Buffer partial_buffer, Buffer total_buffer,
-               std::uint32_t count);
+               std::uint32_t count, std::uint32_t groups);
   Pipeline partials_;
   Pipeline final_;
   DescriptorSet partial_set_;
@@ -34,6 +31,7 @@ class SumReduction {
   Buffer partial_buffer_;
   Buffer total_buffer_;
   std::uint32_t count_;
+  std::uint32_t groups_;  // first-pass workgroups: fixed, so the order of additions is
 };
 
 }  // namespace vkloco::gpu
