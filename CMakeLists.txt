@@ -27,6 +27,8 @@ find_package(TinyGLTF REQUIRED)
 find_package(draco REQUIRED)
 find_package(PNG REQUIRED)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core rgbd)
+find_package(glfw3 3.3 REQUIRED)
+find_package(OpenGL REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 find_program(SPIRV_DIS spirv-dis REQUIRED)
 

@@ -2,7 +2,7 @@
 file(GLOB vkloco_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vkloco/*.cpp)
 add_executable(vkloco ${vkloco_cli_sources})
 target_link_libraries(vkloco PRIVATE vkloco::engine CLI11::CLI11 spdlog::spdlog
-                                     nlohmann_json::nlohmann_json opencv_core opencv_rgbd
+                                     nlohmann_json::nlohmann_json opencv_core opencv_rgbd glfw OpenGL::GL
                                      vkloco_warnings)
 target_compile_definitions(vkloco PRIVATE
   VKLOCO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"

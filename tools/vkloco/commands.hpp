@@ -19,5 +19,6 @@ void add_selfcheck_command(CLI::App& app, const GlobalOptions& global, Run& run)
 void add_calibration_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_bench_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run);
+void add_view_command(CLI::App& app, const GlobalOptions& global, Run& run);
 
 }  // namespace vkloco::cli
