@@ -84,3 +84,56 @@ vkloco_cli_test(SynthRefusesANonEmptyFolder
 add_test(NAME cli.SynthSameSeedSameFiles
          COMMAND sh -c "for run in a b; do $<TARGET_FILE:vkloco> synth --scenario bobbin-handheld --frames 2 --seed 5 --out ${synth_out}/seed_$run --overwrite || exit 1; done; diff -r ${synth_out}/seed_a ${synth_out}/seed_b")
 set_tests_properties(cli.SynthSameSeedSameFiles PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+
+# vkloco view: one 3-frame bobbin sequence, made once (a fixture), with the bobbin's ground
+# truth rewritten as a tracker's trajectory and as one of another sequence (timestamps
+# 100 s later).
+set(view_out ${CMAKE_CURRENT_BINARY_DIR}/view)
+set(view_seq ${view_out}/sequence)
+add_test(NAME cli.ViewMakesItsSequence
+         COMMAND sh -c "$<TARGET_FILE:vkloco> synth --scenario bobbin-handheld --frames 3 --out ${view_seq} --overwrite && mkdir -p ${view_out}/tracked ${view_out}/shifted && awk '$2 == \"bobbin\" { print $1, $3, $4, $5, $6, $7, $8, $9 }' ${view_seq}/objects.txt > ${view_out}/tracked/bobbin.txt && awk '$2 == \"bobbin\" { print $1 + 100, $3, $4, $5, $6, $7, $8, $9 }' ${view_seq}/objects.txt > ${view_out}/shifted/bobbin.txt")
+set_tests_properties(cli.ViewMakesItsSequence PROPERTIES FIXTURES_SETUP view_sequence
+                     ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+vkloco_cli_test(ViewScreenshotOfGroundTruth
+                ARGS view --sequence ${view_seq} --screenshot ${view_out}/ground_truth.png
+                EXPECT_RC 0 EXPECT_OUTPUT "view: wrote .*ground_truth.png \\(1430x568\\): frame 0/3  t 0.000 s  ground truth: bobbin 1\\.[0-9][0-9] m")
+vkloco_cli_test(ViewScreenshotOfTrackedTrajectoryAsJson
+                ARGS --json view --sequence ${view_seq} --trajectory ${view_out}/tracked/bobbin.txt --frame 2
+                     --screenshot ${view_out}/tracked.png
+                EXPECT_RC 0 EXPECT_OUTPUT "\"has_pose\": true.*\"name\": \"bobbin\".*\"source\": \"tracked\"")
+add_test(NAME cli.ViewScreenshotIsAPng
+         COMMAND sh -c "rm -f ${view_out}/check.png && $<TARGET_FILE:vkloco> view --sequence ${view_seq} --frame 1 --screenshot ${view_out}/check.png >/dev/null && head -c 8 ${view_out}/check.png | od -An -c | grep -q 'P   N   G'")
+set_tests_properties(cli.ViewScreenshotIsAPng PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+vkloco_cli_test(ViewWithoutDisplayOrScreenshot ARGS view --sequence ${view_seq} ENV "DISPLAY=;WAYLAND_DISPLAY="
+                EXPECT_RC 1 EXPECT_OUTPUT "error: no display: set DISPLAY or use --screenshot FILE")
+vkloco_cli_test(ViewMissingSequence ARGS view --sequence /nonexistent/sequence --screenshot ${view_out}/never.png
+                EXPECT_RC 1 EXPECT_OUTPUT "error: /nonexistent/sequence: no such sequence folder")
+vkloco_cli_test(ViewMissingModel
+                ARGS view --sequence ${view_seq} --models ${PROJECT_SOURCE_DIR}/tests/data --screenshot ${view_out}/never.png
+                EXPECT_RC 1 EXPECT_OUTPUT "tests/data: no model for object 'bobbin' \\(looked for bobbin.glb")
+vkloco_cli_test(ViewBadTrajectory
+                ARGS view --sequence ${view_seq} --trajectory ${view_seq}/depth.txt --screenshot ${view_out}/never.png
+                EXPECT_RC 1 EXPECT_OUTPUT "depth.txt:[0-9]+: expected 8 fields 'timestamp tx ty tz qx qy qz qw', got 2")
+vkloco_cli_test(ViewTrajectoryOfAnotherSequence
+                ARGS view --sequence ${view_seq} --trajectory ${view_out}/shifted/bobbin.txt --screenshot ${view_out}/never.png
+                EXPECT_RC 1 EXPECT_OUTPUT "shifted/bobbin.txt: none of its 3 timestamps is a depth timestamp of")
+vkloco_cli_test(ViewFrameOutOfRange ARGS view --sequence ${view_seq} --frame 3 --screenshot ${view_out}/never.png
+                EXPECT_RC 1 EXPECT_OUTPUT "error: --frame 3 is out of range: .*sequence has 3 frames \\(0 to 2\\)")
+vkloco_cli_test(ViewHelpDocumentsTestOptions ARGS view --help EXPECT_RC 0
+                EXPECT_OUTPUT "--screenshot.*--quit-after-s.*automated tests.*space play/pause")
+set_tests_properties(cli.ViewScreenshotOfGroundTruth cli.ViewScreenshotOfTrackedTrajectoryAsJson
+                     cli.ViewScreenshotIsAPng cli.ViewWithoutDisplayOrScreenshot cli.ViewMissingModel
+                     cli.ViewBadTrajectory cli.ViewTrajectoryOfAnotherSequence cli.ViewFrameOutOfRange
+                     PROPERTIES FIXTURES_REQUIRED view_sequence)
+# The real window, on a virtual X server where there is one: plays the 3 frames at 30 Hz
+# and closes itself after 2 s.
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME cli.ViewWindowUnderXvfb
+           COMMAND ${CMAKE_COMMAND}
+                   "-DCOMMAND=${XVFB_RUN};-a;$<TARGET_FILE:vkloco>;view;--sequence;${view_seq};--play;--quit-after-s;2"
+                   -DEXPECT_RC=0 "-DEXPECT_OUTPUT=view: window closed on frame 2 of 3 after showing 3 frames"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(cli.ViewWindowUnderXvfb PROPERTIES FIXTURES_REQUIRED view_sequence
+                       ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+endif()
