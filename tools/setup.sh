@@ -20,6 +20,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libtinygltf-dev libdraco-dev libpng-dev
   libopencv-contrib-dev
+  libglfw3-dev xvfb
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
