@@ -34,7 +34,7 @@ struct SceneOptions {
   std::vector<std::filesystem::path> trajectories;
   std::filesystem::path models;  // <models>/<object name>.glb (or .gltf, .obj, .ply)
   std::optional<camera::Calibration> calibration;  // instead of the folder's calibration.json
-  std::string device;  // GPU selector for the silhouette renders
+  std::string device;                              // GPU selector for the silhouette renders
 };
 
 // One object's poses over the sequence and where they came from.
