@@ -128,6 +128,13 @@ struct Playback {
   bool playing = false;
   bool changed = true;
 
+  // Play from the start when playback had stopped on the last frame.
+  void toggle_play() {
+    playing = !playing;
+    if (playing && frame + 1 == frame_count) frame = 0;
+    changed = true;
+  }
+
   void step(int delta) {
     const std::size_t next =
         delta < 0 ? (frame > 0 ? frame - 1 : 0) : std::min(frame + 1, frame_count - 1);
@@ -141,10 +148,7 @@ void on_key(GLFWwindow* window, int key, int, int action, int) {
   auto& playback = *static_cast<Playback*>(glfwGetWindowUserPointer(window));
   switch (key) {
     case GLFW_KEY_SPACE:
-      if (action == GLFW_PRESS) {
-        playback.playing = !playback.playing;
-        playback.changed = true;
-      }
+      if (action == GLFW_PRESS) playback.toggle_play();
       break;
     case GLFW_KEY_RIGHT:
       playback.step(+1);
