@@ -1,10 +1,13 @@
 #include "vkloco/mesh/subdivide.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <queue>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "vkloco/error.hpp"
 
@@ -27,15 +30,20 @@ struct QueuedEdge {
   }
 };
 
-// Longest-edge bisection of the whole mesh, longest edge first. Because the edge split
-// is the longest of every triangle that has it, the new median is at most sqrt(3)/2 of
-// it (Rivara's bound), so lengths shrink geometrically and angles stay bounded. Splitting
-// an edge depends only on its own length, which is what makes the result crack-free
-// across seams and meshes.
+using EdgeSet = std::unordered_set<EdgeKey>;
+
+// Edge bisection, longest edge first, of every edge or only of the edges in `creases`.
+// For every edge, the edge split is the longest of every triangle that has it, so the new
+// median is at most sqrt(3)/2 of it (Rivara's bound), lengths shrink geometrically and
+// angles stay bounded. For creases only, the halves of a crease are creases and the new
+// medians are not: each crease becomes a fan of chords. Whether an edge is split depends
+// only on its length and its crease status, both equal wherever the edge occurs, which
+// is what makes the result crack-free across seams and meshes.
 class EdgeBisection {
  public:
-  EdgeBisection(const Mesh& mesh, const SubdivisionOptions& options)
-      : mesh_(mesh), max_edge_m_(options.max_edge_m), max_triangles_(options.max_triangles) {
+  EdgeBisection(const Mesh& mesh, double max_edge_m, std::size_t max_triangles,
+                std::optional<EdgeSet> creases = std::nullopt)
+      : mesh_(mesh), max_edge_m_(max_edge_m), max_triangles_(max_triangles), creases_(std::move(creases)) {
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
       triangles_.push_back({mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]});
       alive_.push_back(true);
@@ -66,7 +74,7 @@ class EdgeBisection {
     const EdgeKey key = edge_key(a, b);
     auto [entry, inserted] = edge_triangles_.try_emplace(key);
     entry->second.push_back(triangle);
-    if (inserted) {
+    if (inserted && (!creases_ || creases_->contains(key))) {
       const double length = length_m(a, b);
       if (length > max_edge_m_) queue_.push({length, key});
     }
@@ -115,6 +123,7 @@ class EdgeBisection {
     }
     const std::uint32_t first = v[c], second = v[(c + 1) % 3], opposite = v[(c + 2) % 3];
     const std::uint32_t middle = midpoint(first, second);
+    if (creases_) creases_->insert({edge_key(first, middle), edge_key(middle, second)});
     // Both halves keep the parent's corner order, hence its orientation.
     alive_[t] = false;
     triangles_.push_back({first, middle, opposite});
@@ -134,17 +143,188 @@ class EdgeBisection {
   std::unordered_map<EdgeKey, std::vector<std::uint32_t>> edge_triangles_;
   std::unordered_map<EdgeKey, std::uint32_t> midpoints_;
   std::priority_queue<QueuedEdge> queue_;
+  std::optional<EdgeSet> creases_;  // nullopt: every edge may be split
 };
+
+void require_positive(double value, const char* name) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    throw Error(std::string(name) + " must be > 0, got " + std::to_string(value));
+  }
+}
+
+// Triangle t's corners with vertices of equal position merged, so that the two sides of a
+// UV or normal seam see each other as neighbours.
+std::vector<std::array<std::uint32_t, 3>> welded_triangles(const Mesh& mesh) {
+  std::map<std::array<float, 3>, std::uint32_t> first_at;
+  std::vector<std::uint32_t> weld(mesh.positions.size());
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const Eigen::Vector3f& p = mesh.positions[v];
+    weld[v] = first_at.try_emplace({p.x(), p.y(), p.z()}, static_cast<std::uint32_t>(v)).first->second;
+  }
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    triangles.push_back({weld[mesh.indices[t]], weld[mesh.indices[t + 1]], weld[mesh.indices[t + 2]]});
+  }
+  return triangles;
+}
+
+Eigen::Vector3d face_normal(const Mesh& mesh, const std::array<std::uint32_t, 3>& v) {
+  const Eigen::Vector3d a = mesh.positions[v[0]].cast<double>();
+  return (mesh.positions[v[1]].cast<double>() - a).cross(mesh.positions[v[2]].cast<double>() - a);
+}
+
+// An edge with two triangles whose normals are within the angle is smooth; every other
+// edge (one triangle, several, or a degenerate one) is a crease.
+bool is_crease(const Mesh& mesh, const std::vector<std::array<std::uint32_t, 3>>& triangles,
+               const std::vector<std::uint32_t>& incident, double cos_crease_angle) {
+  if (incident.size() != 2) return true;
+  const Eigen::Vector3d n0 = face_normal(mesh, triangles[incident[0]]);
+  const Eigen::Vector3d n1 = face_normal(mesh, triangles[incident[1]]);
+  const double norms = n0.norm() * n1.norm();
+  return !(norms > 0.0) || n0.dot(n1) < cos_crease_angle * norms;
+}
+
+// The mesh's own (unwelded) edges that lie on a crease or boundary of the welded surface.
+EdgeSet find_creases(const Mesh& mesh, double crease_angle_rad) {
+  const std::vector<std::array<std::uint32_t, 3>> welded = welded_triangles(mesh);
+  std::unordered_map<EdgeKey, std::vector<std::uint32_t>> incident;
+  for (std::uint32_t t = 0; t < welded.size(); ++t) {
+    for (int c = 0; c < 3; ++c) incident[edge_key(welded[t][c], welded[t][(c + 1) % 3])].push_back(t);
+  }
+  const double cos_crease_angle = std::cos(crease_angle_rad);
+  EdgeSet creases;
+  for (std::uint32_t t = 0; t < welded.size(); ++t) {
+    for (int c = 0; c < 3; ++c) {
+      const std::vector<std::uint32_t>& sides = incident[edge_key(welded[t][c], welded[t][(c + 1) % 3])];
+      if (is_crease(mesh, welded, sides, cos_crease_angle)) {
+        creases.insert(edge_key(mesh.indices[3 * t + c], mesh.indices[3 * t + (c + 1) % 3]));
+      }
+    }
+  }
+  return creases;
+}
+
+// Where a segment lies in the working volume: the polar angles of its midpoint's
+// direction (off the camera axis, around it) and of its orientation.
+struct Placement {
+  std::array<double, 4> angles_rad;  // direction off-axis, around; orientation polar, azimuth
+};
+
+Eigen::Vector3d unit_vector(double polar_rad, double azimuth_rad) {
+  return {std::sin(polar_rad) * std::cos(azimuth_rad), std::sin(polar_rad) * std::sin(azimuth_rad),
+          std::cos(polar_rad)};
+}
+
+std::optional<double> sagitta_at(const PixelProjection& project, const Placement& placement, double distance_m,
+                                 double length_m) {
+  const std::array<double, 4>& a = placement.angles_rad;
+  const Eigen::Vector3d middle = distance_m * unit_vector(a[0], a[1]);
+  const Eigen::Vector3d half = 0.5 * length_m * unit_vector(a[2], a[3]);
+  return projected_sagitta_px(project, middle - half, middle + half);
+}
+
+// Compass search from `start` for a larger sagitta. The largest lies where the lens bends
+// most, at the rim of the view, and there it changes quickly between grid samples.
+double refine_worst_sagitta(const PixelProjection& project, Placement best, double worst_px, double distance_m,
+                            double length_m) {
+  const double degree = std::numbers::pi / 180.0;
+  std::array<double, 4> step{0.5 * degree, 5.0 * degree, 5.0 * degree, 5.0 * degree};
+  for (int round = 0; round < 1000 && step[0] > 1e-4 * degree; ++round) {
+    bool improved = false;
+    for (std::size_t k = 0; k < 4; ++k) {
+      for (const double sign : {-1.0, 1.0}) {
+        Placement trial = best;
+        trial.angles_rad[k] += sign * step[k];
+        const std::optional<double> sagitta = sagitta_at(project, trial, distance_m, length_m);
+        if (sagitta && *sagitta > worst_px) {
+          worst_px = *sagitta;
+          best = trial;
+          improved = true;
+        }
+      }
+    }
+    if (!improved) {
+      for (double& s : step) s *= 0.5;
+    }
+  }
+  return worst_px;
+}
+
+// The worst sagitta of segments of length_m centred at distance_m, over those that
+// project of a grid of placements, refined around the grid's worst; throws when none
+// projects. The grid: directions 1 deg apart off the camera axis and 10 deg around it (an
+// Azure Kinect's lens is radial but for tiny tangential terms), each in 64 orientations
+// spread evenly over the half sphere (a Fibonacci lattice; a segment and its reverse are
+// the same).
+double worst_sagitta_px(const PixelProjection& project, double distance_m, double length_m) {
+  constexpr int kOrientations = 64;
+  const double degree = std::numbers::pi / 180.0;
+  const double golden_angle = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  std::optional<double> worst;
+  Placement worst_at{};
+  for (int off_axis = 0; off_axis < 90; ++off_axis) {
+    for (int around = 0; around < 36; ++around) {
+      for (int i = 0; i < kOrientations; ++i) {
+        const Placement placement{{(off_axis + 0.5) * degree, around * 10.0 * degree,
+                                   std::acos((i + 0.5) / kOrientations), i * golden_angle}};
+        const std::optional<double> sagitta = sagitta_at(project, placement, distance_m, length_m);
+        if (sagitta && *sagitta > worst.value_or(-1.0)) {
+          worst = sagitta;
+          worst_at = placement;
+        }
+      }
+    }
+  }
+  if (!worst) {
+    throw Error("no segment of " + std::to_string(length_m) + " m at " + std::to_string(distance_m) +
+                " m from the camera projects into its view");
+  }
+  return refine_worst_sagitta(project, worst_at, *worst, distance_m, length_m);
+}
 
 }  // namespace
 
+std::optional<double> projected_sagitta_px(const PixelProjection& project, const Eigen::Vector3d& a_c,
+                                           const Eigen::Vector3d& b_c) {
+  constexpr int kSteps = 16;
+  const std::optional<Eigen::Vector2d> a_px = project(a_c);
+  const std::optional<Eigen::Vector2d> b_px = project(b_c);
+  if (!a_px || !b_px) return std::nullopt;
+  const Eigen::Vector2d chord = *b_px - *a_px;
+  const double chord_px = chord.norm();
+  double sagitta = 0.0;
+  for (int step = 1; step < kSteps; ++step) {
+    const std::optional<Eigen::Vector2d> p_px = project(a_c + (b_c - a_c) * (double(step) / kSteps));
+    if (!p_px) return std::nullopt;
+    const Eigen::Vector2d offset = *p_px - *a_px;
+    // A segment along its ray projects to a point: then the deviation is from that point.
+    const double distance = chord_px > 0.0 ? std::abs(chord.x() * offset.y() - chord.y() * offset.x()) / chord_px
+                                           : offset.norm();
+    sagitta = std::max(sagitta, distance);
+  }
+  return sagitta;
+}
+
+double max_crease_edge_for_sagitta(const PixelProjection& project, double nearest_distance_m,
+                                   double max_sagitta_px) {
+  require_positive(nearest_distance_m, "the nearest working distance (m)");
+  require_positive(max_sagitta_px, "the maximum sagitta (pixels)");
+  // Longer segments at that distance span a large part of the view, where a bound on
+  // edges is no longer about the lens's curvature.
+  const double longest_m = nearest_distance_m;
+  if (worst_sagitta_px(project, nearest_distance_m, longest_m) <= max_sagitta_px) return longest_m;
+  double length_m = 0.01 * longest_m;  // short enough for the quadratic law to hold
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    const double sagitta = worst_sagitta_px(project, nearest_distance_m, length_m);
+    if (std::abs(sagitta - max_sagitta_px) < 1e-3 * max_sagitta_px) break;
+    length_m = std::min(longest_m, length_m * std::sqrt(max_sagitta_px / sagitta));
+  }
+  while (worst_sagitta_px(project, nearest_distance_m, length_m) > max_sagitta_px) length_m *= 0.99;
+  return length_m;
+}
+
 double max_edge_length_for_camera(double angular_resolution_rad_per_px, double nearest_distance_m,
                                   double max_edge_px) {
-  const auto require_positive = [](double value, const char* name) {
-    if (!(value > 0.0) || !std::isfinite(value)) {
-      throw Error(std::string(name) + " must be > 0, got " + std::to_string(value));
-    }
-  };
   require_positive(angular_resolution_rad_per_px, "the angular resolution (rad/pixel)");
   require_positive(nearest_distance_m, "the nearest working distance (m)");
   require_positive(max_edge_px, "the maximum projected edge length (pixels)");
@@ -159,12 +339,30 @@ Mesh subdivide_long_edges(const Mesh& mesh, const SubdivisionOptions& options) {
                 std::to_string(options.max_edge_m));
   }
   check_mesh(mesh, "subdivision input");
-  return EdgeBisection(mesh, options).run();
+  return EdgeBisection(mesh, options.max_edge_m, options.max_triangles).run();
 }
 
 Model subdivide_long_edges(const Model& model, const SubdivisionOptions& options) {
   Model subdivided;
   for (const Mesh& mesh : model.meshes) subdivided.meshes.push_back(subdivide_long_edges(mesh, options));
+  return subdivided;
+}
+
+Mesh subdivide_creases(const Mesh& mesh, const CreaseSubdivisionOptions& options) {
+  require_positive(options.max_crease_edge_m, "the maximum crease edge length for subdivision (m)");
+  if (!(options.crease_angle_rad >= 0.0) || !(options.crease_angle_rad <= std::numbers::pi)) {
+    throw Error("the crease angle for subdivision must be in [0, pi] rad, got " +
+                std::to_string(options.crease_angle_rad));
+  }
+  check_mesh(mesh, "subdivision input");
+  return EdgeBisection(mesh, options.max_crease_edge_m, options.max_triangles,
+                       find_creases(mesh, options.crease_angle_rad))
+      .run();
+}
+
+Model subdivide_creases(const Model& model, const CreaseSubdivisionOptions& options) {
+  Model subdivided;
+  for (const Mesh& mesh : model.meshes) subdivided.meshes.push_back(subdivide_creases(mesh, options));
   return subdivided;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <random>
 
 #include "mesh/mesh_test_support.hpp"
 #include "vkloco/error.hpp"
@@ -151,6 +152,193 @@ TEST(Subdivision, RefusesABoundThatWouldExhaustMemory) {
   EXPECT_THAT([] { subdivide_long_edges(closed_box({0, 0, 0}, {1, 1, 1}), {.max_edge_m = 1e-4, .max_triangles = 100000}); },
               ::testing::ThrowsMessage<Error>(::testing::HasSubstr("would exceed 100000 triangles")));
   EXPECT_THROW(subdivide_long_edges(closed_box({0, 0, 0}, {1, 1, 1}), {.max_edge_m = 0.0}), Error);
+}
+
+// A radial barrel lens, u = f x (1 + k r^2) + c with r^2 = x^2 + y^2 of the normalized
+// point, seeing up to r = 1 (45 deg off axis): strong enough to bend lines by pixels.
+PixelProjection barrel_lens(double k) {
+  return [k](const Eigen::Vector3d& p) -> std::optional<Eigen::Vector2d> {
+    if (p.z() <= 0.0) return std::nullopt;
+    const Eigen::Vector2d xy = p.head<2>() / p.z();
+    const double r2 = xy.squaredNorm();
+    if (r2 > 1.0) return std::nullopt;
+    return Eigen::Vector2d(256.0, 256.0) + 250.0 * (1.0 + k * r2) * xy;
+  };
+}
+
+// An edge with other than two triangles, or whose two triangles' normals differ by more
+// than 1 deg, welded by position as the renderer sees the surface.
+std::vector<double> crease_edge_lengths(const Mesh& mesh) {
+  std::map<std::pair<std::array<float, 3>, std::array<float, 3>>, std::vector<Eigen::Vector3d>> normals;
+  const auto key = [](const Eigen::Vector3f& p) { return std::array<float, 3>{p.x(), p.y(), p.z()}; };
+  for (std::size_t t = 0; t < mesh.indices.size(); t += 3) {
+    const Eigen::Vector3d a = mesh.positions[mesh.indices[t]].cast<double>();
+    const Eigen::Vector3d n = (mesh.positions[mesh.indices[t + 1]].cast<double>() - a)
+                                  .cross(mesh.positions[mesh.indices[t + 2]].cast<double>() - a)
+                                  .normalized();
+    for (int c = 0; c < 3; ++c) {
+      auto p = key(mesh.positions[mesh.indices[t + c]]);
+      auto q = key(mesh.positions[mesh.indices[t + (c + 1) % 3]]);
+      if (q < p) std::swap(p, q);
+      normals[{p, q}].push_back(n);
+    }
+  }
+  std::vector<double> lengths;
+  for (const auto& [edge, sides] : normals) {
+    if (sides.size() == 2 && sides[0].dot(sides[1]) >= std::cos(std::numbers::pi / 180.0)) continue;
+    lengths.push_back((Eigen::Vector3f(edge.first.data()) - Eigen::Vector3f(edge.second.data())).cast<double>().norm());
+  }
+  return lengths;
+}
+
+double longest(const std::vector<double>& lengths) { return *std::max_element(lengths.begin(), lengths.end()); }
+
+// The side wall of a cylinder (radius 0.5 m, 1 m long) with `sides` flat facets, open at
+// both ends.
+Mesh faceted_tube(int sides) {
+  Mesh tube;
+  tube.name = "tube";
+  for (int i = 0; i < sides; ++i) {
+    const double angle = 2.0 * std::numbers::pi * i / sides;
+    const float x = float(0.5 * std::cos(angle)), y = float(0.5 * std::sin(angle));
+    tube.positions.emplace_back(x, y, 0.0f);
+    tube.positions.emplace_back(x, y, 1.0f);
+  }
+  for (int i = 0; i < sides; ++i) {
+    const auto a = std::uint32_t(2 * i), b = std::uint32_t(2 * ((i + 1) % sides));
+    tube.indices.insert(tube.indices.end(), {a, b, b + 1, a, b + 1, a + 1});
+  }
+  compute_normals(tube);
+  return tube;
+}
+
+TEST(CreaseSubdivision, SagittaThroughABarrelLensIsFocalTimesKTimesHeightTimesHalfLengthSquared) {
+  // The line y = y0, x in [-a, a] at z = 1 images to v = f y0 (1 + k (x^2 + y0^2)): its
+  // chord lies at the ends' v, its middle f k y0 a^2 pixels away.
+  const double k = 0.2, y0 = 0.3, a = 0.25;
+  const std::optional<double> sagitta = projected_sagitta_px(barrel_lens(k), {-a, y0, 1.0}, {a, y0, 1.0});
+  ASSERT_TRUE(sagitta.has_value());
+  EXPECT_NEAR(*sagitta, 250.0 * k * y0 * a * a, 1e-9);
+  EXPECT_NEAR(*projected_sagitta_px(barrel_lens(k), {-a, 0.0, 1.0}, {a, 0.0, 1.0}), 0.0, 1e-12)
+      << "a line through the centre of a radial lens stays straight";
+  EXPECT_FALSE(projected_sagitta_px(barrel_lens(k), {0.0, 0.0, 1.0}, {2.0, 0.0, 1.0}).has_value())
+      << "the segment leaves the view";
+}
+
+TEST(CreaseSubdivision, APinholeKeepsLinesStraightSoOnlyTheNearestDistanceBoundsTheLength) {
+  EXPECT_EQ(max_crease_edge_for_sagitta(barrel_lens(0.0), 0.5, 0.5), 0.5);
+}
+
+TEST(CreaseSubdivision, AllowedLengthGrowsInProportionToTheNearestDistance) {
+  const double near_m = max_crease_edge_for_sagitta(barrel_lens(0.2), 0.5, 0.5);
+  const double far_m = max_crease_edge_for_sagitta(barrel_lens(0.2), 1.0, 0.5);
+  EXPECT_LT(near_m, 0.1);
+  EXPECT_NEAR(far_m / near_m, 2.0, 0.04);  // both searches stop within 1 %
+}
+
+TEST(CreaseSubdivision, SegmentsOfTheDerivedLengthBendAtMostTheBoundAnywhereInTheVolume) {
+  const PixelProjection lens = barrel_lens(0.2);
+  const double nearest_m = 0.5, bound_px = 0.5;
+  const double length_m = max_crease_edge_for_sagitta(lens, nearest_m, bound_px);
+  std::mt19937 random(7);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> range(nearest_m, 3.0 * nearest_m);
+  double worst_px = 0.0, worst_longer_px = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const Eigen::Vector3d middle = range(random) * Eigen::Vector3d(normal(random), normal(random), 2.0).normalized();
+    const Eigen::Vector3d along = Eigen::Vector3d(normal(random), normal(random), normal(random)).normalized();
+    const auto sagitta = projected_sagitta_px(lens, middle - 0.5 * length_m * along, middle + 0.5 * length_m * along);
+    const auto longer = projected_sagitta_px(lens, middle - 0.75 * length_m * along, middle + 0.75 * length_m * along);
+    if (sagitta) worst_px = std::max(worst_px, *sagitta);
+    if (longer) worst_longer_px = std::max(worst_longer_px, *longer);
+  }
+  EXPECT_LE(worst_px, bound_px);
+  EXPECT_GT(worst_longer_px, bound_px) << "the bound is tight: half as long again bends more";
+}
+
+TEST(CreaseSubdivision, SplitsTheOutlineOfAPlaneButNotItsInterior) {
+  // A 1 m square of two triangles: each side needs 16 pieces of <= 0.1 m, 15 splits, and
+  // each split of a boundary edge adds one triangle; the diagonal stays whole.
+  Mesh square;
+  square.name = "square";
+  square.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  square.indices = {0, 1, 2, 0, 2, 3};
+  compute_normals(square);
+  const Mesh output = subdivide_creases(square, {.max_crease_edge_m = 0.1});
+  EXPECT_EQ(triangle_count(output), 2u + 4u * 15u);
+  EXPECT_LE(longest(crease_edge_lengths(output)), 0.1);
+  EXPECT_NEAR(longest_edge(output), std::sqrt(2.0), 1e-6);
+  EXPECT_NEAR(surface_area(output), 1.0, 1e-6);
+}
+
+TEST(CreaseSubdivision, BoundsCreasesOfAClosedBoxWithFarFewerTrianglesThanEveryEdge) {
+  const Mesh input = closed_box({0, 0, 0}, {1.33f, 0.4f, 0.7f});
+  const Mesh creases = subdivide_creases(input, {.max_crease_edge_m = 0.05});
+  const Mesh every_edge = subdivide_long_edges(input, {.max_edge_m = 0.05});
+  EXPECT_LE(longest(crease_edge_lengths(creases)), 0.05);
+  EXPECT_GT(longest(crease_edge_lengths(creases)), 0.025);  // nothing split that did not need it
+  EXPECT_GT(longest_edge(creases), 0.05) << "edges inside the faces are left long";
+  EXPECT_LT(5 * triangle_count(creases), triangle_count(every_edge));
+}
+
+TEST(CreaseSubdivision, PreservesAreaBoundingBoxAndPlanes) {
+  const Mesh input = closed_box({-0.5f, 0, 0.1f}, {0.83f, 0.4f, 0.8f});
+  const Mesh output = subdivide_creases(input, {.max_crease_edge_m = 0.03});
+  EXPECT_NEAR(surface_area(output), surface_area(input), 1e-6 * surface_area(input));
+  EXPECT_TRUE(bounding_box(output).isApprox(bounding_box(input)));
+  // New vertices lie on the box's edges: two coordinates sit on face planes.
+  for (const Eigen::Vector3f& p : output.positions) {
+    const int on_planes = (p.x() == -0.5f || p.x() == 0.83f) + (p.y() == 0.0f || p.y() == 0.4f) +
+                          (p.z() == 0.1f || p.z() == 0.8f);
+    EXPECT_GE(on_planes, 2) << p.transpose();
+  }
+}
+
+TEST(CreaseSubdivision, KeepsAClosedManifoldClosedWithoutCracks) {
+  const Mesh output = subdivide_creases(closed_box({0, 0, 0}, {1, 0.5f, 0.3f}), {.max_crease_edge_m = 0.07});
+  const auto uses = edge_uses(output);
+  for (const auto& [edge, count] : uses) ASSERT_EQ(count, 2) << "an open or non-manifold edge";
+  const long vertices = static_cast<long>(output.positions.size());
+  const long edges = static_cast<long>(uses.size());
+  const long faces = static_cast<long>(triangle_count(output));
+  EXPECT_EQ(vertices - edges + faces, 2);
+}
+
+TEST(CreaseSubdivision, SplitsSeamEdgesTheSameWayOnBothSidesAndInterpolatesUvs) {
+  const Mesh output = subdivide_creases(box_with_seams({1, 0.5f, 0.3f}), {.max_crease_edge_m = 0.07});
+  for (const auto& [edge, count] : edge_uses(output)) ASSERT_EQ(count, 2) << "a crack along a seam";
+  EXPECT_LE(longest(crease_edge_lengths(output)), 0.07);
+  ASSERT_EQ(output.uvs.size(), output.positions.size());
+  for (std::size_t v = 0; v < output.positions.size(); ++v) {
+    EXPECT_NEAR(output.uvs[v].x(), output.positions[v].x(), 1e-6f);
+    EXPECT_NEAR(output.uvs[v].y(), output.positions[v].y(), 1e-6f);
+  }
+}
+
+TEST(CreaseSubdivision, TheDihedralAngleDecidesWhatIsACrease) {
+  // Facets of a 400-sided tube meet at 0.9 deg, of a 200-sided one at 1.8 deg; the rims'
+  // boundary edges (8 and 16 mm) are short already.
+  const Mesh smooth = faceted_tube(400);
+  EXPECT_EQ(subdivide_creases(smooth, {.max_crease_edge_m = 0.1}).indices, smooth.indices);
+  // A 1 m facet edge needs 16 pieces of <= 0.1 m: 15 splits, each adding one triangle on
+  // either side.
+  const Mesh faceted = faceted_tube(200);
+  EXPECT_EQ(triangle_count(subdivide_creases(faceted, {.max_crease_edge_m = 0.1})), 400u + 200u * 15u * 2u);
+  const CreaseSubdivisionOptions finer{.max_crease_edge_m = 0.1, .crease_angle_rad = 0.5 * std::numbers::pi / 180.0};
+  EXPECT_EQ(triangle_count(subdivide_creases(smooth, finer)), 800u + 400u * 15u * 2u);
+}
+
+TEST(CreaseSubdivision, RejectsBadOptionsAndCamerasThatSeeNothing) {
+  const Mesh box = closed_box({0, 0, 0}, {1, 1, 1});
+  EXPECT_THROW(subdivide_creases(box, {.max_crease_edge_m = 0.0}), Error);
+  EXPECT_THROW(subdivide_creases(box, {.max_crease_edge_m = 0.1, .crease_angle_rad = -0.1}), Error);
+  EXPECT_THAT([&] { subdivide_creases(box, {.max_crease_edge_m = 1e-5, .max_triangles = 1000}); },
+              ::testing::ThrowsMessage<Error>(::testing::HasSubstr("would exceed 1000 triangles")));
+  EXPECT_THROW(max_crease_edge_for_sagitta(barrel_lens(0.2), 0.0, 0.5), Error);
+  EXPECT_THROW(max_crease_edge_for_sagitta(barrel_lens(0.2), 0.5, -1.0), Error);
+  const PixelProjection blind = [](const Eigen::Vector3d&) -> std::optional<Eigen::Vector2d> { return std::nullopt; };
+  EXPECT_THAT([&] { max_crease_edge_for_sagitta(blind, 0.5, 0.5); },
+              ::testing::ThrowsMessage<Error>(::testing::HasSubstr("projects into its view")));
 }
 
 }  // namespace
