@@ -14,16 +14,17 @@ function(vkloco_engine_module name)
                                        PRIVATE vkloco_warnings ${ARG_PRIVATE_DEPS})
 endfunction()
 
+vkloco_engine_module(files)
 vkloco_engine_module(camera
   PUBLIC_DEPS Eigen3::Eigen vkloco_shader_layouts
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS vkloco_files nlohmann_json::nlohmann_json)
 vkloco_engine_module(gpu
   PUBLIC_DEPS
   PRIVATE_DEPS Vulkan::Vulkan vkloco_shaders spdlog::spdlog)
 target_compile_definitions(vkloco_gpu PRIVATE
   VULKAN_HPP_NO_CONSTRUCTORS
   VKLOCO_VALIDATION_DEFAULT=$<BOOL:${VKLOCO_VALIDATION_DEFAULT}>)
-vkloco_engine_module(mesh PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS TinyGLTF::TinyGLTF draco::draco PNG::PNG nlohmann_json::nlohmann_json)
+vkloco_engine_module(mesh PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS vkloco_files TinyGLTF::TinyGLTF draco::draco PNG::PNG nlohmann_json::nlohmann_json)
 
 vkloco_engine_module(render
   PUBLIC_DEPS vkloco_camera vkloco_gpu Eigen3::Eigen
@@ -33,11 +34,11 @@ vkloco_engine_module(track
   PUBLIC_DEPS vkloco_render vkloco_mesh vkloco_camera vkloco_gpu Eigen3::Eigen
   PRIVATE_DEPS vkloco_shader_layouts)
 
-vkloco_engine_module(io PUBLIC_DEPS vkloco_camera Eigen3::Eigen PRIVATE_DEPS PNG::PNG)
+vkloco_engine_module(io PUBLIC_DEPS vkloco_camera vkloco_files Eigen3::Eigen PRIVATE_DEPS PNG::PNG)
 vkloco_engine_module(sensor
   PUBLIC_DEPS vkloco_render vkloco_mesh vkloco_camera vkloco_gpu vkloco_io Eigen3::Eigen
   PRIVATE_DEPS vkloco_shader_layouts)
 
 add_library(vkloco_engine INTERFACE)
-target_link_libraries(vkloco_engine INTERFACE vkloco_camera vkloco_gpu vkloco_render vkloco_track vkloco_mesh vkloco_io vkloco_sensor)
+target_link_libraries(vkloco_engine INTERFACE vkloco_files vkloco_camera vkloco_gpu vkloco_render vkloco_track vkloco_mesh vkloco_io vkloco_sensor)
 add_library(vkloco::engine ALIAS vkloco_engine)

@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <random>
 #include <string>
 #include <system_error>
 
@@ -15,6 +13,7 @@
 #include "rigid_transform.hpp"
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/error.hpp"
+#include "vkloco/files/files.hpp"
 
 namespace vkloco::camera {
 namespace {
@@ -163,34 +162,6 @@ void append_text(std::string& text, const ordered_json& json, const std::string&
   text += indent + (json.is_object() ? "}" : "]");
 }
 
-std::filesystem::path temporary_path_beside(const std::filesystem::path& path) {
-  std::random_device random;
-  return path.parent_path() /
-         ("." + path.filename().string() + ".tmp-" + std::to_string(random()));
-}
-
-void write_text_atomically(const std::string& text, const std::filesystem::path& path) {
-  const std::filesystem::path temporary = temporary_path_beside(path);
-  {
-    std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
-    if (!stream) throw Error("cannot create a temporary file in its folder");
-    stream << text;
-    stream.flush();
-    if (!stream) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      throw Error("cannot write the temporary file " + temporary.string());
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw Error("cannot replace the file: " + error.message());
-  }
-}
-
 }  // namespace
 
 Calibration read_calibration(const std::filesystem::path& path) {
@@ -204,12 +175,12 @@ Calibration read_calibration(const std::filesystem::path& path) {
 }
 
 void write_calibration(const Calibration& calibration, const std::filesystem::path& path) {
+  std::string text;
   with_file_name(path, [&] {
     check_calibration(calibration);
-    std::string text;
     append_text(text, calibration_json(calibration), "");
-    write_text_atomically(text + "\n", path);
   });
+  files::write_file_atomically(path, text + "\n");
 }
 
 }  // namespace vkloco::camera

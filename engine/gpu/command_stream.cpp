@@ -152,6 +152,23 @@ void CommandStream::copy(const Image& src, const Buffer& dst) {
   record_copy_from_image(impl_->commands, *src.impl(), *dst.impl()->buffer);
 }
 
+void CommandStream::copy(const Image& src, const Buffer& dst, const Rect& rect) {
+  require(impl_->recording && !impl_->rendering, "copy() outside a recording or inside rendering");
+  require(dst.size_bytes() >= src.size_bytes(), "buffer smaller than the image copied into it");
+  require(rect.x + rect.width <= src.width() && rect.y + rect.height <= src.height(), "copy rectangle outside the image");
+  if (rect.width == 0 || rect.height == 0) return;
+  const Image::Impl& image = *src.impl();
+  vk::BufferImageCopy region = whole_image_copy(image);
+  region.bufferOffset = (std::size_t{rect.y} * image.width + rect.x) * bytes_per_pixel(image.format);
+  region.bufferRowLength = image.width;
+  region.imageOffset = vk::Offset3D{std::int32_t(rect.x), std::int32_t(rect.y), 0};
+  region.imageExtent = vk::Extent3D{rect.width, rect.height, 1};
+  record_layout_change(impl_->commands, image, vk::ImageLayout::eGeneral, vk::ImageLayout::eTransferSrcOptimal);
+  impl_->commands.copyImageToBuffer(*image.image, vk::ImageLayout::eTransferSrcOptimal,
+                                    *dst.impl()->buffer, region);
+  record_layout_change(impl_->commands, image, vk::ImageLayout::eTransferSrcOptimal, vk::ImageLayout::eGeneral);
+}
+
 void CommandStream::fill(const Buffer& dst, std::uint32_t value) {
   require(impl_->recording && !impl_->rendering, "fill() outside a recording or inside rendering");
   impl_->commands.fillBuffer(*dst.impl()->buffer, 0, VK_WHOLE_SIZE, value);
@@ -199,7 +216,11 @@ void CommandStream::begin_rendering(const RenderTarget& target) {
              .loadOp = vk::AttachmentLoadOp::eClear, .storeOp = vk::AttachmentStoreOp::eStore,
              .clearValue = vk::ClearValue{.depthStencil = {target.clear_depth, 0}}};
   }
-  const vk::Rect2D area{{0, 0}, {first->width(), first->height()}};
+  const Rect whole{0, 0, first->width(), first->height()};
+  const Rect r = target.area.value_or(whole);
+  require(r.x + r.width <= first->width() && r.y + r.height <= first->height() && r.width > 0 && r.height > 0,
+          "render area outside the target images or empty");
+  const vk::Rect2D area{{std::int32_t(r.x), std::int32_t(r.y)}, {r.width, r.height}};
   impl_->commands.beginRendering(vk::RenderingInfo{
       .renderArea = area, .layerCount = 1,
       .colorAttachmentCount = static_cast<std::uint32_t>(colors.size()),

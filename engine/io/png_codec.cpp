@@ -7,7 +7,7 @@
 #include <cstring>
 #include <string>
 
-#include "file_io.hpp"
+#include "vkloco/files/files.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/io/image.hpp"
 
@@ -181,15 +181,18 @@ std::string encode_color_png(const ColorImage& image, int compression_level) {
 }
 
 void write_depth_png(const std::filesystem::path& path, const DepthImage& image, int compression_level) {
-  naming_file(path, [&] { write_file_atomically(path, encode_depth_png(image, compression_level)); });
+  // Encoding errors get the file's name; write errors already carry it.
+  const std::string bytes = naming_file(path, [&] { return encode_depth_png(image, compression_level); });
+  files::write_file_atomically(path, bytes);
 }
 
 void write_color_png(const std::filesystem::path& path, const ColorImage& image, int compression_level) {
-  naming_file(path, [&] { write_file_atomically(path, encode_color_png(image, compression_level)); });
+  const std::string bytes = naming_file(path, [&] { return encode_color_png(image, compression_level); });
+  files::write_file_atomically(path, bytes);
 }
 
 DepthImage read_depth_png(const std::filesystem::path& path) {
-  const std::string bytes = read_file_bytes(path);
+  const std::string bytes = files::read_file_bytes(path);
   return naming_file(path, [&] {
     const Decoded d = decode(bytes, true);
     if (d.file_color_type != PNG_COLOR_TYPE_GRAY || d.file_bit_depth != 16) {
@@ -203,7 +206,7 @@ DepthImage read_depth_png(const std::filesystem::path& path) {
 }
 
 ColorImage read_color_png(const std::filesystem::path& path) {
-  const std::string bytes = read_file_bytes(path);
+  const std::string bytes = files::read_file_bytes(path);
   return naming_file(path, [&] {
     const Decoded d = decode(bytes, false);
     ColorImage image{.width = d.width, .height = d.height, .channels = d.channels};

@@ -1,6 +1,6 @@
 #include <algorithm>
 
-#include "file_io.hpp"
+#include "vkloco/files/files.hpp"
 #include "text_lines.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/io/sequence.hpp"
@@ -76,7 +76,7 @@ SequenceWriter SequenceWriter::create(const fs::path& folder, const camera::Cali
 }
 
 void SequenceWriter::write_file(const fs::path& relative, const std::string& bytes) {
-  write_file_atomically(folder_ / relative, bytes);
+  files::write_file_atomically(folder_ / relative, bytes);
   bytes_written_ += bytes.size();
 }
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "file_io.hpp"
+#include "vkloco/files/files.hpp"
 #include "vkloco/error.hpp"
 
 namespace vkloco::io {
@@ -28,7 +28,7 @@ std::vector<std::string> split_fields(std::string_view line) {
 TextFile TextFile::read(const std::filesystem::path& path) {
   TextFile file;
   file.path_ = path;
-  const std::string bytes = read_file_bytes(path);
+  const std::string bytes = files::read_file_bytes(path);
   std::istringstream stream(bytes);
   std::string line;
   for (int number = 1; std::getline(stream, line); ++number) {

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "file_io.hpp"
+#include "vkloco/files/files.hpp"
 #include "text_lines.hpp"
 #include "vkloco/error.hpp"
 
@@ -42,7 +42,7 @@ void write_tum_trajectory(const std::filesystem::path& path, std::span<const Sta
   for (const StampedPose& p : poses) {
     text += timestamp_text(p.timestamp_s) + " " + tum_pose_text(p.pose) + "\n";
   }
-  write_file_atomically(path, text);
+  files::write_file_atomically(path, text);
 }
 
 std::vector<StampedObjectPose> read_object_poses(const std::filesystem::path& path) {
@@ -65,7 +65,7 @@ void write_object_poses(const std::filesystem::path& path, std::span<const Stamp
     require_no_white_space(p.name);
     text += timestamp_text(p.timestamp_s) + " " + p.name + " " + tum_pose_text(p.c_T_o) + "\n";
   }
-  write_file_atomically(path, text);
+  files::write_file_atomically(path, text);
 }
 
 Eigen::Isometry3d read_pose_file(const std::filesystem::path& path) {
@@ -109,7 +109,7 @@ void write_pose_file(const std::filesystem::path& path, const Eigen::Isometry3d&
     std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g\n", m(r, 0), m(r, 1), m(r, 2), m(r, 3));
     text += line;
   }
-  write_file_atomically(path, text);
+  files::write_file_atomically(path, text);
 }
 
 }  // namespace vkloco::io

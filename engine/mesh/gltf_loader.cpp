@@ -29,7 +29,7 @@ std::string trimmed(std::string text) {
 }
 
 tinygltf::Model parse_gltf(const std::filesystem::path& path, bool binary) {
-  const std::string bytes = without_draco_index_accessors(read_file_bytes(path), binary);
+  const std::string bytes = without_draco_index_accessors(files::read_file_bytes(path, "model file"), binary);
   const std::string base_dir = path.parent_path().string();
   tinygltf::TinyGLTF parser;
   tinygltf::Model gltf;

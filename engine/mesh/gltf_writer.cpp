@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "draco_codec.hpp"
-#include "file_io.hpp"
+#include "vkloco/files/files.hpp"
 #include "png_encoder.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/mesh/write_gltf.hpp"
@@ -210,7 +210,7 @@ void write_gltf(const Model& model, const std::filesystem::path& path, const Glt
   if (!writer.WriteGltfSceneToStream(&builder.model(), stream, !binary, binary)) {
     throw Error(path.string() + ": tinygltf could not serialize the model");
   }
-  write_file_atomically(path, stream.str());
+  files::write_file_atomically(path, stream.str());
 }
 
 }  // namespace vkloco::mesh

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "file_io.hpp"
+#include "vkloco/files/files.hpp"
 #include "vkloco/mesh/mesh.hpp"
 
 namespace vkloco::mesh {

@@ -113,7 +113,7 @@ std::uint32_t vertex_for(MeshUnderConstruction& target, const Corner& corner, co
 // matter to depth rendering.
 std::map<std::string, Eigen::Vector4f> read_diffuse_colours(const std::filesystem::path& mtl_path) {
   std::map<std::string, Eigen::Vector4f> colours;
-  const std::string text = read_file_bytes(mtl_path);
+  const std::string text = files::read_file_bytes(mtl_path, "material file");
   const std::string file = mtl_path.string();
   std::istringstream lines(text);
   std::string line;
@@ -144,7 +144,7 @@ Mesh finish_mesh(MeshUnderConstruction& target) {
 }  // namespace
 
 Model load_obj(const std::filesystem::path& path) {
-  const std::string text = read_file_bytes(path);
+  const std::string text = files::read_file_bytes(path, "model file");
   const std::string file = path.string();
   ObjData data;
   std::map<std::string, Eigen::Vector4f> colours;

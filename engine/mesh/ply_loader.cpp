@@ -293,7 +293,7 @@ std::size_t vertex_count(const PlyHeader& header) {
 }  // namespace
 
 Model load_ply(const std::filesystem::path& path) {
-  const std::string bytes = read_file_bytes(path);
+  const std::string bytes = files::read_file_bytes(path, "model file");
   const std::string file = path.string();
   const PlyHeader header = parse_header(bytes, file);
   PlyValueReader reader(std::string_view(bytes).substr(header.data_offset), header.format, file);

@@ -149,12 +149,14 @@ std::uint32_t DepthRenderer::add_mesh(std::span<const Eigen::Vector3f> positions
   return static_cast<std::uint32_t>(s.meshes.size() - 1);
 }
 
-void DepthRenderer::record(gpu::CommandStream& stream, std::span<const MeshInstance> instances) const {
+void DepthRenderer::record(gpu::CommandStream& stream, std::span<const MeshInstance> instances,
+                           std::optional<gpu::Rect> area) const {
   const State& s = *state_;
   stream.begin_rendering({.color = {&s.depth, &s.ids},
                           .clear_color = {{0, 0, 0, 0}, {0, 0, 0, 0}},
                           .depth = &s.z_buffer,
-                          .clear_depth = 1.0f});
+                          .clear_depth = 1.0f,
+                          .area = area});
   for (const MeshInstance& instance : instances) {
     if (instance.mesh >= s.meshes.size()) {
       throw Error("mesh handle " + std::to_string(instance.mesh) + " was not added to the renderer");

@@ -73,13 +73,13 @@ GpuIcp GpuIcp::create(const gpu::Context& context, const IcpKernels& kernels,
   }
   GpuIcp icp(kernels, std::move(levels), results, result_offset);
   for (int l = 0; l < cameras.levels(); ++l) {
-    icp.set_step(l, Eigen::Isometry3d::Identity(), {}, {}, false);
+    icp.set_step(l, Eigen::Isometry3d::Identity(), {}, {}, {}, false);
   }
   return icp;
 }
 
 void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
-                      const IcpOptions& options, bool active) {
+                      const PixelRect& captured_rect, const IcpOptions& options, bool active) {
   Level& l = levels_.at(std::size_t(level));
   const layout::IcpParams params{
       .model_to_captured = to_mat4(model_to_captured),
@@ -87,6 +87,7 @@ void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, con
       .gates = {float(options.delta_d_m), float(std::cos(options.delta_theta_rad)),
                 float(options.robust_scale_m), robust_code(options.robust)},
       .rect = {rect.x0, rect.y0, rect.x1, rect.y1},
+      .captured_rect = {captured_rect.x0, captured_rect.y0, captured_rect.x1, captured_rect.y1},
       .size_active = {std::uint32_t(l.camera.width), std::uint32_t(l.camera.height),
                       active && rect.area() > 0 ? 1u : 0u, 0u}};
   l.params.upload(std::as_bytes(std::span(&params, 1)));

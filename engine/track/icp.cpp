@@ -39,7 +39,7 @@ NormalEquations to_normal_equations(const IcpSums& sums) {
 IcpSums associate_and_reduce(const PyramidLevel& model, const PyramidLevel& captured,
                              const camera::Intrinsics& captured_camera,
                              const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
-                             const IcpOptions& options) {
+                             const PixelRect& captured_rect, const IcpOptions& options) {
   // Float projection, as camera.glsl does, so that both pick the same captured pixels.
   const camera::CameraModel<float> camera(captured_camera);
   const Eigen::Matrix4f T = model_to_captured.matrix().cast<float>();
@@ -56,7 +56,7 @@ IcpSums associate_and_reduce(const PyramidLevel& model, const PyramidLevel& capt
       const auto uv = camera.project(pc);
       if (!uv) continue;
       const int qx = int(std::floor((*uv).x() + 0.5f)), qy = int(std::floor((*uv).y() + 0.5f));
-      if (qx < 0 || qy < 0 || qx >= captured.width || qy >= captured.height) continue;
+      if (!captured_rect.contains(qx, qy)) continue;
       const std::size_t j = std::size_t(qy) * std::size_t(captured.width) + std::size_t(qx);
       const Eigen::Vector4f& vc = captured.vertices[j];
       const Eigen::Vector4f& nc = captured.normals[j];

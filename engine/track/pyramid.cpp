@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <algorithm>
 #include <limits>
 
 #include "track_layout.h"
@@ -12,16 +13,18 @@ namespace {
 
 namespace layout = vkloco::shader_layout;
 
-// The 2 x 2 block average of shaders/track/downsample_depth.comp.
-std::vector<float> downsample(std::span<const float> source, int source_width, int width, int height,
-                              float depth_jump_m) {
+// The 2 x 2 block average of shaders/track/downsample_depth.comp, inside `rect`; source
+// pixels outside `source_rect` count as no depth.
+std::vector<float> downsample(std::span<const float> source, int source_width, const PixelRect& source_rect,
+                              int width, int height, const PixelRect& rect, float depth_jump_m) {
   std::vector<float> out(std::size_t(width) * std::size_t(height), 0.0f);
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    for (int x = rect.x0; x < rect.x1; ++x) {
       float d[4];
       float nearest = 1.0e30f;
       for (int k = 0; k < 4; ++k) {
-        d[k] = source[std::size_t(2 * y + (k >> 1)) * std::size_t(source_width) + std::size_t(2 * x + (k & 1))];
+        const int sx = 2 * x + (k & 1), sy = 2 * y + (k >> 1);
+        d[k] = source_rect.contains(sx, sy) ? source[std::size_t(sy) * std::size_t(source_width) + std::size_t(sx)] : 0.0f;
         if (d[k] > 0.0f) nearest = std::min(nearest, d[k]);
       }
       float sum = 0.0f, count = 0.0f;
@@ -38,8 +41,10 @@ std::vector<float> downsample(std::span<const float> source, int source_width, i
 }
 
 // The vertex and normal maps of shaders/track/vertex_normal.comp.
-void vertex_normal(PyramidLevel& level, const camera::RayTable& rays, float depth_jump_m) {
+void vertex_normal(PyramidLevel& level, const camera::RayTable& rays, const PixelRect& rect,
+                   float depth_jump_m) {
   const auto vertex_at = [&](int x, int y) -> Eigen::Vector4f {
+    if (!rect.contains(x, y)) return Eigen::Vector4f::Zero();
     const float d = level.depth_m[std::size_t(y) * std::size_t(level.width) + std::size_t(x)];
     const auto ray = rays.ray(x, y);
     if (!(d > 0.0f) || !ray) return Eigen::Vector4f::Zero();
@@ -48,12 +53,12 @@ void vertex_normal(PyramidLevel& level, const camera::RayTable& rays, float dept
   const std::size_t count = level.depth_m.size();
   level.vertices.assign(count, Eigen::Vector4f::Zero());
   level.normals.assign(count, Eigen::Vector4f::Zero());
-  for (int y = 0; y < level.height; ++y) {
-    for (int x = 0; x < level.width; ++x) {
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    for (int x = rect.x0; x < rect.x1; ++x) {
       const std::size_t i = std::size_t(y) * std::size_t(level.width) + std::size_t(x);
       const Eigen::Vector4f v = vertex_at(x, y);
       level.vertices[i] = v;
-      if (v.w() == 0.0f || x + 1 >= level.width || y + 1 >= level.height) continue;
+      if (v.w() == 0.0f) continue;
       const Eigen::Vector4f right = vertex_at(x + 1, y), down = vertex_at(x, y + 1);
       if (right.w() == 0.0f || down.w() == 0.0f || std::abs(right.z() - v.z()) > depth_jump_m ||
           std::abs(down.z() - v.z()) > depth_jump_m) {
@@ -67,17 +72,26 @@ void vertex_normal(PyramidLevel& level, const camera::RayTable& rays, float dept
 }
 
 layout::PyramidPush push_for(std::uint32_t width, std::uint32_t height, std::uint32_t source_width,
-                             std::uint32_t source_height, float depth_jump_m) {
+                             std::uint32_t source_height, const PixelRect& rect,
+                             const PixelRect& source_rect, float depth_jump_m) {
   return {.size = {width, height, source_width, source_height},
-          .thresholds = {depth_jump_m, 0.0f, 0.0f, 0.0f}};
+          .thresholds = {depth_jump_m, 0.0f, 0.0f, 0.0f},
+          .rect = {rect.x0, rect.y0, rect.x1, rect.y1},
+          .source_rect = {source_rect.x0, source_rect.y0, source_rect.x1, source_rect.y1}};
 }
 
-std::uint32_t groups_for(std::uint32_t pixels) { return (pixels + 15) / 16; }
+
 
 }  // namespace
 
+PixelRect level_rect(const PixelRect& r, int level, int width, int height) {
+  const int s = 1 << level;
+  return {std::clamp(r.x0 / s, 0, width), std::clamp(r.y0 / s, 0, height),
+          std::clamp((r.x1 + s - 1) / s, 0, width), std::clamp((r.y1 + s - 1) / s, 0, height)};
+}
+
 std::vector<PyramidLevel> build_pyramid(std::span<const float> depth_m, const CameraLevels& cameras,
-                                        const PyramidOptions& options) {
+                                        const PyramidOptions& options, std::optional<PixelRect> rect) {
   const camera::Intrinsics& top = cameras.intrinsics(0);
   if (depth_m.size() != std::size_t(top.width) * std::size_t(top.height)) {
     throw Error("depth image of " + std::to_string(depth_m.size()) + " pixels, expected " +
@@ -85,14 +99,27 @@ std::vector<PyramidLevel> build_pyramid(std::span<const float> depth_m, const Ca
   }
   const auto jump = static_cast<float>(options.depth_jump_m);
   std::vector<PyramidLevel> levels(std::size_t(cameras.levels()));
+  const PixelRect rect0 = rect.value_or(PixelRect{0, 0, top.width, top.height});
   for (int l = 0; l < cameras.levels(); ++l) {
     PyramidLevel& level = levels[std::size_t(l)];
     level.width = cameras.intrinsics(l).width;
     level.height = cameras.intrinsics(l).height;
-    level.depth_m = l == 0 ? std::vector<float>(depth_m.begin(), depth_m.end())
-                           : downsample(levels[std::size_t(l - 1)].depth_m, levels[std::size_t(l - 1)].width,
-                                        level.width, level.height, jump);
-    vertex_normal(level, cameras.rays(l), jump);
+    const PixelRect r = level_rect(rect0, l, level.width, level.height);
+    if (l == 0) {
+      level.depth_m.assign(depth_m.size(), 0.0f);
+      for (int y = r.y0; y < r.y1; ++y) {
+        for (int x = r.x0; x < r.x1; ++x) {
+          const std::size_t i = std::size_t(y) * std::size_t(level.width) + std::size_t(x);
+          level.depth_m[i] = depth_m[i];
+        }
+      }
+    } else {
+      const PyramidLevel& source = levels[std::size_t(l - 1)];
+      level.depth_m = downsample(source.depth_m, source.width,
+                                 level_rect(rect0, l - 1, source.width, source.height), level.width,
+                                 level.height, r, jump);
+    }
+    vertex_normal(level, cameras.rays(l), r, jump);
   }
   return levels;
 }
@@ -130,24 +157,35 @@ GpuPyramid GpuPyramid::create(const gpu::Context& context, const PyramidKernels&
     }
     levels.push_back(std::move(level));
   }
-  return GpuPyramid(kernels, std::move(levels), static_cast<float>(options.depth_jump_m));
+  return GpuPyramid(context, kernels, std::move(levels), static_cast<float>(options.depth_jump_m));
 }
 
-void GpuPyramid::record(gpu::CommandStream& stream) const {
+void GpuPyramid::record(gpu::CommandStream& stream, std::optional<PixelRect> rect) const {
+  const PixelRect rect0 = rect.value_or(PixelRect{0, 0, int(levels_[0].width), int(levels_[0].height)});
+  const auto groups_for = [&](const PixelRect& r) {
+    return std::max(1u, context_.grid_stride_groups(std::uint32_t(std::max(r.area(), 0))));
+  };
+  const auto rect_at = [&](std::size_t l) {
+    return level_rect(rect0, int(l), int(levels_[l].width), int(levels_[l].height));
+  };
   // Downsampling first, level by level; then every level's maps without barriers between.
   for (std::size_t l = 1; l < levels_.size(); ++l) {
     const Level& level = levels_[l];
     const Level& source = levels_[l - 1];
+    const PixelRect r = rect_at(l);
     stream.barrier(gpu::Stage::compute | gpu::Stage::transfer, gpu::Stage::compute);
     stream.dispatch(kernels_.downsample(), *level.downsample_set,
-                    push_for(level.width, level.height, source.width, source.height, depth_jump_m_),
-                    groups_for(level.width), groups_for(level.height));
+                    push_for(level.width, level.height, source.width, source.height, r, rect_at(l - 1), depth_jump_m_),
+                    groups_for(r));
   }
   stream.barrier(gpu::Stage::compute | gpu::Stage::transfer, gpu::Stage::compute);
-  for (const Level& level : levels_) {
+  for (std::size_t l = 0; l < levels_.size(); ++l) {
+    const Level& level = levels_[l];
+    const PixelRect r = rect_at(l);
+    if (r.area() <= 0) continue;
     stream.dispatch(kernels_.vertex_normal(), level.vertex_normal_set,
-                    push_for(level.width, level.height, level.width, level.height, depth_jump_m_),
-                    groups_for(level.width), groups_for(level.height));
+                    push_for(level.width, level.height, level.width, level.height, r, r, depth_jump_m_),
+                    groups_for(r));
   }
 }
 

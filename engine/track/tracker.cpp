@@ -41,10 +41,13 @@ std::vector<Eigen::Vector3d> box_samples(const Eigen::AlignedBox3f& box) {
   return samples;
 }
 
-PixelRect level_rect(const PixelRect& r0, int level, const camera::Intrinsics& at_level) {
-  const int s = 1 << level;
-  return {std::clamp(r0.x0 / s, 0, at_level.width), std::clamp(r0.y0 / s, 0, at_level.height),
-          std::clamp((r0.x1 + s - 1) / s, 0, at_level.width), std::clamp((r0.y1 + s - 1) / s, 0, at_level.height)};
+// Captured pixels around the objects that an ICP step may match: the objects' rectangles
+// grown by the largest expected image motion between frames (the model is rendered at the
+// previous pose), in level-0 pixels.
+constexpr int kCapturedMarginPx = 48;
+
+gpu::Rect to_gpu_rect(const PixelRect& r) {
+  return {std::uint32_t(r.x0), std::uint32_t(r.y0), std::uint32_t(r.x1 - r.x0), std::uint32_t(r.y1 - r.y0)};
 }
 
 void validate(const TrackerOptions& o) {
@@ -91,6 +94,7 @@ struct Tracker::State {
   std::vector<gpu::CommandStream> level_streams;  // recorded once per set of objects
   bool level_streams_recorded = false;
   std::vector<float> depth_m;  // conversion scratch
+  PixelRect captured_rect;     // level 0 captured pixels computed this frame
   FrameTimings timings;        // of the last frame
 
   struct Object {
@@ -107,7 +111,7 @@ struct Tracker::State {
     ObjectEstimate estimate;
     // Per frame:
     bool active = false;
-    PixelRect rect;
+    PixelRect rect;  // level 0 pixels the model can cover
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // rendered camera into captured
     bool failed = false;
   };
@@ -146,22 +150,22 @@ void Tracker::State::record_prepare() {
   s.copy(captured_upload, captured.depth(0), captured_upload.size_bytes());
   s.end_region();
   s.begin_region("captured pyramid");
-  captured.record(s);
+  captured.record(s, captured_rect);
   s.end_region();
   s.begin_region("render");
   for (Object& o : objects) {
-    if (!o.active) continue;
+    if (!o.active || o.rect.area() <= 0) continue;
     const std::vector<render::MeshInstance> instance{{.mesh = 0, .c_T_o = o.estimate.c_T_o}};
-    o.renderer.record(s, instance);
+    o.renderer.record(s, instance, to_gpu_rect(o.rect));
   }
   s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
   for (Object& o : objects) {
-    if (o.active) s.copy(o.renderer.depth_image(), o.model.depth(0));
+    if (o.active && o.rect.area() > 0) s.copy(o.renderer.depth_image(), o.model.depth(0), to_gpu_rect(o.rect));
   }
   s.end_region();
   s.begin_region("model pyramids");
   for (Object& o : objects) {
-    if (o.active) o.model.record(s);
+    if (o.active) o.model.record(s, o.rect);
   }
   s.barrier(gpu::Stage::compute, gpu::Stage::compute);
   for (Object& o : objects) {
@@ -199,7 +203,9 @@ void Tracker::State::run_level(int level, int iterations) {
     bool any = false;
     for (std::size_t i = 0; i < objects.size(); ++i) {
       Object& o = objects[i];
-      o.icp.set_step(level, o.T, level_rect(o.rect, level, cameras.intrinsics(level)), options.icp, moving[i]);
+      const camera::Intrinsics& at = cameras.intrinsics(level);
+      o.icp.set_step(level, o.T, level_rect(o.rect, level, at.width, at.height),
+                     level_rect(captured_rect, level, at.width, at.height), options.icp, moving[i]);
       any = any || moving[i];
     }
     if (!any) return;
@@ -225,7 +231,7 @@ void Tracker::State::run_level(int level, int iterations) {
 
 void Tracker::State::evaluate_and_decide() {
   for (Object& o : objects) {
-    o.icp.set_step(0, o.T, o.rect, options.icp, o.active && !o.failed);
+    o.icp.set_step(0, o.T, o.rect, captured_rect, options.icp, o.active && !o.failed);
   }
   level_streams[0].submit_and_wait();
   ++timings.submissions;
@@ -288,6 +294,7 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
       .prepare_stream = gpu::CommandStream::create(context),
       .level_streams = {},
       .depth_m = std::vector<float>(pixels),
+      .captured_rect = {},
       .timings = {},
       .objects = {}});
   return Tracker(std::move(state));
@@ -355,6 +362,15 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
     o.estimate.iterations = 0;
     if (o.active) o.rect = s.model_rect(o);
   }
+  s.captured_rect = {s.intrinsics.width, s.intrinsics.height, 0, 0};
+  for (const State::Object& o : s.objects) {
+    if (!o.active || o.rect.area() <= 0) continue;
+    s.captured_rect = {std::min(s.captured_rect.x0, o.rect.x0 - kCapturedMarginPx),
+                       std::min(s.captured_rect.y0, o.rect.y0 - kCapturedMarginPx),
+                       std::max(s.captured_rect.x1, o.rect.x1 + kCapturedMarginPx),
+                       std::max(s.captured_rect.y1, o.rect.y1 + kCapturedMarginPx)};
+  }
+  s.captured_rect = level_rect(s.captured_rect, 0, s.intrinsics.width, s.intrinsics.height);
   s.record_prepare();
   s.prepare_stream.submit_and_wait();
   ++timings.submissions;

@@ -10,8 +10,10 @@ namespace vkloco::shader_layout {
 
 // Pyramid kernels (push constants).
 struct PyramidPush {
-  uvec4 size;        // width, height of the level written; width, height of its source
-  vec4 thresholds;   // depth jump (m) that separates surfaces, 0, 0, 0
+  uvec4 size;         // width, height of the level written; width, height of its source
+  vec4 thresholds;    // depth jump (m) that separates surfaces, 0, 0, 0
+  ivec4 rect;         // the pixels written: x0, y0, x1, y1 (exclusive)
+  ivec4 source_rect;  // the source pixels computed this frame; others count as no depth
 };
 
 // One object's ICP step at one pyramid level (uniform buffer, written by the host before
@@ -21,6 +23,7 @@ struct IcpParams {
   CameraParams camera;     // the captured camera at this level
   vec4 gates;              // delta_d (m), cos(delta_theta), robust scale (m), robust kernel
   ivec4 rect;              // model pixels x0, y0, x1, y1 (exclusive) at this level
+  ivec4 captured_rect;     // captured pixels computed this frame, at this level
   uvec4 size_active;       // level width, height, 1 if the object still iterates, 0
 };
 
@@ -30,8 +33,8 @@ struct ReducePush {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(PyramidPush) == 32);
-static_assert(sizeof(IcpParams) == 192);
+static_assert(sizeof(PyramidPush) == 64);
+static_assert(sizeof(IcpParams) == 208);
 static_assert(sizeof(ReducePush) == 16);
 }  // namespace vkloco::shader_layout
 #endif

@@ -42,7 +42,8 @@ void add_pixel(uint i, inout float sums[ICP_SUMS]) {
   vec2 uv;
   if (!camera_project(p.camera, pc, uv)) return;
   ivec2 q = ivec2(floor(uv + 0.5));
-  if (q.x < 0 || q.y < 0 || q.x >= int(p.size_active.x) || q.y >= int(p.size_active.y)) return;
+  // Only the captured pixels computed this frame (and so inside the image).
+  if (any(lessThan(q, p.captured_rect.xy)) || any(greaterThanEqual(q, p.captured_rect.zw))) return;
   uint j = uint(q.y) * p.size_active.x + uint(q.x);
   vec4 vc = captured_vertices[j];
   vec4 nc = captured_normals[j];

@@ -3,11 +3,12 @@
 // times the level's ray (so the distortion costs nothing per frame); normal from the right
 // and lower neighbours' vertices, invalid where a neighbour is or lies across a depth
 // jump. cross(down, right) points towards the camera for surfaces that face it, and the
-// captured and rendered maps are built alike, so their normals face the same way.
+// captured and rendered maps are built alike, so their normals face the same way. Only
+// the rectangle around the objects is computed; pixels outside it count as no depth.
 #extension GL_GOOGLE_include_directive : require
 #include "track_layout.h"
 
-layout(local_size_x = 16, local_size_y = 16) in;
+layout(local_size_x = 256) in;
 
 layout(std430, set = 0, binding = 0) readonly buffer Depth { float depth_m[]; };
 layout(std430, set = 0, binding = 1) readonly buffer Rays { vec2 rays[]; };
@@ -16,23 +17,22 @@ layout(std430, set = 0, binding = 3) writeonly buffer Normals { vec4 normals[]; 
 layout(push_constant) uniform Push { PyramidPush p; };
 
 // (x, y, z, 1) in metres, or 0 where there is no depth or no ray.
-vec4 vertex_at(uvec2 q) {
-  uint i = q.y * p.size.x + q.x;
+vec4 vertex_at(ivec2 q) {
+  if (any(greaterThanEqual(q, p.rect.zw))) return vec4(0.0);
+  uint i = uint(q.y) * p.size.x + uint(q.x);
   float d = depth_m[i];
   vec2 ray = rays[i];
   if (!(d > 0.0) || ray.x >= VKLOCO_INVALID_RAY) return vec4(0.0);
   return vec4(ray * d, d, 1.0);
 }
 
-void main() {
-  uvec2 q = gl_GlobalInvocationID.xy;
-  if (q.x >= p.size.x || q.y >= p.size.y) return;
-  uint i = q.y * p.size.x + q.x;
+void compute_pixel(ivec2 q) {
+  uint i = uint(q.y) * p.size.x + uint(q.x);
   vec4 v = vertex_at(q);
   vec4 n = vec4(0.0);
-  if (v.w > 0.0 && q.x + 1 < p.size.x && q.y + 1 < p.size.y) {
-    vec4 right = vertex_at(q + uvec2(1, 0));
-    vec4 down = vertex_at(q + uvec2(0, 1));
+  if (v.w > 0.0) {
+    vec4 right = vertex_at(q + ivec2(1, 0));
+    vec4 down = vertex_at(q + ivec2(0, 1));
     if (right.w > 0.0 && down.w > 0.0 && abs(right.z - v.z) <= p.thresholds.x &&
         abs(down.z - v.z) <= p.thresholds.x) {
       vec3 c = cross(down.xyz - v.xyz, right.xyz - v.xyz);
@@ -42,4 +42,15 @@ void main() {
   }
   vertices[i] = v;
   normals[i] = n;
+}
+
+// A grid-stride loop over the rectangle with as few workgroups as the device needs
+// (Context::grid_stride_groups): lavapipe pays a fixed cost per workgroup.
+void main() {
+  uint rect_w = uint(p.rect.z - p.rect.x);
+  uint count = rect_w * uint(p.rect.w - p.rect.y);
+  uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+  for (uint k = gl_GlobalInvocationID.x; k < count; k += stride) {
+    compute_pixel(p.rect.xy + ivec2(int(k % rect_w), int(k / rect_w)));
+  }
 }

@@ -139,7 +139,7 @@ TEST_F(CalibrationFile, WriteIntoAMissingFolderNamesTheFile) {
     write_calibration(calibration, path);
     FAIL() << "no error";
   } catch (const Error& error) {
-    EXPECT_THAT(error.what(), HasSubstr(path.string() + ": cannot create a temporary file"));
+    EXPECT_THAT(error.what(), HasSubstr(path.string() + ": cannot create a file in"));
   }
 }
 

@@ -137,3 +137,41 @@ if(XVFB_RUN)
   set_tests_properties(cli.ViewWindowUnderXvfb PROPERTIES FIXTURES_REQUIRED view_sequence
                        ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
 endif()
+
+# vkloco track on a short synthetic sequence with hands occluding the bobbin.
+set(track_seq ${CMAKE_CURRENT_BINARY_DIR}/track_sequence)
+set(track_out ${CMAKE_CURRENT_BINARY_DIR}/track_output)
+set(bobbin ${PROJECT_SOURCE_DIR}/assets/models/bobbin.glb)
+add_test(NAME cli.TrackSequenceSetup
+         COMMAND ${CMAKE_COMMAND} -E env VKLOCO_VALIDATION=1 LP_NUM_THREADS=2
+                 $<TARGET_FILE:vkloco> synth --scenario bobbin-handheld --frames 12 --depth-only
+                 --out ${track_seq} --overwrite)
+set_tests_properties(cli.TrackSequenceSetup PROPERTIES FIXTURES_SETUP track_sequence)
+vkloco_cli_test(TrackFromGroundTruthWritesTrajectoryAndSummary
+                ARGS track --sequence ${track_seq} --model ${bobbin} --init-from-groundtruth
+                     --out ${track_out}/gt --overwrite --overlays --json
+                EXPECT_RC 0
+                EXPECT_OUTPUT "tracked 12 frames.*0 with an object lost.*bobbin +lost 0 frames; vs ground truth: RMSE [0-2]\\.[0-9]+ mm.*\"lost_frames\":0")
+vkloco_cli_test(TrackNeedsAnInitialPose ARGS track --sequence ${track_seq} --model ${bobbin} --out ${track_out}/none
+                EXPECT_RC 1 EXPECT_OUTPUT "give either --init POSEFILE \\(one per --model\\) or --init-from-groundtruth")
+vkloco_cli_test(TrackInitCountMustMatchModels
+                ARGS track --sequence ${track_seq} --model ${bobbin} --model ${bobbin} --init ${track_seq}/x --out ${track_out}/n
+                EXPECT_RC 1 EXPECT_OUTPUT "--init must be given once per --model: 2 models, 1 initial poses")
+vkloco_cli_test(TrackMissingModel ARGS track --sequence ${track_seq} --model /nonexistent/bobbin.glb --init-from-groundtruth
+                     --out ${track_out}/missing
+                EXPECT_RC 1 EXPECT_OUTPUT "/nonexistent/bobbin.glb: no such model file")
+vkloco_cli_test(TrackMissingSequence ARGS track --sequence /nonexistent/seq --model ${bobbin} --init-from-groundtruth
+                     --out ${track_out}/missing
+                EXPECT_RC 1 EXPECT_OUTPUT "/nonexistent/seq")
+vkloco_cli_test(TrackModelNotInGroundTruth
+                ARGS track --sequence ${track_seq} --model ${PROJECT_SOURCE_DIR}/assets/models/unwinder.glb
+                     --init-from-groundtruth --out ${track_out}/unwinder --overwrite
+                EXPECT_RC 1 EXPECT_OUTPUT "objects.txt: no pose of 'unwinder' at the first depth frame")
+vkloco_cli_test(TrackBadPoseFile
+                ARGS track --sequence ${track_seq} --model ${bobbin} --init ${track_seq}/depth.txt
+                     --out ${track_out}/badpose --overwrite
+                EXPECT_RC 1 EXPECT_OUTPUT "depth.txt")
+set_tests_properties(cli.TrackFromGroundTruthWritesTrajectoryAndSummary cli.TrackNeedsAnInitialPose
+                     cli.TrackInitCountMustMatchModels cli.TrackModelNotInGroundTruth cli.TrackBadPoseFile
+                     cli.TrackMissingModel
+                     PROPERTIES FIXTURES_REQUIRED track_sequence)

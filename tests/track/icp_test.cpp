@@ -46,13 +46,13 @@ TEST_F(Icp, GpuStepMatchesTheCpuReferenceAtEveryLevel) {
   for (int l = 0; l < 3; ++l) {
     SCOPED_TRACE(l);
     const PixelRect rect{0, 0, scene.cameras.intrinsics(l).width, scene.cameras.intrinsics(l).height};
-    icp.set_step(l, step, rect, {}, true);
+    icp.set_step(l, step, rect, rect, {}, true);
     stream.begin();
     icp.record(stream, l);
     stream.submit_and_wait();
     const IcpSums gpu_sums = icp.sums();
     const IcpSums cpu_sums = associate_and_reduce(model.download(l), captured.download(l),
-                                                  scene.cameras.intrinsics(l), step, rect, {});
+                                                  scene.cameras.intrinsics(l), step, rect, rect, {});
     EXPECT_GT(cpu_sums[28], 100.0f);
     // Rounding of a projected pixel or a gate may flip a handful of correspondences.
     EXPECT_NEAR(gpu_sums[28], cpu_sums[28], 2e-3 * cpu_sums[28]);
@@ -75,7 +75,7 @@ TEST_F(Icp, TheSameStepIsBitIdenticalWhenRunAgain) {
   const IcpKernels kernels = IcpKernels::create(context());
   const gpu::Buffer results = gpu::Buffer::create(context(), 29 * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(context(), kernels, scene.cameras, model, captured, results, 0);
-  icp.set_step(0, Eigen::Isometry3d::Identity(), {0, 0, 512, 512}, {}, true);
+  icp.set_step(0, Eigen::Isometry3d::Identity(), {0, 0, 512, 512}, {0, 0, 512, 512}, {}, true);
   gpu::CommandStream stream = gpu::CommandStream::create(context());
   stream.begin();
   model.record(stream);

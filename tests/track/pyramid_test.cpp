@@ -41,6 +41,42 @@ TEST_F(Pyramid, GpuLevelsMatchTheCpuReference) {
   }
 }
 
+TEST_F(Pyramid, ARectangleLimitsTheWorkAndMatchesTheCpuReference) {
+  const test::TrackScene scene = test::TrackScene::create(context());
+  const test::Shape box = test::make_box({0.4f, 0.3f, 0.35f}, 12);
+  const std::vector<float> depth = scene.render_depth(box, test::pose(0.1, -0.05, 0.9, 25, 35, 5));
+  const PyramidKernels kernels = PyramidKernels::create(context());
+  GpuPyramid gpu = GpuPyramid::create(context(), kernels, scene.cameras);
+  gpu.depth(0).upload_span(std::span<const float>(depth));
+  const PixelRect rect{201, 150, 377, 333};  // odd corners: levels round outwards
+  gpu::CommandStream stream = gpu::CommandStream::create(context());
+  stream.begin();
+  stream.fill(gpu.normals(1), 0);  // what lies outside the rectangle must stay untouched
+  stream.barrier(gpu::Stage::transfer, gpu::Stage::compute);
+  gpu.record(stream, rect);
+  stream.submit_and_wait();
+  const std::vector<PyramidLevel> cpu = build_pyramid(depth, scene.cameras, {}, rect);
+  for (int l = 0; l < 3; ++l) {
+    SCOPED_TRACE(l);
+    const PyramidLevel g = gpu.download(l);
+    const PyramidLevel& c = cpu[std::size_t(l)];
+    const PixelRect r = level_rect(rect, l, c.width, c.height);
+    std::size_t valid = 0;
+    for (int y = r.y0; y < r.y1; ++y) {
+      for (int x = r.x0; x < r.x1; ++x) {
+        const std::size_t i = std::size_t(y) * std::size_t(c.width) + std::size_t(x);
+        ASSERT_EQ(g.depth_m[i], c.depth_m[i]) << x << "," << y;
+        ASSERT_EQ(g.normals[i].w(), c.normals[i].w()) << x << "," << y;
+        ASSERT_LE((g.normals[i] - c.normals[i]).norm(), 1e-4f);
+        valid += c.normals[i].w() != 0.0f;
+      }
+    }
+    EXPECT_GT(valid, 50u);
+  }
+  const PyramidLevel level1 = gpu.download(1);
+  EXPECT_EQ(level1.normals[0].w(), 0.0f);
+}
+
 TEST_F(Pyramid, DownsamplingDoesNotBlendSurfacesAcrossADepthJump) {
   const test::TrackScene scene = test::TrackScene::create(context());
   // A 2 x 2 block with a near and a far surface keeps the near one.

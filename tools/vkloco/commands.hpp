@@ -18,6 +18,7 @@ void add_devices_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_selfcheck_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_calibration_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_bench_command(CLI::App& app, const GlobalOptions& global, Run& run);
+void add_track_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_view_command(CLI::App& app, const GlobalOptions& global, Run& run);
 

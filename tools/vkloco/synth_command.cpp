@@ -1,7 +1,6 @@
 // `vkloco synth`: writes a sequence folder of synthetic Azure Kinect frames with ground
 // truth for one of the scripted scenarios (engine/sensor/scenario.hpp), at 30 Hz.
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -10,6 +9,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/gpu/context.hpp"
@@ -33,29 +33,6 @@ struct SynthOptions {
   double noise_at_1m_mm = 1.5;
   bool depth_only = false;
   bool overwrite = false;
-};
-
-// A bar that redraws itself on a terminal; one line per tenth of the run otherwise (logs).
-class Progress {
- public:
-  explicit Progress(int total) : total_(total), terminal_(::isatty(STDERR_FILENO) == 1) {}
-
-  void frame_done(int done, double seconds) {
-    const double fps = seconds > 0.0 ? done / seconds : 0.0;
-    if (terminal_) {
-      constexpr int kWidth = 30;
-      const int filled = done * kWidth / total_;
-      std::fprintf(stderr, "\r[%s%s] %d/%d frames, %.1f fps", std::string(std::size_t(filled), '#').c_str(),
-                   std::string(std::size_t(kWidth - filled), '.').c_str(), done, total_, fps);
-      if (done == total_) std::fprintf(stderr, "\n");
-    } else if (done == total_ || done * 10 / total_ != (done - 1) * 10 / total_) {
-      std::fprintf(stderr, "synth: %d/%d frames, %.1f fps\n", done, total_, fps);
-    }
-  }
-
- private:
-  int total_;
-  bool terminal_;
 };
 
 void check_output_folder(const SynthOptions& o) {
@@ -108,7 +85,7 @@ int run_synth(const SynthOptions& o, const GlobalOptions& global) {
   for (const sensor::ScenarioModel& model : scenario.models) handles.push_back(kinect.add_model(model.model));
   io::SequenceWriter writer = io::SequenceWriter::create(o.out, calibration, {.overwrite = o.overwrite});
 
-  Progress progress(o.frames);
+  const Progress progress("synth", o.frames);
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   // Frame i is encoded and written while frame i + 1 renders: PNG compression would

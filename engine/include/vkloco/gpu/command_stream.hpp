@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -34,11 +35,18 @@ struct RegionTime {
   double ms = 0.0;
 };
 
+// A pixel rectangle [x, x + width) x [y, y + height).
+struct Rect {
+  std::uint32_t x = 0, y = 0, width = 0, height = 0;
+};
+
 struct RenderTarget {
   std::vector<const Image*> color;
   std::vector<std::array<float, 4>> clear_color;  // one per colour image
   const Image* depth = nullptr;
   float clear_depth = 1.0f;
+  // Only this part of the images is cleared and drawn (default: all of them).
+  std::optional<Rect> area;
 };
 
 class CommandStream {
@@ -57,6 +65,9 @@ class CommandStream {
             std::size_t src_offset_bytes = 0, std::size_t dst_offset_bytes = 0);
   void copy(const Buffer& src, const Image& dst);
   void copy(const Image& src, const Buffer& dst);
+  // Copies `rect` of an image into a row-major buffer of the image's size, at the same
+  // pixels; the rest of the buffer is left as it was.
+  void copy(const Image& src, const Buffer& dst, const Rect& rect);
   void fill(const Buffer& dst, std::uint32_t value);
 
   void dispatch(const Pipeline& pipeline, const DescriptorSet& set,

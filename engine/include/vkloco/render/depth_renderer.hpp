@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -52,8 +53,10 @@ class DepthRenderer {
   std::uint32_t add_mesh(std::span<const Eigen::Vector3f> positions_m,
                          std::span<const std::uint32_t> triangle_indices);
 
-  // Records the render of `instances` into depth_image() and id_image().
-  void record(gpu::CommandStream& stream, std::span<const MeshInstance> instances) const;
+  // Records the render of `instances` into depth_image() and id_image(); with `area`,
+  // only that part of the images is cleared and drawn (the rest keeps older contents).
+  void record(gpu::CommandStream& stream, std::span<const MeshInstance> instances,
+              std::optional<gpu::Rect> area = std::nullopt) const;
 
   // Renders and waits; convenience for tests and tools.
   DepthFrame render(std::span<const MeshInstance> instances) const;

@@ -37,9 +37,11 @@ class GpuIcp {
                        const GpuPyramid& captured, const gpu::Buffer& results,
                        std::uint32_t result_offset);
 
-  // Sets what the next step at `level` computes; an inactive object's step adds nothing.
+  // Sets what the next step at `level` computes: model pixels in `rect`, matched to
+  // captured pixels in `captured_rect` (both at that level); an inactive object's step
+  // adds nothing.
   void set_step(int level, const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
-                const IcpOptions& options, bool active);
+                const PixelRect& captured_rect, const IcpOptions& options, bool active);
 
   // Records the step at `level`: association and the final reduction into the results.
   void record(gpu::CommandStream& stream, int level) const;

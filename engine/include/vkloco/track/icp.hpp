@@ -23,12 +23,6 @@ struct IcpOptions {
   double robust_scale_m = 0.01;              // Huber's k or Tukey's c
 };
 
-// Model pixels [x0, x1) x [y0, y1) that one step visits.
-struct PixelRect {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  int area() const { return (x1 - x0) * (y1 - y0); }
-};
-
 // The 29 floats of one step: JtJ's upper triangle (21, row by row), Jtr (6), sum of r^2,
 // and the number of correspondences.
 using IcpSums = std::array<float, 29>;
@@ -44,11 +38,12 @@ NormalEquations to_normal_equations(const IcpSums& sums);
 
 // The CPU reference of shaders/track/icp_associate.comp and its reduction: the sums of one
 // step for model pixels in `rect`, the model moved by `model_to_captured` and projected
-// into `captured` with `captured_camera`. Sums in double, returned as floats.
+// into `captured` with `captured_camera`; captured pixels outside `captured_rect` are not
+// used (they were not computed this frame). Sums in double, returned as floats.
 IcpSums associate_and_reduce(const PyramidLevel& model, const PyramidLevel& captured,
                              const camera::Intrinsics& captured_camera,
                              const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
-                             const IcpOptions& options);
+                             const PixelRect& captured_rect, const IcpOptions& options);
 
 // The increment xi = (translation, rotation) minimizing the linearized energy
 // (JtJ xi = -Jtr, LDLT in double); nullopt when there are fewer than 6 correspondences or

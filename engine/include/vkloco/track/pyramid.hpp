@@ -17,6 +17,17 @@
 
 namespace vkloco::track {
 
+// Pixels [x0, x1) x [y0, y1) of an image.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  int area() const { return (x1 - x0) * (y1 - y0); }
+  bool contains(int x, int y) const { return x >= x0 && y >= y0 && x < x1 && y < y1; }
+};
+
+// The pixels of pyramid level `level` that cover `rect` of level 0, within a
+// width x height level.
+PixelRect level_rect(const PixelRect& rect, int level, int width, int height);
+
 struct PyramidOptions {
   // Depths farther apart than this belong to different surfaces: downsampling does not
   // average them and normals are not taken across them.
@@ -32,9 +43,11 @@ struct PyramidLevel {
   std::vector<Eigen::Vector4f> normals;   // (nx, ny, nz, 1), unit, facing the camera
 };
 
-// The CPU reference of GpuPyramid.
+// The CPU reference of GpuPyramid: maps inside level_rect(rect, level) at every level;
+// pixels outside count as having no depth. No rect: the whole image.
 std::vector<PyramidLevel> build_pyramid(std::span<const float> depth_m, const CameraLevels& cameras,
-                                        const PyramidOptions& options = {});
+                                        const PyramidOptions& options = {},
+                                        std::optional<PixelRect> rect = std::nullopt);
 
 // The shaders of the pyramid, created once and shared by every GpuPyramid.
 class PyramidKernels {
@@ -62,8 +75,10 @@ class GpuPyramid {
   const gpu::Buffer& vertices(int level) const { return levels_.at(level).vertices; }
   const gpu::Buffer& normals(int level) const { return levels_.at(level).normals; }
 
-  // Records the downsampling of depth(0) and every level's vertex and normal maps.
-  void record(gpu::CommandStream& stream) const;
+  // Records the downsampling of depth(0) and every level's vertex and normal maps inside
+  // level_rect(rect, level) (no rect: everywhere); outside it the maps keep older contents
+  // and must not be read.
+  void record(gpu::CommandStream& stream, std::optional<PixelRect> rect = std::nullopt) const;
 
   // Downloads one level (tests and tools).
   PyramidLevel download(int level) const;
@@ -75,8 +90,10 @@ class GpuPyramid {
     gpu::DescriptorSet vertex_normal_set;
     std::optional<gpu::DescriptorSet> downsample_set;  // from the level above; none at 0
   };
-  GpuPyramid(PyramidKernels kernels, std::vector<Level> levels, float depth_jump_m)
-      : kernels_(std::move(kernels)), levels_(std::move(levels)), depth_jump_m_(depth_jump_m) {}
+  GpuPyramid(gpu::Context context, PyramidKernels kernels, std::vector<Level> levels, float depth_jump_m)
+      : context_(std::move(context)), kernels_(std::move(kernels)), levels_(std::move(levels)),
+        depth_jump_m_(depth_jump_m) {}
+  gpu::Context context_;
   PyramidKernels kernels_;  // shares the pipelines
   std::vector<Level> levels_;
   float depth_jump_m_;
