@@ -61,6 +61,10 @@ void validate(const TrackerOptions& o) {
   if (!(o.icp.delta_d_m > 0.0) || !(o.icp.delta_theta_rad > 0.0 && o.icp.delta_theta_rad <= M_PI)) {
     throw Error("ICP gates must be delta_d_m > 0 and 0 < delta_theta_rad <= pi");
   }
+  if (!(o.sensor_min_m > 0.0 && o.sensor_max_m > o.sensor_min_m)) {
+    throw Error("the sensor range must satisfy 0 < sensor_min_m < sensor_max_m, got " +
+                std::to_string(o.sensor_min_m) + " and " + std::to_string(o.sensor_max_m));
+  }
   if (o.icp.robust != RobustKernel::none && !(o.icp.robust_scale_m > 0.0)) {
     throw Error("robust_scale_m must be > 0, got " + std::to_string(o.icp.robust_scale_m));
   }
@@ -306,7 +310,7 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name) {
     throw Error("object '" + name + "': the model has no triangles");
   }
   render::DepthRenderer renderer = render::DepthRenderer::create(
-      s.context, s.intrinsics, s.cameras.rays(0), {.near_m = s.options.render_near_m, .far_m = s.options.render_far_m});
+      s.context, s.intrinsics, s.cameras.rays(0), {.near_m = s.options.sensor_min_m, .far_m = s.options.sensor_max_m});
   renderer.add_mesh(model.positions, model.indices);
   GpuPyramid pyramid = GpuPyramid::create(s.context, s.pyramid_kernels, s.cameras, s.options.pyramid);
   gpu::Buffer results = gpu::Buffer::create(s.context, ICP_SUMS * sizeof(float), gpu::BufferKind::readback);

@@ -52,7 +52,9 @@ class Scene {
   const test::TrackScene& scene() const { return scene_; }
 
   std::vector<std::uint16_t> capture(const std::vector<std::pair<const mesh::Mesh*, Eigen::Isometry3d>>& objects) const {
-    render::DepthRenderer renderer = render::DepthRenderer::create(scene_.context, scene_.intrinsics, scene_.cameras.rays(0));
+    // Within the WFOV 2x2 binned mode's range, as the camera would measure.
+    render::DepthRenderer renderer = render::DepthRenderer::create(scene_.context, scene_.intrinsics,
+                                                                   scene_.cameras.rays(0), {.near_m = 0.25, .far_m = 2.88});
     std::vector<render::MeshInstance> instances;
     for (std::size_t i = 0; i < objects.size(); ++i) {
       renderer.add_mesh(objects[i].first->positions, objects[i].first->indices);
@@ -116,10 +118,10 @@ TEST_F(TrackerTest, TracksTheBobbinAndTheUnwinderTogether) {
   Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
   const ObjectId b = tracker.add_object(bobbin, "bobbin");
   const ObjectId u = tracker.add_object(unwinder, "unwinder");
-  // The unwinder 2.4 m ahead on the floor, its slot facing the camera; the bobbin nearer.
+  // The unwinder 2 m ahead on the floor, its slot facing the camera; the bobbin nearer.
   Eigen::Isometry3d unwinder_truth = Eigen::Isometry3d::Identity();
   unwinder_truth.linear() << 0, 1, 0, 0, 0, -1, -1, 0, 0;  // x_u towards camera, z_u up
-  unwinder_truth.translation() = Eigen::Vector3d(0.2, 0.9, 2.6);
+  unwinder_truth.translation() = Eigen::Vector3d(0.2, 0.9, 1.9);
   const Eigen::Isometry3d bobbin_start = bobbin_in_camera(-0.5, 0.25, 1.3, 30, 0);
   tracker.initialize(b, bobbin_start);
   Eigen::Isometry3d unwinder_guess = unwinder_truth;

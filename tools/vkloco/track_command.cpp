@@ -37,6 +37,7 @@ struct TrackOptions {
   std::vector<int> iterations{10, 5, 4};
   std::string robust = "none";
   double robust_scale_m = 0.01;
+  std::vector<double> range_m{0.25, 2.88};
 };
 
 struct TrackedObject {
@@ -146,6 +147,9 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
   options.iterations_coarse_to_fine = o.iterations;
   options.icp.robust = parse_robust(o.robust);
   options.icp.robust_scale_m = o.robust_scale_m;
+  if (o.range_m.size() != 2) throw Error("--range takes two numbers, min and max metres");
+  options.sensor_min_m = o.range_m[0];
+  options.sensor_max_m = o.range_m[1];
   track::Tracker tracker = track::Tracker::create(context, sequence.calibration.depth, options);
   std::vector<TrackedObject> objects;
   for (std::size_t m = 0; m < o.models.size(); ++m) {
@@ -260,6 +264,9 @@ void add_track_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   cmd->add_option("--iterations", o->iterations, "ICP iterations per level, coarse to fine")->capture_default_str();
   cmd->add_option("--robust", o->robust, "residual weights: none, huber or tukey")->capture_default_str();
   cmd->add_option("--robust-scale", o->robust_scale_m, "Huber k or Tukey c, metres")->capture_default_str();
+  cmd->add_option("--range", o->range_m, "the depth sensor's range, min max metres (Azure Kinect WFOV binned)")
+      ->expected(2)
+      ->capture_default_str();
   cmd->callback([&run, &global, o] { run = [&global, o] { return run_track(*o, global); }; });
 }
 

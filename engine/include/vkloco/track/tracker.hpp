@@ -37,8 +37,11 @@ struct TrackerOptions {
   double degraded_min_inlier_ratio = 0.25;
   double tracking_max_rms_m = 0.01;
   int min_model_pixels = 200;  // fewer rendered pixels: too little to track (lost)
-  double render_near_m = 0.05;
-  double render_far_m = 20.0;
+  // The depth sensor's range: model parts outside it are not rendered, since the camera
+  // cannot see them and they would count against the inlier ratio. Default: the Azure
+  // Kinect's WFOV 2x2 binned mode (0.25 - 2.88 m); set it for other modes and sensors.
+  double sensor_min_m = 0.25;
+  double sensor_max_m = 2.88;
 };
 
 enum class TrackingState { uninitialized, tracking, degraded, lost };
