@@ -72,6 +72,18 @@ void validate(const TrackerOptions& o) {
 
 }  // namespace
 
+Eigen::Isometry3d with_horizontal_axis(const Eigen::Isometry3d& c_T_o, const Eigen::Vector3d& axis_o,
+                                       const Eigen::Vector3d& gravity_c) {
+  const Eigen::Vector3d g = gravity_c.normalized();
+  const Eigen::Vector3d axis = (c_T_o.linear() * axis_o).normalized();
+  const Eigen::Vector3d horizontal = axis - axis.dot(g) * g;
+  // An axis along gravity has no nearest horizontal direction: leave the pose as it is.
+  if (horizontal.norm() < 1e-6) return c_T_o;
+  Eigen::Isometry3d out = c_T_o;
+  out.linear() = Eigen::Quaterniond::FromTwoVectors(axis, horizontal.normalized()).toRotationMatrix() * c_T_o.linear();
+  return out;
+}
+
 std::string_view to_string(TrackingState state) {
   switch (state) {
     case TrackingState::uninitialized: return "uninitialized";
@@ -101,8 +113,11 @@ struct Tracker::State {
   PixelRect captured_rect;     // level 0 captured pixels computed this frame
   FrameTimings timings;        // of the last frame
 
+  std::optional<Eigen::Vector3d> gravity_c;  // unit
+
   struct Object {
     std::string name;
+    ObjectOptions options;
     std::vector<Eigen::Vector3d> box_samples;
     render::DepthRenderer renderer;
     GpuPyramid model;
@@ -258,7 +273,10 @@ void Tracker::State::evaluate_and_decide() {
       e.state = TrackingState::lost;
     }
     // A lost object keeps its last good pose; the data do not support the new one.
-    if (e.state != TrackingState::lost) e.c_T_o = o.T * e.c_T_o;
+    if (e.state != TrackingState::lost) {
+      e.c_T_o = o.T * e.c_T_o;
+      if (o.options.rolling_axis_o && gravity_c) e.c_T_o = with_horizontal_axis(e.c_T_o, *o.options.rolling_axis_o, *gravity_c);
+    }
   }
 }
 
@@ -304,10 +322,13 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
   return Tracker(std::move(state));
 }
 
-ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name) {
+ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, const ObjectOptions& options) {
   State& s = *state_;
   if (model.positions.empty() || model.indices.size() < 3) {
     throw Error("object '" + name + "': the model has no triangles");
+  }
+  if (options.rolling_axis_o && !(options.rolling_axis_o->allFinite() && options.rolling_axis_o->norm() > 0.0)) {
+    throw Error("object '" + name + "': the rolling axis must be a finite, non-zero vector");
   }
   render::DepthRenderer renderer = render::DepthRenderer::create(
       s.context, s.intrinsics, s.cameras.rays(0), {.near_m = s.options.sensor_min_m, .far_m = s.options.sensor_max_m});
@@ -322,6 +343,7 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name) {
   gpu::DescriptorSet count_reduce_set = gpu::DescriptorSet::create(s.context, s.count_reduce_pipeline);
   count_reduce_set.bind(0, partials).bind(1, total);
   s.objects.push_back(State::Object{.name = name,
+                                    .options = options,
                                     .box_samples = box_samples(mesh::bounding_box(model)),
                                     .renderer = std::move(renderer),
                                     .model = std::move(pyramid),
@@ -333,6 +355,11 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name) {
                                     .count_reduce_set = std::move(count_reduce_set)});
   s.level_streams_recorded = false;
   return ObjectId(s.objects.size() - 1);
+}
+
+void Tracker::set_gravity(const Eigen::Vector3d& gravity_c) {
+  if (!gravity_c.allFinite() || gravity_c.norm() == 0.0) throw Error("gravity must be a finite, non-zero vector");
+  state_->gravity_c = gravity_c.normalized();
 }
 
 void Tracker::initialize(ObjectId object, const Eigen::Isometry3d& c_T_o) {

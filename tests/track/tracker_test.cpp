@@ -138,6 +138,35 @@ TEST_F(TrackerTest, TracksTheBobbinAndTheUnwinderTogether) {
   }
 }
 
+TEST_F(TrackerTest, KeepsTheBobbinsAxleHorizontalGivenGravity) {
+  const Scene scene(context());
+  const mesh::Mesh bobbin = load("bobbin.glb");
+  Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
+  const ObjectId id = tracker.add_object(bobbin, "bobbin", {.rolling_axis_o = Eigen::Vector3d::UnitY()});
+  const Eigen::Vector3d gravity_c(0.0, 1.0, 0.0);  // image down: the bobbin stands upright in view
+  tracker.set_gravity(gravity_c);
+  tracker.initialize(id, bobbin_in_camera(0.0, 0.15, 1.6, 40, 0));
+  for (int frame = 1; frame <= 4; ++frame) {
+    const Eigen::Isometry3d truth = bobbin_in_camera(0.015 * frame, 0.15, 1.6, 40 + 0.8 * frame, 1.5 * frame);
+    tracker.track(scene.capture({{&bobbin, truth}}), 0.001);
+    const ObjectEstimate& e = tracker.estimate(id);
+    EXPECT_NEAR((e.c_T_o.linear() * Eigen::Vector3d::UnitY()).dot(gravity_c), 0.0, 1e-12);
+    EXPECT_LT(error_between(e.c_T_o, truth).translation_m, 0.002);
+    EXPECT_LT(error_between(e.c_T_o, truth).rotation_deg, 0.2);
+  }
+}
+
+TEST(HorizontalAxis, IsTheSmallestRotationThatLevelsTheAxis) {
+  const Eigen::Isometry3d level = bobbin_in_camera(0.1, 0.2, 1.5, 30, 10);
+  Eigen::Isometry3d tilted = level;
+  // Tilt the axle by 3 deg about the horizontal line across it: undone exactly.
+  const Eigen::Vector3d across = (level.linear() * Eigen::Vector3d::UnitY()).cross(Eigen::Vector3d(0, 1, 0)).normalized();
+  tilted.linear() = Eigen::AngleAxisd(3.0 * M_PI / 180.0, across).toRotationMatrix() * level.linear();
+  const Eigen::Isometry3d fixed = with_horizontal_axis(tilted, Eigen::Vector3d::UnitY(), {0, 1, 0});
+  EXPECT_NEAR(error_between(fixed, level).rotation_deg, 0.0, 1e-9);
+  EXPECT_NEAR((fixed.translation() - level.translation()).norm(), 0.0, 1e-12);
+}
+
 TEST_F(TrackerTest, BadInputIsAnError) {
   const Scene scene(context());
   Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
@@ -145,6 +174,8 @@ TEST_F(TrackerTest, BadInputIsAnError) {
   EXPECT_THROW(tracker.track(std::vector<std::uint16_t>(512 * 512), 0.0), Error);
   EXPECT_THROW(tracker.add_object(mesh::Mesh{}, "empty"), Error);
   EXPECT_THROW(tracker.initialize(7, Eigen::Isometry3d::Identity()), Error);
+  EXPECT_THROW(tracker.set_gravity(Eigen::Vector3d::Zero()), Error);
+  EXPECT_THROW(tracker.add_object(load("bobbin.glb"), "bobbin", {.rolling_axis_o = Eigen::Vector3d::Zero()}), Error);
   EXPECT_THROW(Tracker::create(context(), scene.scene().intrinsics, {.iterations_coarse_to_fine = {}}), Error);
 }
 

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -70,6 +71,20 @@ struct FrameTimings {
 
 using ObjectId = std::uint32_t;
 
+struct ObjectOptions {
+  // The object's rolling axis in its own frame (the bobbin's axle, a wheelbarrow's wheel
+  // axis). With gravity set (Tracker::set_gravity), every pose is turned by the smallest
+  // rotation about the object's origin that makes this axis horizontal (paper, end of
+  // section IV): a rolling object's axis cannot tilt, and the controller relies on it.
+  std::optional<Eigen::Vector3d> rolling_axis_o;
+};
+
+// c_T_o turned about the object's origin by the smallest rotation that makes the object's
+// axis `axis_o` perpendicular to `gravity_c` (both directions); unchanged if the axis is
+// vertical.
+Eigen::Isometry3d with_horizontal_axis(const Eigen::Isometry3d& c_T_o, const Eigen::Vector3d& axis_o,
+                                       const Eigen::Vector3d& gravity_c);
+
 class Tracker {
  public:
   // Set-up for one depth camera: ray tables, pyramids and pipelines. Throws vkloco::Error
@@ -79,7 +94,12 @@ class Tracker {
 
   // Adds an object to track (model in metres, its own frame); it stays uninitialized until
   // initialize(). Throws vkloco::Error for an empty model.
-  ObjectId add_object(const mesh::Mesh& model, const std::string& name);
+  ObjectId add_object(const mesh::Mesh& model, const std::string& name, const ObjectOptions& options = {});
+
+  // The direction of gravity in the depth camera (e.g. from the sensor's IMU), used from
+  // the next frame on by objects with a rolling axis. Throws vkloco::Error if not finite
+  // or zero.
+  void set_gravity(const Eigen::Vector3d& gravity_c);
 
   // Sets (or resets, e.g. from the map after a loss) an object's pose in the camera.
   void initialize(ObjectId object, const Eigen::Isometry3d& c_T_o);
