@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <queue>
 #include <string>
 #include <unordered_map>
@@ -32,31 +33,53 @@ struct QueuedEdge {
 
 using EdgeSet = std::unordered_set<EdgeKey>;
 
-// Edge bisection, longest edge first, of every edge or only of the edges in `creases`.
-// For every edge, the edge split is the longest of every triangle that has it, so the new
-// median is at most sqrt(3)/2 of it (Rivara's bound), lengths shrink geometrically and
-// angles stay bounded. For creases only, the halves of a crease are creases and the new
-// medians are not: each crease becomes a fan of chords. Whether an edge is split depends
-// only on its length and its crease status, both equal wherever the edge occurs, which
-// is what makes the result crack-free across seams and meshes.
+// Vertex v's representative: the first vertex at the same position, so that the two
+// sides of a UV or normal seam, and the corners of a triangle soup (as CAD exporters
+// write flat-shaded models), share their edges.
+std::vector<std::uint32_t> weld_by_position(const Mesh& mesh) {
+  std::map<std::array<float, 3>, std::uint32_t> first_at;
+  std::vector<std::uint32_t> weld(mesh.positions.size());
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const Eigen::Vector3f& p = mesh.positions[v];
+    weld[v] = first_at.try_emplace({p.x(), p.y(), p.z()}, static_cast<std::uint32_t>(v)).first->second;
+  }
+  return weld;
+}
+
+// Edge bisection, longest edge first, of every edge or only of crease and boundary edges.
+// Edges are those of the welded surface, so a split halves every triangle on the edge
+// whichever copies of its vertices they use, and no cracks or T-junctions appear.
+// - Every edge: the edge split is the longest of every triangle that has it, so the new
+//   median is at most sqrt(3)/2 of it (Rivara's bound), lengths shrink geometrically and
+//   angles stay bounded.
+// - Creases only: a crease's halves are creases, the new medians are not. Before a crease
+//   is split, the longer interior edges of its triangles are (Rivara's longest-edge
+//   propagation). Splitting the crease alone would leave fans of slivers whose long
+//   interior edges the lens bends across them, folding them over: measured on the bobbin,
+//   thousands of wrong pixels along its thin spoke facets, whatever the crease length.
 class EdgeBisection {
  public:
   EdgeBisection(const Mesh& mesh, double max_edge_m, std::size_t max_triangles,
-                std::optional<EdgeSet> creases = std::nullopt)
-      : mesh_(mesh), max_edge_m_(max_edge_m), max_triangles_(max_triangles), creases_(std::move(creases)) {
+                std::optional<double> crease_angle_rad = std::nullopt)
+      : mesh_(mesh), max_edge_m_(max_edge_m), max_triangles_(max_triangles), weld_(weld_by_position(mesh)) {
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
       triangles_.push_back({mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]});
       alive_.push_back(true);
-      register_triangle(static_cast<std::uint32_t>(triangles_.size() - 1));
     }
     alive_count_ = triangles_.size();
+    if (crease_angle_rad) creases_ = find_creases(*crease_angle_rad);
+    for (std::uint32_t t = 0; t < triangles_.size(); ++t) register_triangle(t);
   }
 
   Mesh run() {
     while (!queue_.empty()) {
       const QueuedEdge edge = queue_.top();
       queue_.pop();
-      split_edge(edge.key);
+      if (creases_) {
+        split_longest_first(edge.key);
+      } else {
+        split_edge(edge.key);
+      }
     }
     mesh_.indices.clear();
     for (std::size_t t = 0; t < triangles_.size(); ++t) {
@@ -66,28 +89,84 @@ class EdgeBisection {
   }
 
  private:
-  double length_m(std::uint32_t a, std::uint32_t b) const {
+  EdgeKey welded_edge(std::uint32_t a, std::uint32_t b) const { return edge_key(weld_[a], weld_[b]); }
+
+  EdgeKey edge_of(std::uint32_t t, int corner) const {
+    return welded_edge(triangles_[t][corner], triangles_[t][(corner + 1) % 3]);
+  }
+
+  double length_m(EdgeKey key) const {
+    const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key & 0xffffffffu);
     return (mesh_.positions[a] - mesh_.positions[b]).cast<double>().norm();
   }
 
-  void register_edge(std::uint32_t a, std::uint32_t b, std::uint32_t triangle) {
-    const EdgeKey key = edge_key(a, b);
-    auto [entry, inserted] = edge_triangles_.try_emplace(key);
-    entry->second.push_back(triangle);
-    if (inserted && (!creases_ || creases_->contains(key))) {
-      const double length = length_m(a, b);
-      if (length > max_edge_m_) queue_.push({length, key});
+  // Edges in a strict order, by length and ties by key, so that propagation terminates.
+  std::pair<double, EdgeKey> rank(EdgeKey key) const { return {length_m(key), key}; }
+
+  // An edge with two triangles whose normals are within the angle is interior; every
+  // other edge (one triangle, several, or a degenerate one) is a crease.
+  EdgeSet find_creases(double crease_angle_rad) const {
+    std::unordered_map<EdgeKey, std::vector<Eigen::Vector3d>> normals;
+    for (std::uint32_t t = 0; t < triangles_.size(); ++t) {
+      const Eigen::Vector3d a = mesh_.positions[triangles_[t][0]].cast<double>();
+      const Eigen::Vector3d normal = (mesh_.positions[triangles_[t][1]].cast<double>() - a)
+                                         .cross(mesh_.positions[triangles_[t][2]].cast<double>() - a);
+      for (int c = 0; c < 3; ++c) normals[edge_of(t, c)].push_back(normal);
+    }
+    const double cos_crease_angle = std::cos(crease_angle_rad);
+    EdgeSet creases;
+    for (const auto& [key, sides] : normals) {
+      const double norms = sides.size() == 2 ? sides[0].norm() * sides[1].norm() : 0.0;
+      if (!(norms > 0.0) || sides[0].dot(sides[1]) < cos_crease_angle * norms) creases.insert(key);
+    }
+    return creases;
+  }
+
+  // An interior edge that propagation may split: no crease, so two live triangles, which
+  // split_edge() halves together.
+  bool propagates(EdgeKey key) const { return !creases_->contains(key) && edge_triangles_.contains(key); }
+
+  // The edge of live triangle t that must be split before `key`, if any.
+  std::optional<EdgeKey> longer_interior_edge(std::uint32_t t, EdgeKey key) const {
+    EdgeKey longest = key;
+    for (int c = 0; c < 3; ++c) {
+      if (rank(edge_of(t, c)) > rank(longest)) longest = edge_of(t, c);
+    }
+    if (longest != key && propagates(longest)) return longest;
+    return std::nullopt;
+  }
+
+  void split_longest_first(EdgeKey key) {
+    for (;;) {
+      const auto found = edge_triangles_.find(key);
+      if (found == edge_triangles_.end()) return;
+      std::optional<EdgeKey> longer;
+      for (std::uint32_t t : found->second) {
+        if (alive_[t] && !longer) longer = longer_interior_edge(t, key);
+      }
+      if (!longer) {
+        split_edge(key);
+        return;
+      }
+      split_longest_first(*longer);
     }
   }
 
   void register_triangle(std::uint32_t t) {
-    const std::array<std::uint32_t, 3>& v = triangles_[t];
-    for (int c = 0; c < 3; ++c) register_edge(v[c], v[(c + 1) % 3], t);
+    for (int c = 0; c < 3; ++c) {
+      const EdgeKey key = edge_of(t, c);
+      auto [entry, inserted] = edge_triangles_.try_emplace(key);
+      entry->second.push_back(t);
+      if (inserted && (!creases_ || creases_->contains(key)) && length_m(key) > max_edge_m_) {
+        queue_.push({length_m(key), key});
+      }
+    }
   }
 
   // The midpoint vertex of an edge, one per index pair: triangles that share the edge's
-  // vertices share the new vertex too. (a + b) / 2 is symmetric in a and b, so a seam's
-  // two copies of an edge get bit-identical midpoints.
+  // vertices share the new vertex too, and the sides of a seam keep their own attributes.
+  // (a + b) / 2 is symmetric in a and b, so a seam's two copies of an edge get
+  // bit-identical midpoints, welded to the first of them.
   std::uint32_t midpoint(std::uint32_t a, std::uint32_t b) {
     const auto [entry, inserted] = midpoints_.try_emplace(edge_key(a, b), 0u);
     if (!inserted) return entry->second;
@@ -96,6 +175,7 @@ class EdgeBisection {
     const Eigen::Vector3f normal = mesh_.normals[a] + mesh_.normals[b];
     mesh_.normals.push_back(normal.norm() > 0.0f ? normal.normalized() : mesh_.normals[a]);
     if (!mesh_.uvs.empty()) mesh_.uvs.push_back((mesh_.uvs[a] + mesh_.uvs[b]) * 0.5f);
+    weld_.push_back(welded_midpoints_.try_emplace(welded_edge(a, b), entry->second).first->second);
     return entry->second;
   }
 
@@ -104,26 +184,26 @@ class EdgeBisection {
     if (found == edge_triangles_.end()) return;
     const std::vector<std::uint32_t> incident = std::move(found->second);
     edge_triangles_.erase(found);
-    const auto a = static_cast<std::uint32_t>(key >> 32);
-    const auto b = static_cast<std::uint32_t>(key & 0xffffffffu);
     for (std::uint32_t t : incident) {
-      if (alive_[t]) split_triangle(t, a, b);
+      if (alive_[t]) split_triangle(t, key);
     }
   }
 
-  void split_triangle(std::uint32_t t, std::uint32_t a, std::uint32_t b) {
-    const std::array<std::uint32_t, 3> v = triangles_[t];
+  void split_triangle(std::uint32_t t, EdgeKey key) {
     int c = 0;
-    while (c < 3 && edge_key(v[c], v[(c + 1) % 3]) != edge_key(a, b)) ++c;
+    while (c < 3 && edge_of(t, c) != key) ++c;
     if (c == 3) return;  // a triangle registered under an edge it has since lost
     if (alive_count_ + 1 > max_triangles_) {
       throw Error("subdividing mesh '" + mesh_.name + "' to edges of at most " +
                   std::to_string(max_edge_m_) + " m would exceed " + std::to_string(max_triangles_) +
                   " triangles; choose a larger maximum edge length");
     }
+    const std::array<std::uint32_t, 3> v = triangles_[t];
     const std::uint32_t first = v[c], second = v[(c + 1) % 3], opposite = v[(c + 2) % 3];
     const std::uint32_t middle = midpoint(first, second);
-    if (creases_) creases_->insert({edge_key(first, middle), edge_key(middle, second)});
+    if (creases_ && creases_->contains(key)) {
+      creases_->insert({welded_edge(first, middle), welded_edge(middle, second)});
+    }
     // Both halves keep the parent's corner order, hence its orientation.
     alive_[t] = false;
     triangles_.push_back({first, middle, opposite});
@@ -137,71 +217,21 @@ class EdgeBisection {
   Mesh mesh_;
   double max_edge_m_;
   std::size_t max_triangles_;
+  std::vector<std::uint32_t> weld_;  // per vertex, its representative
   std::vector<std::array<std::uint32_t, 3>> triangles_;
   std::vector<bool> alive_;
   std::size_t alive_count_ = 0;
-  std::unordered_map<EdgeKey, std::vector<std::uint32_t>> edge_triangles_;
-  std::unordered_map<EdgeKey, std::uint32_t> midpoints_;
+  std::unordered_map<EdgeKey, std::vector<std::uint32_t>> edge_triangles_;  // by welded edge
+  std::unordered_map<EdgeKey, std::uint32_t> midpoints_;                    // by index pair
+  std::unordered_map<EdgeKey, std::uint32_t> welded_midpoints_;             // by welded edge
   std::priority_queue<QueuedEdge> queue_;
-  std::optional<EdgeSet> creases_;  // nullopt: every edge may be split
+  std::optional<EdgeSet> creases_;  // welded edges; nullopt: every edge may be split
 };
 
 void require_positive(double value, const char* name) {
   if (!(value > 0.0) || !std::isfinite(value)) {
     throw Error(std::string(name) + " must be > 0, got " + std::to_string(value));
   }
-}
-
-// Triangle t's corners with vertices of equal position merged, so that the two sides of a
-// UV or normal seam see each other as neighbours.
-std::vector<std::array<std::uint32_t, 3>> welded_triangles(const Mesh& mesh) {
-  std::map<std::array<float, 3>, std::uint32_t> first_at;
-  std::vector<std::uint32_t> weld(mesh.positions.size());
-  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-    const Eigen::Vector3f& p = mesh.positions[v];
-    weld[v] = first_at.try_emplace({p.x(), p.y(), p.z()}, static_cast<std::uint32_t>(v)).first->second;
-  }
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-    triangles.push_back({weld[mesh.indices[t]], weld[mesh.indices[t + 1]], weld[mesh.indices[t + 2]]});
-  }
-  return triangles;
-}
-
-Eigen::Vector3d face_normal(const Mesh& mesh, const std::array<std::uint32_t, 3>& v) {
-  const Eigen::Vector3d a = mesh.positions[v[0]].cast<double>();
-  return (mesh.positions[v[1]].cast<double>() - a).cross(mesh.positions[v[2]].cast<double>() - a);
-}
-
-// An edge with two triangles whose normals are within the angle is smooth; every other
-// edge (one triangle, several, or a degenerate one) is a crease.
-bool is_crease(const Mesh& mesh, const std::vector<std::array<std::uint32_t, 3>>& triangles,
-               const std::vector<std::uint32_t>& incident, double cos_crease_angle) {
-  if (incident.size() != 2) return true;
-  const Eigen::Vector3d n0 = face_normal(mesh, triangles[incident[0]]);
-  const Eigen::Vector3d n1 = face_normal(mesh, triangles[incident[1]]);
-  const double norms = n0.norm() * n1.norm();
-  return !(norms > 0.0) || n0.dot(n1) < cos_crease_angle * norms;
-}
-
-// The mesh's own (unwelded) edges that lie on a crease or boundary of the welded surface.
-EdgeSet find_creases(const Mesh& mesh, double crease_angle_rad) {
-  const std::vector<std::array<std::uint32_t, 3>> welded = welded_triangles(mesh);
-  std::unordered_map<EdgeKey, std::vector<std::uint32_t>> incident;
-  for (std::uint32_t t = 0; t < welded.size(); ++t) {
-    for (int c = 0; c < 3; ++c) incident[edge_key(welded[t][c], welded[t][(c + 1) % 3])].push_back(t);
-  }
-  const double cos_crease_angle = std::cos(crease_angle_rad);
-  EdgeSet creases;
-  for (std::uint32_t t = 0; t < welded.size(); ++t) {
-    for (int c = 0; c < 3; ++c) {
-      const std::vector<std::uint32_t>& sides = incident[edge_key(welded[t][c], welded[t][(c + 1) % 3])];
-      if (is_crease(mesh, welded, sides, cos_crease_angle)) {
-        creases.insert(edge_key(mesh.indices[3 * t + c], mesh.indices[3 * t + (c + 1) % 3]));
-      }
-    }
-  }
-  return creases;
 }
 
 // Where a segment lies in the working volume: the polar angles of its midpoint's
@@ -355,9 +385,7 @@ Mesh subdivide_creases(const Mesh& mesh, const CreaseSubdivisionOptions& options
                 std::to_string(options.crease_angle_rad));
   }
   check_mesh(mesh, "subdivision input");
-  return EdgeBisection(mesh, options.max_crease_edge_m, options.max_triangles,
-                       find_creases(mesh, options.crease_angle_rad))
-      .run();
+  return EdgeBisection(mesh, options.max_crease_edge_m, options.max_triangles, options.crease_angle_rad).run();
 }
 
 Model subdivide_creases(const Model& model, const CreaseSubdivisionOptions& options) {

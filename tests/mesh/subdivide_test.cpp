@@ -1,10 +1,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <random>
+#include <set>
 
 #include "mesh/mesh_test_support.hpp"
 #include "vkloco/error.hpp"
@@ -256,19 +258,67 @@ TEST(CreaseSubdivision, SegmentsOfTheDerivedLengthBendAtMostTheBoundAnywhereInTh
   EXPECT_GT(worst_longer_px, bound_px) << "the bound is tight: half as long again bends more";
 }
 
-TEST(CreaseSubdivision, SplitsTheOutlineOfAPlaneButNotItsInterior) {
-  // A 1 m square of two triangles: each side needs 16 pieces of <= 0.1 m, 15 splits, and
-  // each split of a boundary edge adds one triangle; the diagonal stays whole.
-  Mesh square;
-  square.name = "square";
-  square.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
-  square.indices = {0, 1, 2, 0, 2, 3};
-  compute_normals(square);
-  const Mesh output = subdivide_creases(square, {.max_crease_edge_m = 0.1});
-  EXPECT_EQ(triangle_count(output), 2u + 4u * 15u);
-  EXPECT_LE(longest(crease_edge_lengths(output)), 0.1);
-  EXPECT_NEAR(longest_edge(output), std::sqrt(2.0), 1e-6);
+// A flat 1 m square of 10 x 10 cells, two triangles each, all vertices shared.
+Mesh flat_grid() {
+  Mesh grid;
+  grid.name = "grid";
+  for (int j = 0; j <= 10; ++j) {
+    for (int i = 0; i <= 10; ++i) grid.positions.emplace_back(0.1f * float(i), 0.1f * float(j), 0.0f);
+  }
+  for (int j = 0; j < 10; ++j) {
+    for (int i = 0; i < 10; ++i) {
+      const auto a = std::uint32_t(j * 11 + i);
+      grid.indices.insert(grid.indices.end(), {a, a + 1, a + 12, a, a + 12, a + 11});
+    }
+  }
+  compute_normals(grid);
+  return grid;
+}
+
+// The corner positions of each triangle, rotated to start at the smallest.
+std::set<std::array<std::array<float, 3>, 3>> triangle_corners(const Mesh& mesh) {
+  std::set<std::array<std::array<float, 3>, 3>> corners;
+  for (std::size_t t = 0; t < mesh.indices.size(); t += 3) {
+    std::array<std::array<float, 3>, 3> c;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3f& p = mesh.positions[mesh.indices[t + std::size_t(k)]];
+      c[std::size_t(k)] = {p.x(), p.y(), p.z()};
+    }
+    std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+    corners.insert(c);
+  }
+  return corners;
+}
+
+TEST(CreaseSubdivision, SplitsTheOutlineOfAPlaneAndLeavesItsInteriorAlone) {
+  const Mesh input = flat_grid();
+  const Mesh output = subdivide_creases(input, {.max_crease_edge_m = 0.05});
+  EXPECT_LE(longest(crease_edge_lengths(output)), 0.05);
   EXPECT_NEAR(surface_area(output), 1.0, 1e-6);
+  // The 8 x 8 inner cells do not touch the outline: their 128 triangles are kept whole.
+  const auto kept = triangle_corners(output);
+  std::size_t inner_kept = 0;
+  for (const auto& triangle : triangle_corners(input)) {
+    const bool inner = std::all_of(triangle.begin(), triangle.end(), [](const std::array<float, 3>& p) {
+      return p[0] > 0.05f && p[0] < 0.95f && p[1] > 0.05f && p[1] < 0.95f;
+    });
+    inner_kept += inner && kept.contains(triangle);
+  }
+  EXPECT_EQ(inner_kept, 128u);
+}
+
+TEST(CreaseSubdivision, SplitsTheInteriorOfAThinStripWithItsCreasesSoThatNoSliverCanFold) {
+  // A 1 m x 1 cm strip of two triangles: splitting only its long sides would leave fans
+  // with 1 m interior edges, which a lens bends across the strip; their neighbours'
+  // longest-edge propagation keeps every edge near the crease length instead.
+  Mesh strip;
+  strip.name = "strip";
+  strip.positions = {{0, 0, 0}, {1, 0, 0}, {1, 0.01f, 0}, {0, 0.01f, 0}};
+  strip.indices = {0, 1, 2, 0, 2, 3};
+  compute_normals(strip);
+  const Mesh output = subdivide_creases(strip, {.max_crease_edge_m = 0.1});
+  EXPECT_LE(longest(crease_edge_lengths(output)), 0.1);
+  EXPECT_LE(longest_edge(output), 0.13);
 }
 
 TEST(CreaseSubdivision, BoundsCreasesOfAClosedBoxWithFarFewerTrianglesThanEveryEdge) {
@@ -277,8 +327,8 @@ TEST(CreaseSubdivision, BoundsCreasesOfAClosedBoxWithFarFewerTrianglesThanEveryE
   const Mesh every_edge = subdivide_long_edges(input, {.max_edge_m = 0.05});
   EXPECT_LE(longest(crease_edge_lengths(creases)), 0.05);
   EXPECT_GT(longest(crease_edge_lengths(creases)), 0.025);  // nothing split that did not need it
-  EXPECT_GT(longest_edge(creases), 0.05) << "edges inside the faces are left long";
-  EXPECT_LT(5 * triangle_count(creases), triangle_count(every_edge));
+  EXPECT_GT(longest_edge(creases), 0.1) << "edges inside the faces grow towards the faces' middles";
+  EXPECT_LT(3 * triangle_count(creases), triangle_count(every_edge));  // measured: 1952 and 7616
 }
 
 TEST(CreaseSubdivision, PreservesAreaBoundingBoxAndPlanes) {
@@ -286,11 +336,10 @@ TEST(CreaseSubdivision, PreservesAreaBoundingBoxAndPlanes) {
   const Mesh output = subdivide_creases(input, {.max_crease_edge_m = 0.03});
   EXPECT_NEAR(surface_area(output), surface_area(input), 1e-6 * surface_area(input));
   EXPECT_TRUE(bounding_box(output).isApprox(bounding_box(input)));
-  // New vertices lie on the box's edges: two coordinates sit on face planes.
   for (const Eigen::Vector3f& p : output.positions) {
-    const int on_planes = (p.x() == -0.5f || p.x() == 0.83f) + (p.y() == 0.0f || p.y() == 0.4f) +
-                          (p.z() == 0.1f || p.z() == 0.8f);
-    EXPECT_GE(on_planes, 2) << p.transpose();
+    const bool on_face = p.x() == -0.5f || p.x() == 0.83f || p.y() == 0.0f || p.y() == 0.4f ||
+                         p.z() == 0.1f || p.z() == 0.8f;
+    EXPECT_TRUE(on_face) << p.transpose();
   }
 }
 
@@ -320,12 +369,12 @@ TEST(CreaseSubdivision, TheDihedralAngleDecidesWhatIsACrease) {
   // boundary edges (8 and 16 mm) are short already.
   const Mesh smooth = faceted_tube(400);
   EXPECT_EQ(subdivide_creases(smooth, {.max_crease_edge_m = 0.1}).indices, smooth.indices);
-  // A 1 m facet edge needs 16 pieces of <= 0.1 m: 15 splits, each adding one triangle on
-  // either side.
   const Mesh faceted = faceted_tube(200);
-  EXPECT_EQ(triangle_count(subdivide_creases(faceted, {.max_crease_edge_m = 0.1})), 400u + 200u * 15u * 2u);
+  const Mesh split = subdivide_creases(faceted, {.max_crease_edge_m = 0.1});
+  EXPECT_GT(triangle_count(split), 10 * triangle_count(faceted));
+  EXPECT_LE(longest(crease_edge_lengths(split)), 0.1);
   const CreaseSubdivisionOptions finer{.max_crease_edge_m = 0.1, .crease_angle_rad = 0.5 * std::numbers::pi / 180.0};
-  EXPECT_EQ(triangle_count(subdivide_creases(smooth, finer)), 800u + 400u * 15u * 2u);
+  EXPECT_GT(triangle_count(subdivide_creases(smooth, finer)), 10 * triangle_count(smooth));
 }
 
 TEST(CreaseSubdivision, RejectsBadOptionsAndCamerasThatSeeNothing) {

@@ -13,7 +13,8 @@
 //   triangle's plane, so an edge between two coplanar triangles may be drawn anywhere
 //   near its true image: the pixels it hands to the wrong triangle get the same plane,
 //   hence the same depth. Only the outline of each plane's footprint (creases, where the
-//   plane changes, and boundaries, where the surface ends) must follow the lens.
+//   plane changes, and boundaries, where the surface ends) must follow the lens, and the
+//   triangles along them must not be so thin that the lens folds them over.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -94,12 +95,15 @@ struct CreaseSubdivisionOptions {
 };
 
 // Splits crease and boundary edges longer than options.max_crease_edge_m at their
-// midpoints, longest first, until none is longer; other edges stay as they are. Each split
-// halves both triangles that share the edge (a fan towards their opposite corners), so
-// the mesh stays conforming and every split adds one triangle per side. Creases are found
-// by welding vertices with equal positions, so an edge is split the same way on both
-// sides of a UV or normal seam; edges shared between meshes are boundaries of each and
-// are split the same way in both. Attributes as in subdivide_long_edges.
+// midpoints, longest first, until none is longer. Before a crease is split, any longer
+// interior edge of its triangles is split first (Rivara's longest-edge propagation): the
+// triangles along creases keep their shape, while interior triangles away from them stay
+// as they are. (Splitting the crease alone leaves fans of slivers whose long interior
+// edges the lens bends across them, folding them over the plane's outline.) Every split
+// halves all triangles on the edge, so the mesh stays conforming. Vertices with equal
+// positions are welded to find edges, so an edge is split the same way on both sides of
+// a UV or normal seam and in a triangle soup; an edge shared between meshes is a boundary
+// of each and is split the same way in both. Attributes as in subdivide_long_edges.
 Mesh subdivide_creases(const Mesh& mesh, const CreaseSubdivisionOptions& options);
 Model subdivide_creases(const Model& model, const CreaseSubdivisionOptions& options);
 
