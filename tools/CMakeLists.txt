@@ -9,3 +9,4 @@ target_compile_definitions(vkloco PRIVATE
   VKLOCO_DEFAULT_CALIBRATION="${PROJECT_SOURCE_DIR}/assets/calibrations/azure_kinect_wfov_2x2binned.json")
 
 add_subdirectory(make_assets)
+add_subdirectory(bench)
