@@ -1,5 +1,6 @@
 #include "vkloco/track/icp.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "vkloco/camera/camera_model.hpp"
@@ -94,6 +95,20 @@ std::optional<Eigen::Matrix<double, 6, 1>> solve_increment(const NormalEquations
   const Eigen::Matrix<double, 6, 1> xi = ldlt.solve(-e.Jtr);
   if (!xi.allFinite()) return std::nullopt;
   return xi;
+}
+
+double constraint_ratio(const NormalEquations& e, const Eigen::Vector3d& centre_c, double radius_m) {
+  if (!(radius_m > 0.0) || !(e.count > 0.0)) return 0.0;
+  // A motion (t', w) about the centre is (t' + c x w, w) about the camera: J' = J B.
+  Eigen::Matrix<double, 6, 6> B = Eigen::Matrix<double, 6, 6>::Identity();
+  B.topRightCorner<3, 3>() << 0, -centre_c.z(), centre_c.y(), centre_c.z(), 0, -centre_c.x(), -centre_c.y(),
+      centre_c.x(), 0;
+  Eigen::Matrix<double, 6, 1> scale;
+  scale << 1, 1, 1, Eigen::Vector3d::Constant(1.0 / radius_m);
+  const Eigen::Matrix<double, 6, 6> M = scale.asDiagonal() * B.transpose() * e.JtJ * B * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(M, Eigen::EigenvaluesOnly);
+  const auto& values = eigen.eigenvalues();  // increasing
+  return values(5) > 0.0 ? std::max(0.0, values(0) / values(5)) : 0.0;
 }
 
 Eigen::Isometry3d se3_exp(const Eigen::Matrix<double, 6, 1>& xi) {

@@ -119,6 +119,8 @@ struct Tracker::State {
     std::string name;
     ObjectOptions options;
     std::vector<Eigen::Vector3d> box_samples;
+    Eigen::Vector3d centre_o;  // of the model's bounding box
+    double radius_m;           // half its diagonal
     render::DepthRenderer renderer;
     GpuPyramid model;
     gpu::Buffer results;
@@ -264,8 +266,11 @@ void Tracker::State::evaluate_and_decide() {
     e.inliers = o.failed ? 0 : int(final_step.count);
     e.inlier_ratio = e.model_pixels > 0 ? double(e.inliers) / double(e.model_pixels) : 0.0;
     e.rms_m = e.inliers > 0 ? std::sqrt(final_step.sum_r2 / final_step.count) : 0.0;
+    const Eigen::Vector3d centre_c = o.T * (e.c_T_o * o.centre_o);
+    e.constraint = e.inliers > 0 ? constraint_ratio(final_step, centre_c, o.radius_m) : 0.0;
     const bool enough = !o.failed && e.model_pixels >= options.min_model_pixels;
-    if (enough && e.inlier_ratio >= options.tracking_min_inlier_ratio && e.rms_m <= options.tracking_max_rms_m) {
+    if (enough && e.inlier_ratio >= options.tracking_min_inlier_ratio && e.rms_m <= options.tracking_max_rms_m &&
+        e.constraint >= options.tracking_min_constraint) {
       e.state = TrackingState::tracking;
     } else if (enough && e.inlier_ratio >= options.degraded_min_inlier_ratio && e.rms_m <= options.tracking_max_rms_m) {
       e.state = TrackingState::degraded;
@@ -345,6 +350,8 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
   s.objects.push_back(State::Object{.name = name,
                                     .options = options,
                                     .box_samples = box_samples(mesh::bounding_box(model)),
+                                    .centre_o = mesh::bounding_box(model).center().cast<double>(),
+                                    .radius_m = 0.5 * double(mesh::bounding_box(model).diagonal().norm()),
                                     .renderer = std::move(renderer),
                                     .model = std::move(pyramid),
                                     .results = std::move(results),

@@ -90,6 +90,22 @@ TEST_F(Icp, TheSameStepIsBitIdenticalWhenRunAgain) {
   }
 }
 
+TEST_F(Icp, ConstraintRatioIsNearZeroForAPlaneAndClearForABox) {
+  const test::TrackScene scene = test::TrackScene::create(context());
+  const auto ratio_of = [&](const test::Shape& shape, const Eigen::Isometry3d& pose, double radius_m) {
+    const std::vector<PyramidLevel> levels = build_pyramid(scene.render_depth(shape, pose), scene.cameras);
+    const PixelRect all{0, 0, levels[0].width, levels[0].height};
+    const IcpSums sums = associate_and_reduce(levels[0], levels[0], scene.cameras.intrinsics(0),
+                                              Eigen::Isometry3d::Identity(), all, all, {});
+    return constraint_ratio(to_normal_equations(sums), pose.translation(), radius_m);
+  };
+  // A plane leaves two translations and a rotation free; a box pins all six, near or far.
+  EXPECT_LT(ratio_of(test::make_plane(0.8f, 20), test::pose(0, 0, 1.0, 10, 20, 0), 0.57), 1e-4);
+  const test::Shape box = test::make_box({0.4f, 0.3f, 0.35f}, 12);
+  EXPECT_GT(ratio_of(box, test::pose(0.1, -0.05, 0.9, 25, 35, 5), 0.31), 0.02);
+  EXPECT_GT(ratio_of(box, test::pose(0.3, -0.1, 2.5, 25, 35, 5), 0.31), 0.02);
+}
+
 TEST(IcpSolve, Se3ExpOfASmallTwistIsARigidMotion) {
   Eigen::Matrix<double, 6, 1> xi;
   xi << 0.01, -0.02, 0.03, 0.1, -0.05, 0.2;

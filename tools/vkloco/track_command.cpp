@@ -126,7 +126,7 @@ io::ColorImage overlay(const io::DepthImage& depth, double depth_scale, const re
 }
 
 std::string quality_header(bool with_truth) {
-  return std::string("frame,timestamp,object,state,model_pixels,inliers,inlier_ratio,rms_mm,iterations,frame_ms") +
+  return std::string("frame,timestamp,object,state,model_pixels,inliers,inlier_ratio,rms_mm,constraint,iterations,frame_ms") +
          (with_truth ? ",error_t_mm,error_r_deg" : "") + "\n";
 }
 
@@ -188,9 +188,9 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
       object.lost_frames += lost ? 1 : 0;
       instances.push_back({.mesh = object.id, .c_T_o = e.c_T_o, .object_id = object.id + 1});
       char line[256];
-      std::snprintf(line, sizeof line, "%zu,%.6f,%s,%s,%d,%d,%.4f,%.3f,%d,%.3f", f, timestamp, object.name.c_str(),
-                    std::string(track::to_string(e.state)).c_str(), e.model_pixels, e.inliers, e.inlier_ratio,
-                    1000.0 * e.rms_m, e.iterations, timings.total_ms);
+      std::snprintf(line, sizeof line, "%zu,%.6f,%s,%s,%d,%d,%.4f,%.3f,%.4f,%d,%.3f", f, timestamp,
+                    object.name.c_str(), std::string(track::to_string(e.state)).c_str(), e.model_pixels, e.inliers,
+                    e.inlier_ratio, 1000.0 * e.rms_m, e.constraint, e.iterations, timings.total_ms);
       quality += line;
       if (with_truth) {
         if (const auto truth = truth_at(sequence, object.name, timestamp)) {

@@ -50,6 +50,13 @@ IcpSums associate_and_reduce(const PyramidLevel& model, const PyramidLevel& capt
 // the system is singular.
 std::optional<Eigen::Matrix<double, 6, 1>> solve_increment(const NormalEquations& equations);
 
+// How well a step's correspondences pin the pose: the weakest over the strongest
+// eigenvalue of JtJ re-expressed for rotations about the object's centre `centre_c` (in
+// the captured camera) and scaled by the object's radius, so that rotations count as the
+// motion they cause at the object's rim. 0 when a direction is free (a plane seen alone),
+// about 0.1 for a box seen on three faces; independent of distance and size.
+double constraint_ratio(const NormalEquations& equations, const Eigen::Vector3d& centre_c, double radius_m);
+
 // exp(xi) on SE(3), xi = (translation, rotation vector): the left update T <- exp(xi) T.
 Eigen::Isometry3d se3_exp(const Eigen::Matrix<double, 6, 1>& xi);
 

@@ -37,6 +37,9 @@ struct TrackerOptions {
   double tracking_min_inlier_ratio = 0.5;
   double degraded_min_inlier_ratio = 0.25;
   double tracking_max_rms_m = 0.01;
+  // Measured on the synthetic Kinect: about 0.06 for the bobbin, 0.008 for the fuselage seen
+  // from inside (weak along its axis), below 0.004 for a machine seen as a small corner.
+  double tracking_min_constraint = 0.005;  // weaker: degraded at best
   int min_model_pixels = 200;  // fewer rendered pixels: too little to track (lost)
   // The depth sensor's range: model parts outside it are not rendered, since the camera
   // cannot see them and they would count against the inlier ratio. Default: the Azure
@@ -56,6 +59,9 @@ struct ObjectEstimate {
   int inliers = 0;       // of those, pixels with a correspondence at the final pose
   double inlier_ratio = 0.0;
   double rms_m = 0.0;    // RMS point-to-plane residual of the inliers
+  // How well the inliers pin the pose (constraint_ratio in icp.hpp), in [0, 1]; near 0
+  // when a direction is free, e.g. a plane seen alone or a small corner of a machine.
+  double constraint = 0.0;
   int iterations = 0;    // ICP steps run over all levels
 };
 
