@@ -3,6 +3,7 @@
 // silhouette against which the tracker's inlier ratio is measured (DESIGN.md, step 6).
 // First pass; gpu/reduce_sum_final.comp adds the partials.
 #extension GL_GOOGLE_include_directive : require
+#include "rect_cursor.glsl"
 #include "track_layout.h"
 #define REDUCTION_WIDTH 1
 #include "reduction.glsl"
@@ -17,11 +18,8 @@ layout(push_constant) uniform Push { uvec4 size; ivec4 rect; } p;  // size: widt
 void main() {
   float v[REDUCTION_WIDTH];
   v[0] = 0.0;
-  uint rect_w = uint(p.rect.z - p.rect.x);
-  uint rect_h = uint(p.rect.w - p.rect.y);
-  uint stride = gl_NumWorkGroups.x * REDUCTION_WORKGROUP_SIZE;
-  for (uint k = gl_GlobalInvocationID.x; k < rect_w * rect_h; k += stride) {
-    uint i = (uint(p.rect.y) + k / rect_w) * p.size.x + uint(p.rect.x) + k % rect_w;
+  for (RectCursor c = rect_cursor(p.rect, gl_WorkGroupSize.x); rect_cursor_inside(c, p.rect); rect_cursor_advance(c, p.rect)) {
+    uint i = uint(c.q.y) * p.size.x + uint(c.q.x);
     if (vertices[i].w != 0.0 && normals[i].w != 0.0) v[0] += 1.0;
   }
   float total = workgroup_reduce(v);

@@ -4,6 +4,7 @@
 // from the block's nearest surface, so that levels never blend two surfaces at an edge.
 // Only the rectangle around the objects is computed (work proportional to their pixels).
 #extension GL_GOOGLE_include_directive : require
+#include "rect_cursor.glsl"
 #include "track_layout.h"
 
 layout(local_size_x = 256) in;
@@ -35,13 +36,8 @@ void compute_pixel(ivec2 q) {
   target_m[uint(q.y) * p.size.x + uint(q.x)] = count > 0.0 ? sum / count : 0.0;
 }
 
-// A grid-stride loop over the rectangle with as few workgroups as the device needs
-// (Context::grid_stride_groups): lavapipe pays a fixed cost per workgroup.
 void main() {
-  uint rect_w = uint(p.rect.z - p.rect.x);
-  uint count = rect_w * uint(p.rect.w - p.rect.y);
-  uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
-  for (uint k = gl_GlobalInvocationID.x; k < count; k += stride) {
-    compute_pixel(p.rect.xy + ivec2(int(k % rect_w), int(k / rect_w)));
+  for (RectCursor c = rect_cursor(p.rect, gl_WorkGroupSize.x); rect_cursor_inside(c, p.rect); rect_cursor_advance(c, p.rect)) {
+    compute_pixel(c.q);
   }
 }

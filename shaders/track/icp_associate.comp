@@ -9,6 +9,7 @@
 // in memory.
 #extension GL_EXT_control_flow_attributes : require
 #include "camera.glsl"
+#include "rect_cursor.glsl"
 #include "track_layout.h"
 #define REDUCTION_WIDTH ICP_SUMS
 #include "reduction.glsl"
@@ -95,13 +96,8 @@ void main() {
   float sums[ICP_SUMS];
   [[unroll]] for (int k = 0; k < ICP_SUMS; ++k) sums[k] = 0.0;
   if (p.size_active.z != 0u) {
-    uint rect_w = uint(p.rect.z - p.rect.x);
-    uint rect_h = uint(p.rect.w - p.rect.y);
-    uint stride = gl_NumWorkGroups.x * REDUCTION_WORKGROUP_SIZE;
-    for (uint k = gl_GlobalInvocationID.x; k < rect_w * rect_h; k += stride) {
-      uint x = uint(p.rect.x) + k % rect_w;
-      uint y = uint(p.rect.y) + k / rect_w;
-      add_pixel(y * p.size_active.x + x, sums);
+    for (RectCursor c = rect_cursor(p.rect, gl_WorkGroupSize.x); rect_cursor_inside(c, p.rect); rect_cursor_advance(c, p.rect)) {
+      add_pixel(uint(c.q.y) * p.size_active.x + uint(c.q.x), sums);
     }
   }
   float total = workgroup_reduce(sums);
