@@ -8,6 +8,7 @@
 #include "track_layout.h"
 #include "vkloco/camera/camera_model.hpp"
 #include "vkloco/error.hpp"
+#include "vkloco/mesh/subdivide.hpp"
 #include "vkloco/gpu/command_stream.hpp"
 #include "vkloco/render/depth_renderer.hpp"
 #include "vkloco/track/camera_levels.hpp"
@@ -71,6 +72,14 @@ void validate(const TrackerOptions& o) {
 }
 
 }  // namespace
+
+mesh::Mesh tracked_mesh(const mesh::Model& model, const camera::Intrinsics& depth_camera, double nearest_m) {
+  if (nearest_m <= 0.0) return mesh::merge_meshes(model);
+  const camera::CameraModel<double> camera(depth_camera);
+  const mesh::PixelProjection project = [&](const Eigen::Vector3d& p) { return camera.project(p); };
+  const double max_edge_m = mesh::max_crease_edge_for_sagitta(project, nearest_m, 0.5);
+  return mesh::merge_meshes(mesh::subdivide_creases(model, {.max_crease_edge_m = max_edge_m}));
+}
 
 Eigen::Isometry3d with_horizontal_axis(const Eigen::Isometry3d& c_T_o, const Eigen::Vector3d& axis_o,
                                        const Eigen::Vector3d& gravity_c) {

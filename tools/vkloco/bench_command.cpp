@@ -153,8 +153,10 @@ int run_bench(const BenchOptions& o, const GlobalOptions& global) {
   if (o.frames < 8) throw Error("--frames must be at least 8, got " + std::to_string(o.frames));
   const gpu::Context context = gpu::Context::create({.device_selector = global.device});
   const camera::Intrinsics intrinsics = camera::read_calibration(o.calibration).depth;
-  const mesh::Mesh bobbin = mesh::merge_meshes(mesh::load_model(o.assets + "/models/bobbin.glb"));
-  const mesh::Mesh unwinder = mesh::merge_meshes(mesh::load_model(o.assets + "/models/unwinder.glb"));
+  // Subdivided as `vkloco track` does by default (from 0.5 m), both for the frames and the
+  // tracked models.
+  const mesh::Mesh bobbin = track::tracked_mesh(mesh::load_model(o.assets + "/models/bobbin.glb"), intrinsics);
+  const mesh::Mesh unwinder = track::tracked_mesh(mesh::load_model(o.assets + "/models/unwinder.glb"), intrinsics);
   std::fprintf(stderr, "bench track: rendering %d frames on %s\n", o.frames, context.device().name.c_str());
   const Captures captures = render_captures(context, intrinsics, bobbin, unwinder, o.frames);
   std::fprintf(stderr, "bench track: vkloco, one object\n");
@@ -165,8 +167,9 @@ int run_bench(const BenchOptions& o, const GlobalOptions& global) {
   const double opencv_ms = median(run_opencv(intrinsics, captures, cv::rgbd::Odometry::DEFAULT_MAX_POINTS_PART()));
   const double opencv_dense_ms = median(run_opencv(intrinsics, captures, 1.0f));
   const double frame_ms = median(one.frame_ms);
-  std::printf("vkloco bench track on %s (%dx%d, %zu timed frames, iterations 10/5/4)\n",
-              context.device().name.c_str(), intrinsics.width, intrinsics.height, one.frame_ms.size());
+  std::printf("vkloco bench track on %s (%dx%d, %zu timed frames, iterations 10/5/4, bobbin %zu triangles)\n",
+              context.device().name.c_str(), intrinsics.width, intrinsics.height, one.frame_ms.size(),
+              bobbin.indices.size() / 3);
   std::printf("  vkloco frame (median)        %8.2f ms  (prepare %.2f, ICP %.2f)\n", frame_ms,
               median(one.prepare_ms), median(one.icp_ms));
   for (const auto& [name, values] : one.regions) std::printf("    GPU region %-18s %8.2f ms\n", name.c_str(), median(values));

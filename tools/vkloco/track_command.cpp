@@ -38,6 +38,7 @@ struct TrackOptions {
   std::string robust = "none";
   double robust_scale_m = 0.01;
   std::vector<double> range_m{0.25, 2.88};
+  double subdivide_nearest_m = 0.5;
 };
 
 struct TrackedObject {
@@ -155,7 +156,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
   for (std::size_t m = 0; m < o.models.size(); ++m) {
     TrackedObject& object = objects.emplace_back();
     object.name = std::filesystem::path(o.models[m]).stem().string();
-    object.model = mesh::merge_meshes(mesh::load_model(o.models[m]));
+    object.model = track::tracked_mesh(mesh::load_model(o.models[m]), sequence.calibration.depth, o.subdivide_nearest_m);
     object.id = tracker.add_object(object.model, object.name);
     const double t0 = sequence.depth.front().timestamp_s;
     tracker.initialize(object.id, o.init_from_groundtruth ? groundtruth_pose(sequence, object.name, t0)
@@ -264,6 +265,9 @@ void add_track_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   cmd->add_option("--iterations", o->iterations, "ICP iterations per level, coarse to fine")->capture_default_str();
   cmd->add_option("--robust", o->robust, "residual weights: none, huber or tukey")->capture_default_str();
   cmd->add_option("--robust-scale", o->robust_scale_m, "Huber k or Tukey c, metres")->capture_default_str();
+  cmd->add_option("--subdivide-nearest", o->subdivide_nearest_m,
+                  "nearest working distance (m) the models are subdivided for; 0: as in the file")
+      ->capture_default_str();
   cmd->add_option("--range", o->range_m, "the depth sensor's range, min max metres (Azure Kinect WFOV binned)")
       ->expected(2)
       ->capture_default_str();

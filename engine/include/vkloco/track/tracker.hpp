@@ -85,6 +85,12 @@ struct ObjectOptions {
   std::optional<Eigen::Vector3d> rolling_axis_o;
 };
 
+// The model as the tracker should render it: one mesh, its creases split until the depth
+// camera bends none of them by more than half a pixel anywhere from `nearest_m` on
+// (DESIGN.md, step 3: distortion is applied per vertex, so long straight edges would be
+// drawn as chords). nearest_m <= 0: the model's triangles as they are.
+mesh::Mesh tracked_mesh(const mesh::Model& model, const camera::Intrinsics& depth_camera, double nearest_m = 0.5);
+
 // c_T_o turned about the object's origin by the smallest rotation that makes the object's
 // axis `axis_o` perpendicular to `gravity_c` (both directions); unchanged if the axis is
 // vertical.
