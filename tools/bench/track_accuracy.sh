@@ -14,7 +14,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 printf "%-16s %-9s %7s %9s %10s %9s %10s %6s %9s %9s\n" scenario object frames "rmse mm" "rmse deg" "max mm" "max deg" lost "ms med" "ms p95"
 json=()
-for scenario in bobbin-handheld bobbin-robot unwinder-orbit lab-walk fuselage-walkin; do
+# lab-walk is left out: its unwinder is mostly out of view or range (a mapping walk).
+for scenario in bobbin-handheld bobbin-robot unwinder-orbit fuselage-walkin; do
   "$vkloco" synth --scenario "$scenario" --frames "$frames" --depth-only --out "$work/$scenario" >/dev/null 2>&1
   object=$(grep -v '^#' "$work/$scenario/objects.txt" | head -1 | awk '{print $2}')
   "$vkloco" track --sequence "$work/$scenario" --model "$models/$object.glb" --init-from-groundtruth \

@@ -37,9 +37,11 @@ struct TrackerOptions {
   double tracking_min_inlier_ratio = 0.5;
   double degraded_min_inlier_ratio = 0.25;
   double tracking_max_rms_m = 0.01;
-  // Measured on the synthetic Kinect: about 0.06 for the bobbin, 0.008 for the fuselage seen
-  // from inside (weak along its axis), below 0.004 for a machine seen as a small corner.
-  double tracking_min_constraint = 0.005;  // weaker: degraded at best
+  // Measured on the synthetic Kinect: about 0.06 for the bobbin, 0.008 for the fuselage
+  // seen from inside (weak along its axis), below 0.004 for a machine seen as a small
+  // corner; the unwinder seen close on its long side frames slid along them with the ratio
+  // falling from 0.02 to 0.01 while inliers stayed high. Below this: degraded at best.
+  double tracking_min_constraint = 0.015;
   int min_model_pixels = 200;  // fewer rendered pixels: too little to track (lost)
   // The depth sensor's range: model parts outside it are not rendered, since the camera
   // cannot see them and they would count against the inlier ratio. Default: the Azure
