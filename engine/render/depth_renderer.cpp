@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "render_layout.h"
+#include "vkloco/render/gpu_layout.hpp"
 #include "vkloco/camera/camera_model.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/gpu/buffer.hpp"
@@ -19,13 +20,6 @@ struct GpuMesh {
   std::uint32_t index_count = 0;
   std::uint32_t first_triangle = 0;  // into the shared plane buffer
 };
-
-layout::mat4 to_mat4(const Eigen::Isometry3d& pose) {
-  const Eigen::Matrix4f m = pose.matrix().cast<float>();
-  layout::mat4 out{};
-  for (int c = 0; c < 4; ++c) out.columns[c] = {m(0, c), m(1, c), m(2, c), m(3, c)};
-  return out;
-}
 
 // Planes n . p + w = 0 of each triangle in its object frame (unit n; zero for degenerate
 // triangles, whose fragments the shader then rejects).
@@ -162,7 +156,7 @@ void DepthRenderer::record(gpu::CommandStream& stream, std::span<const MeshInsta
       throw Error("mesh handle " + std::to_string(instance.mesh) + " was not added to the renderer");
     }
     const GpuMesh& mesh = s.meshes[instance.mesh];
-    const layout::DrawPush push{.c_T_o = to_mat4(instance.c_T_o),
+    const layout::DrawPush push{.c_T_o = render::to_gpu_mat4(instance.c_T_o),
                                 .triangles_object = {mesh.first_triangle, instance.object_id, 0, 0}};
     stream.draw_indexed(s.pipeline, &*s.set, std::as_bytes(std::span(&push, 1)), mesh.vertices,
                         mesh.indices, mesh.index_count);

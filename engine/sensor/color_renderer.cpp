@@ -4,6 +4,7 @@
 #include <map>
 
 #include "sensor_color_layout.h"
+#include "vkloco/render/gpu_layout.hpp"
 #include "vkloco/camera/camera_model.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/gpu/buffer.hpp"
@@ -29,13 +30,6 @@ struct GpuMesh {
   bool textured = false;
   gpu::DescriptorSet set;
 };
-
-layout::mat4 to_mat4(const Eigen::Isometry3d& pose) {
-  const Eigen::Matrix4f m = pose.matrix().cast<float>();
-  layout::mat4 out{};
-  for (int c = 0; c < 4; ++c) out.columns[c] = {m(0, c), m(1, c), m(2, c), m(3, c)};
-  return out;
-}
 
 std::vector<Vertex> interleave(const mesh::Mesh& m) {
   std::vector<Vertex> vertices(m.positions.size());
@@ -157,7 +151,7 @@ void ColorRenderer::record(gpu::CommandStream& stream, std::span<const ColorInst
       throw Error("model handle " + std::to_string(instance.model) + " was not added to the colour renderer");
     }
     for (const GpuMesh& m : s.models[instance.model]) {
-      const layout::ColorDrawPush push{.c_T_o = to_mat4(instance.c_T_o),
+      const layout::ColorDrawPush push{.c_T_o = render::to_gpu_mat4(instance.c_T_o),
                                        .base_color = m.base_color,
                                        .light_c = {light.x(), light.y(), light.z(), m.textured ? 1.0f : 0.0f}};
       stream.draw_indexed(s.pipeline, &m.set, std::as_bytes(std::span(&push, 1)), m.vertices, m.indices,

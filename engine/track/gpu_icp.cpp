@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "track_layout.h"
+#include "vkloco/render/gpu_layout.hpp"
 #include "vkloco/camera/camera_model.hpp"
 #include "vkloco/error.hpp"
 
@@ -11,13 +12,6 @@ namespace vkloco::track {
 namespace {
 
 namespace layout = vkloco::shader_layout;
-
-layout::mat4 to_mat4(const Eigen::Isometry3d& pose) {
-  const Eigen::Matrix4f m = pose.matrix().cast<float>();
-  layout::mat4 out{};
-  for (int c = 0; c < 4; ++c) out.columns[c] = {m(0, c), m(1, c), m(2, c), m(3, c)};
-  return out;
-}
 
 float robust_code(RobustKernel kernel) {
   switch (kernel) {
@@ -82,7 +76,7 @@ void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, con
                       const PixelRect& captured_rect, const IcpOptions& options, bool active) {
   Level& l = levels_.at(std::size_t(level));
   const layout::IcpParams params{
-      .model_to_captured = to_mat4(model_to_captured),
+      .model_to_captured = render::to_gpu_mat4(model_to_captured),
       .camera = camera::to_gpu_params(l.camera),
       .gates = {float(options.delta_d_m), float(std::cos(options.delta_theta_rad)),
                 float(options.robust_scale_m), robust_code(options.robust)},

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "support/gpu_fixture.hpp"
+#include "support/render_agreement.hpp"
 #include "support/shapes.hpp"
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/error.hpp"
@@ -13,10 +14,6 @@
 
 namespace vkloco::render {
 namespace {
-
-camera::Intrinsics wfov() {
-  return camera::read_calibration(VKLOCO_ASSETS_DIR "/calibrations/azure_kinect_wfov_2x2binned.json").depth;
-}
 
 Eigen::Isometry3d pose(double x, double y, double z, double rx_deg, double ry_deg, double rz_deg) {
   const double d = M_PI / 180.0;
@@ -28,46 +25,10 @@ Eigen::Isometry3d pose(double x, double y, double z, double rx_deg, double ry_de
   return T;
 }
 
-// A pixel at which the reference's object id changes within its 3 x 3 neighbourhood.
-bool is_edge(const DepthFrame& f, int u, int v) {
-  const std::uint32_t id = f.object_id[std::size_t(v) * std::size_t(f.width) + std::size_t(u)];
-  for (int dv = -1; dv <= 1; ++dv) {
-    for (int du = -1; du <= 1; ++du) {
-      const int x = u + du, y = v + dv;
-      if (x < 0 || y < 0 || x >= f.width || y >= f.height) continue;
-      if (f.object_id[std::size_t(y) * std::size_t(f.width) + std::size_t(x)] != id) return true;
-    }
-  }
-  return false;
-}
-
-struct Agreement {
-  std::size_t both_valid = 0;
-  std::size_t within_half_mm = 0;
-  std::size_t silhouette_mismatch_off_edge = 0;
-  std::size_t object_pixels = 0;
-};
-
-Agreement compare(const DepthFrame& gpu, const DepthFrame& cpu) {
-  Agreement a;
-  for (int v = 0; v < cpu.height; ++v) {
-    for (int u = 0; u < cpu.width; ++u) {
-      const std::size_t i = std::size_t(v) * std::size_t(cpu.width) + std::size_t(u);
-      if (cpu.object_id[i] != 0) ++a.object_pixels;
-      if (gpu.object_id[i] != cpu.object_id[i] && !is_edge(cpu, u, v)) ++a.silhouette_mismatch_off_edge;
-      if (gpu.depth_m[i] > 0 && cpu.depth_m[i] > 0) {
-        ++a.both_valid;
-        if (std::abs(gpu.depth_m[i] - cpu.depth_m[i]) <= 0.0005f) ++a.within_half_mm;
-      }
-    }
-  }
-  return a;
-}
-
 class DepthRendering : public test::GpuTest {
  protected:
   void expect_agreement(const std::vector<test::Shape>& shapes, const std::vector<MeshInstance>& instances) {
-    const camera::Intrinsics intrinsics = wfov();
+    const camera::Intrinsics intrinsics = test::wfov_depth_camera();
     const camera::RayTable rays(intrinsics);
     DepthRenderer renderer = DepthRenderer::create(context(), intrinsics, rays);
     std::vector<TriangleMesh> meshes;
@@ -77,7 +38,7 @@ class DepthRendering : public test::GpuTest {
     }
     const DepthFrame gpu = renderer.render(instances);
     const DepthFrame cpu = ray_cast(rays, meshes, instances);
-    const Agreement a = compare(gpu, cpu);
+    const test::Agreement a = test::compare(gpu, cpu);
     ASSERT_GT(a.object_pixels, 2000u) << "the scene must fill part of the image";
     EXPECT_GE(double(a.within_half_mm), 0.99 * double(a.both_valid))
         << a.within_half_mm << " of " << a.both_valid << " pixels within 0.5 mm";
@@ -106,7 +67,7 @@ TEST_F(DepthRendering, SeveralObjectsInOnePassOccludeEachOther) {
 
 TEST_F(DepthRendering, NothingIsDrawnBeyondTheMetricRadius) {
   // A wall at 0.5 m fills the whole view; only pixels with a ray may receive depth.
-  const camera::Intrinsics intrinsics = wfov();
+  const camera::Intrinsics intrinsics = test::wfov_depth_camera();
   const camera::RayTable rays(intrinsics);
   DepthRenderer renderer = DepthRenderer::create(context(), intrinsics, rays);
   const test::Shape wall = test::make_plane(12.0f, 200);
@@ -126,7 +87,7 @@ TEST_F(DepthRendering, NothingIsDrawnBeyondTheMetricRadius) {
 }
 
 TEST_F(DepthRendering, BadMeshesAndHandlesAreErrors) {
-  const camera::Intrinsics intrinsics = wfov();
+  const camera::Intrinsics intrinsics = test::wfov_depth_camera();
   const camera::RayTable rays(intrinsics);
   DepthRenderer renderer = DepthRenderer::create(context(), intrinsics, rays);
   const std::vector<Eigen::Vector3f> positions{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "support/gpu_fixture.hpp"
+#include "support/render_agreement.hpp"
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/camera/camera_model.hpp"
 #include "vkloco/mesh/load_model.hpp"
@@ -24,10 +25,6 @@ namespace {
 // nearer is measured, so no edge needs to be right nearer than this.
 constexpr double kNearestDistanceM = 0.25;
 constexpr double kMaxSagittaPx = 0.5;
-
-camera::Intrinsics wfov() {
-  return camera::read_calibration(VKLOCO_ASSETS_DIR "/calibrations/azure_kinect_wfov_2x2binned.json").depth;
-}
 
 // The distorted projection, limited to the image: edges outside it are never drawn.
 mesh::PixelProjection image_projection(const camera::Intrinsics& intrinsics) {
@@ -53,56 +50,10 @@ Eigen::Isometry3d bobbin_in_camera(double x, double y, double z, double axle_deg
   return T;
 }
 
-// A pixel at which the reference's object id changes within its 3 x 3 neighbourhood.
-bool is_edge(const DepthFrame& f, int u, int v) {
-  const std::uint32_t id = f.object_id[std::size_t(v) * std::size_t(f.width) + std::size_t(u)];
-  for (int dv = -1; dv <= 1; ++dv) {
-    for (int du = -1; du <= 1; ++du) {
-      const int x = u + du, y = v + dv;
-      if (x < 0 || y < 0 || x >= f.width || y >= f.height) continue;
-      if (f.object_id[std::size_t(y) * std::size_t(f.width) + std::size_t(x)] != id) return true;
-    }
-  }
-  return false;
-}
-
-struct Agreement {
-  std::size_t both_valid = 0;
-  std::size_t within_half_mm = 0;
-  std::size_t silhouette_mismatch_off_edge = 0;
-  std::size_t object_pixels = 0;
-
-  bool within_tolerance() const {
-    return double(within_half_mm) >= 0.99 * double(both_valid) && silhouette_mismatch_off_edge == 0;
-  }
-};
-
-std::ostream& operator<<(std::ostream& out, const Agreement& a) {
-  return out << a.within_half_mm << " of " << a.both_valid << " pixels within 0.5 mm, "
-             << a.silhouette_mismatch_off_edge << " silhouette pixels wrong off the edges, " << a.object_pixels
-             << " object pixels";
-}
-
-Agreement compare(const DepthFrame& gpu, const DepthFrame& cpu) {
-  Agreement a;
-  for (int v = 0; v < cpu.height; ++v) {
-    for (int u = 0; u < cpu.width; ++u) {
-      const std::size_t i = std::size_t(v) * std::size_t(cpu.width) + std::size_t(u);
-      if (cpu.object_id[i] != 0) ++a.object_pixels;
-      if (gpu.object_id[i] != cpu.object_id[i] && !is_edge(cpu, u, v)) ++a.silhouette_mismatch_off_edge;
-      if (gpu.depth_m[i] > 0 && cpu.depth_m[i] > 0) {
-        ++a.both_valid;
-        if (std::abs(gpu.depth_m[i] - cpu.depth_m[i]) <= 0.0005f) ++a.within_half_mm;
-      }
-    }
-  }
-  return a;
-}
-
 class SubdividedBobbin : public test::GpuTest {
  protected:
   SubdividedBobbin()
-      : intrinsics_(wfov()),
+      : intrinsics_(test::wfov_depth_camera()),
         rays_(intrinsics_),
         original_(mesh::merge_meshes(bobbin())),
         max_crease_edge_m_(mesh::max_crease_edge_for_sagitta(image_projection(intrinsics_), kNearestDistanceM,
@@ -110,12 +61,12 @@ class SubdividedBobbin : public test::GpuTest {
         subdivided_(mesh::merge_meshes(mesh::subdivide_creases(bobbin(), {.max_crease_edge_m = max_crease_edge_m_}))) {}
 
   // The GPU render of `drawn` against the ray-caster of the original bobbin at c_T_o.
-  Agreement agreement(const mesh::Mesh& drawn, const Eigen::Isometry3d& c_T_o) const {
+  test::Agreement agreement(const mesh::Mesh& drawn, const Eigen::Isometry3d& c_T_o) const {
     DepthRenderer renderer = DepthRenderer::create(context(), intrinsics_, rays_);
     renderer.add_mesh(drawn.positions, drawn.indices);
     const std::vector<MeshInstance> instances{{.mesh = 0, .c_T_o = c_T_o}};
     const std::vector<TriangleMesh> reference{{original_.positions, original_.indices}};
-    return compare(renderer.render(instances), ray_cast(rays_, reference, instances));
+    return test::compare(renderer.render(instances), ray_cast(rays_, reference, instances));
   }
 
   camera::Intrinsics intrinsics_;
@@ -136,7 +87,7 @@ const std::vector<Eigen::Isometry3d>& poses() {
 
 TEST_F(SubdividedBobbin, RendersWithinTheToleranceOfTheOriginalsRayCastAt0_5To2_5m) {
   for (const Eigen::Isometry3d& c_T_o : poses()) {
-    const Agreement a = agreement(subdivided_, c_T_o);
+    const test::Agreement a = agreement(subdivided_, c_T_o);
     EXPECT_GT(a.object_pixels, 2000u);
     EXPECT_TRUE(a.within_tolerance()) << "at " << c_T_o.translation().transpose() << ": " << a;
   }
