@@ -280,16 +280,19 @@ void CommandStream::end_region() {
   impl_->commands.writeTimestamp2(vk::PipelineStageFlagBits2::eAllCommands, *impl_->queries, 2 * index + 1);
 }
 
+void CommandStream::end() {
+  require(impl_->recording, "end() without an open recording");
+  require(!impl_->rendering, "end() inside rendering");
+  require(impl_->open_regions.empty(), "a timestamp region is still open");
+  record_host_readback_barrier(impl_->commands);
+  impl_->commands.end();
+  impl_->recording = false;
+  impl_->recorded = true;
+}
+
 void CommandStream::submit_and_wait() {
   require(impl_->recording || impl_->recorded, "submit_and_wait() without a recording");
-  if (impl_->recording) {
-    require(!impl_->rendering, "submit_and_wait() inside rendering");
-    require(impl_->open_regions.empty(), "a timestamp region is still open");
-    record_host_readback_barrier(impl_->commands);
-    impl_->commands.end();
-    impl_->recording = false;
-    impl_->recorded = true;
-  }
+  if (impl_->recording) end();
   const Context::Impl& ctx = *impl_->context;
   ctx.device.resetFences(*impl_->fence);
   const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *impl_->commands};

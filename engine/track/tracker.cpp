@@ -106,6 +106,7 @@ std::string_view to_string(TrackingState state) {
 struct Tracker::State {
   gpu::Context context;
   camera::Intrinsics intrinsics;
+  camera::CameraModel<double> camera_model;  // for the objects' rectangles, each frame
   TrackerOptions options;
   CameraLevels cameras;
   PyramidKernels pyramid_kernels;
@@ -156,10 +157,9 @@ struct Tracker::State {
 };
 
 PixelRect Tracker::State::model_rect(const Object& o) const {
-  const camera::CameraModel<double> model(intrinsics);
   double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
   for (const Eigen::Vector3d& p : o.box_samples) {
-    const auto uv = model.project(o.estimate.c_T_o * p);
+    const auto uv = camera_model.project(o.estimate.c_T_o * p);
     // A sample behind the camera or beyond the metric radius: the object may reach the
     // image's rim, so visit the whole image.
     if (!uv) return {0, 0, intrinsics.width, intrinsics.height};
@@ -220,8 +220,7 @@ void Tracker::State::record_level_streams() {
     gpu::CommandStream& s = level_streams.emplace_back(gpu::CommandStream::create(context));
     s.begin();
     for (const Object& o : objects) o.icp.record(s, l);
-    // Ending the recording now lets every later submit_and_wait() run it again.
-    s.submit_and_wait();
+    s.end();
   }
   level_streams_recorded = true;
 }
@@ -312,6 +311,7 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
   auto state = std::unique_ptr<State>(new State{
       .context = context,
       .intrinsics = depth_camera,
+      .camera_model = camera::CameraModel<double>(depth_camera),
       .options = options,
       .cameras = std::move(cameras),
       .pyramid_kernels = pyramid_kernels,

@@ -119,6 +119,7 @@ TEST_F(GpuRuntime, ARecordingRunsAgainWithNewHostInputs) {
   CommandStream stream = CommandStream::create(context());
   stream.begin();
   stream.copy(upload, readback, 4);
+  stream.end();
   for (std::uint32_t value : {3u, 5u, 8u}) {
     upload.upload_span(std::span<const std::uint32_t>(&value, 1));
     stream.submit_and_wait();

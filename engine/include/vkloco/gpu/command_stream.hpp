@@ -89,6 +89,10 @@ class CommandStream {
   void begin_region(const std::string& name);
   void end_region();
 
+  // Ends the recording without running it; submit_and_wait() then runs it, as often as
+  // needed (work recorded once at set-up).
+  void end();
+
   // Ends the recording (if still open), submits it, waits (bounded: a device that does
   // not finish in time is an error, not a hang) and reads the region timestamps. Called
   // again without begin(), it runs the same recording again: per-iteration work whose
