@@ -12,14 +12,14 @@ case "$mode" in run|test) ;; *) usage ;; esac
 cd "$(dirname "$0")/.."
 
 # Build tools, the Vulkan loader and CPU driver (lavapipe), shader compiler, validation
-# layer, and the libraries vkloco builds against (OpenCV contrib: the ICPOdometry peer of
-# `vkloco bench track`).
+# layer, and the libraries vkloco builds against (OpenCV with contrib: the ICPOdometry peer of
+# `vkloco bench track`; libopencv-dev holds its CMake package).
 packages=(
   cmake ninja-build g++ pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslc spirv-tools
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libtinygltf-dev libdraco-dev libpng-dev
-  libopencv-contrib-dev
+  libopencv-dev libopencv-contrib-dev
   libglfw3-dev xvfb
   libgtest-dev libgmock-dev libbenchmark-dev
 )
