@@ -17,5 +17,5 @@ vkloco_add_shaders(vkloco_shaders SOURCES
   track/vertex_normal.comp
   track/icp_associate.comp
   track/icp_reduce.comp
-  track/count_model_pixels.comp
+  track/compact_model_points.comp
 )

@@ -13,6 +13,10 @@ namespace {
 
 namespace layout = vkloco::shader_layout;
 
+// The kernels' workgroup size (REDUCTION_WORKGROUP_SIZE), which Context::grid_stride_groups
+// counts in.
+constexpr std::uint32_t kWorkgroupSize = 256;
+
 float robust_code(RobustKernel kernel) {
   switch (kernel) {
     case RobustKernel::none: return ICP_ROBUST_NONE;
@@ -27,6 +31,16 @@ float robust_code(RobustKernel kernel) {
 IcpKernels IcpKernels::create(const gpu::Context& context) {
   using gpu::BindingType;
   return IcpKernels(
+      gpu::Pipeline::create_compute(
+          context, {.shader = "track/compact_model_points.comp",
+                    .bindings = {BindingType::storage_buffer, BindingType::storage_buffer,
+                                 BindingType::storage_buffer, BindingType::storage_buffer,
+                                 BindingType::storage_buffer},
+                    .push_constant_bytes = sizeof(layout::CompactPush)}),
+      gpu::Pipeline::create_compute(
+          context, {.shader = "gpu/reduce_sum_final.comp",
+                    .bindings = {BindingType::storage_buffer, BindingType::storage_buffer},
+                    .push_constant_bytes = sizeof(std::uint32_t)}),
       gpu::Pipeline::create_compute(
           context, {.shader = "track/icp_associate.comp",
                     .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer,
@@ -48,42 +62,70 @@ GpuIcp GpuIcp::create(const gpu::Context& context, const IcpKernels& kernels,
   std::vector<Level> levels;
   for (int l = 0; l < cameras.levels(); ++l) {
     const camera::Intrinsics& in = cameras.intrinsics(l);
-    const std::uint32_t groups = context.grid_stride_groups(std::uint32_t(in.width * in.height));
+    const auto pixels = std::uint32_t(in.width * in.height);
+    const std::uint32_t groups = context.grid_stride_groups(pixels);
+    // Every column holds at most its share of the level's pixels, rounded up.
+    const std::uint32_t columns = groups * kWorkgroupSize;
+    const std::size_t entries = std::size_t(columns) * ((pixels + columns - 1) / columns);
     Level level{
+        .points = gpu::Buffer::create(context, entries * 2 * sizeof(layout::vec4), gpu::BufferKind::device),
+        .point_counts = gpu::Buffer::create(context, columns * sizeof(std::uint32_t), gpu::BufferKind::device),
+        .count_partials = gpu::Buffer::create(context, groups * sizeof(float), gpu::BufferKind::device),
         .params = gpu::Buffer::create(context, sizeof(layout::IcpParams), gpu::BufferKind::upload),
         .partials = gpu::Buffer::create(context, groups * ICP_SUMS * sizeof(float), gpu::BufferKind::device),
+        .compact_set = gpu::DescriptorSet::create(context, kernels.compact()),
         .associate_set = gpu::DescriptorSet::create(context, kernels.associate()),
         .reduce_set = gpu::DescriptorSet::create(context, kernels.reduce()),
         .groups = groups,
         .camera = in};
+    level.compact_set.bind(0, model.vertices(l))
+        .bind(1, model.normals(l))
+        .bind(2, level.points)
+        .bind(3, level.point_counts)
+        .bind(4, level.count_partials);
     level.associate_set.bind(0, level.params)
-        .bind(1, model.vertices(l))
-        .bind(2, model.normals(l))
+        .bind(1, level.points)
+        .bind(2, level.point_counts)
         .bind(3, captured.vertices(l))
         .bind(4, captured.normals(l))
         .bind(5, level.partials);
     level.reduce_set.bind(0, level.partials).bind(1, results);
     levels.push_back(std::move(level));
   }
-  GpuIcp icp(kernels, std::move(levels), results, result_offset);
+  gpu::Buffer model_pixels = gpu::Buffer::create(context, sizeof(float), gpu::BufferKind::readback);
+  gpu::DescriptorSet count_set = gpu::DescriptorSet::create(context, kernels.count());
+  count_set.bind(0, levels[0].count_partials).bind(1, model_pixels);
+  GpuIcp icp(kernels, std::move(levels), results, result_offset, std::move(model_pixels), std::move(count_set));
   for (int l = 0; l < cameras.levels(); ++l) {
-    icp.set_step(l, Eigen::Isometry3d::Identity(), {}, {}, {}, false);
+    icp.set_step(l, Eigen::Isometry3d::Identity(), {}, {}, false);
   }
   return icp;
 }
 
-void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
-                      const PixelRect& captured_rect, const IcpOptions& options, bool active) {
+void GpuIcp::record_model_points(gpu::CommandStream& stream, const PixelRect& rect) const {
+  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  for (std::size_t l = 0; l < levels_.size(); ++l) {
+    const Level& level = levels_[l];
+    const PixelRect r = level_rect(rect, int(l), level.camera.width, level.camera.height);
+    const layout::CompactPush push{.size = {std::uint32_t(level.camera.width), std::uint32_t(level.camera.height), 0, 0},
+                                   .rect = {r.x0, r.y0, std::max(r.x0, r.x1), std::max(r.y0, r.y1)}};
+    stream.dispatch(kernels_.compact(), level.compact_set, push, level.groups);
+  }
+  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  stream.dispatch(kernels_.count(), count_set_, levels_[0].groups, 1);
+}
+
+void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, const PixelRect& captured_rect,
+                      const IcpOptions& options, bool active) {
   Level& l = levels_.at(std::size_t(level));
   const layout::IcpParams params{
       .model_to_captured = render::to_gpu_mat4(model_to_captured),
       .camera = camera::to_gpu_params(l.camera),
       .gates = {float(options.delta_d_m), float(std::cos(options.delta_theta_rad)),
                 float(options.robust_scale_m), robust_code(options.robust)},
-      .rect = {rect.x0, rect.y0, rect.x1, rect.y1},
       .captured_rect = {captured_rect.x0, captured_rect.y0, captured_rect.x1, captured_rect.y1},
       .size_active = {std::uint32_t(l.camera.width), std::uint32_t(l.camera.height),
-                      active && rect.area() > 0 ? 1u : 0u, 0u}};
+                      active ? 1u : 0u, 0u}};
   l.params.upload(std::as_bytes(std::span(&params, 1)));
 }
 
@@ -93,6 +135,12 @@ void GpuIcp::record(gpu::CommandStream& stream, int level) const {
   stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
   const layout::ReducePush push{.groups_offset = {l.groups, result_offset_, 0, 0}};
   stream.dispatch(kernels_.reduce(), l.reduce_set, push, 1);
+}
+
+int GpuIcp::model_pixels() const {
+  float count = 0.0f;
+  model_pixels_.download_span(std::span(&count, 1));
+  return int(count);
 }
 
 IcpSums GpuIcp::sums() const {

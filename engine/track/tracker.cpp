@@ -111,9 +111,6 @@ struct Tracker::State {
   CameraLevels cameras;
   PyramidKernels pyramid_kernels;
   IcpKernels icp_kernels;
-  gpu::Pipeline count_pipeline;
-  gpu::Pipeline count_reduce_pipeline;
-  std::uint32_t count_groups;
   GpuPyramid captured;
   gpu::Buffer captured_upload;  // float metres, written by the host each frame
   gpu::CommandStream prepare_stream;
@@ -135,10 +132,6 @@ struct Tracker::State {
     GpuPyramid model;
     gpu::Buffer results;
     GpuIcp icp;
-    gpu::Buffer count_partials;
-    gpu::Buffer count_total;
-    gpu::DescriptorSet count_set;
-    gpu::DescriptorSet count_reduce_set;
     ObjectEstimate estimate;
     // Per frame:
     bool active = false;
@@ -197,19 +190,8 @@ void Tracker::State::record_prepare() {
   for (Object& o : objects) {
     if (o.active) o.model.record(s, o.rect);
   }
-  s.barrier(gpu::Stage::compute, gpu::Stage::compute);
   for (Object& o : objects) {
-    if (!o.active) continue;
-    struct {
-      shader_layout::uvec4 size;
-      shader_layout::ivec4 rect;
-    } push{{std::uint32_t(intrinsics.width), std::uint32_t(intrinsics.height), 0, 0},
-           {o.rect.x0, o.rect.y0, o.rect.x1, o.rect.y1}};
-    s.dispatch(count_pipeline, o.count_set, push, count_groups);
-  }
-  s.barrier(gpu::Stage::compute, gpu::Stage::compute);
-  for (Object& o : objects) {
-    if (o.active) s.dispatch(count_reduce_pipeline, o.count_reduce_set, count_groups, 1);
+    if (o.active) o.icp.record_model_points(s, o.rect);
   }
   s.end_region();
 }
@@ -233,8 +215,7 @@ void Tracker::State::run_level(int level, int iterations) {
     for (std::size_t i = 0; i < objects.size(); ++i) {
       Object& o = objects[i];
       const camera::Intrinsics& at = cameras.intrinsics(level);
-      o.icp.set_step(level, o.T, level_rect(o.rect, level, at.width, at.height),
-                     level_rect(captured_rect, level, at.width, at.height), options.icp, moving[i]);
+      o.icp.set_step(level, o.T, level_rect(captured_rect, level, at.width, at.height), options.icp, moving[i]);
       any = any || moving[i];
     }
     if (!any) return;
@@ -260,16 +241,14 @@ void Tracker::State::run_level(int level, int iterations) {
 
 void Tracker::State::evaluate_and_decide() {
   for (Object& o : objects) {
-    o.icp.set_step(0, o.T, o.rect, captured_rect, options.icp, o.active && !o.failed);
+    o.icp.set_step(0, o.T, captured_rect, options.icp, o.active && !o.failed);
   }
   level_streams[0].submit_and_wait();
   ++timings.submissions;
   for (Object& o : objects) {
     if (!o.active) continue;
     ObjectEstimate& e = o.estimate;
-    float model_pixels = 0.0f;
-    o.count_total.download_span(std::span(&model_pixels, 1));
-    e.model_pixels = int(model_pixels);
+    e.model_pixels = o.icp.model_pixels();
     const NormalEquations final_step = to_normal_equations(o.icp.sums());
     e.inliers = o.failed ? 0 : int(final_step.count);
     e.inlier_ratio = e.model_pixels > 0 ? double(e.inliers) / double(e.model_pixels) : 0.0;
@@ -305,7 +284,6 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
   const int levels = int(options.iterations_coarse_to_fine.size());
   CameraLevels cameras = CameraLevels::create(context, depth_camera, levels);
   PyramidKernels pyramid_kernels = PyramidKernels::create(context);
-  using gpu::BindingType;
   GpuPyramid captured = GpuPyramid::create(context, pyramid_kernels, cameras, options.pyramid);
   const std::size_t pixels = std::size_t(depth_camera.width) * std::size_t(depth_camera.height);
   auto state = std::unique_ptr<State>(new State{
@@ -316,15 +294,6 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
       .cameras = std::move(cameras),
       .pyramid_kernels = pyramid_kernels,
       .icp_kernels = IcpKernels::create(context),
-      .count_pipeline = gpu::Pipeline::create_compute(
-          context, {.shader = "track/count_model_pixels.comp",
-                    .bindings = {BindingType::storage_buffer, BindingType::storage_buffer, BindingType::storage_buffer},
-                    .push_constant_bytes = 32}),
-      .count_reduce_pipeline = gpu::Pipeline::create_compute(
-          context, {.shader = "gpu/reduce_sum_final.comp",
-                    .bindings = {BindingType::storage_buffer, BindingType::storage_buffer},
-                    .push_constant_bytes = sizeof(std::uint32_t)}),
-      .count_groups = context.grid_stride_groups(std::uint32_t(pixels)),
       .captured = std::move(captured),
       .captured_upload = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::upload),
       .prepare_stream = gpu::CommandStream::create(context),
@@ -350,12 +319,6 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
   GpuPyramid pyramid = GpuPyramid::create(s.context, s.pyramid_kernels, s.cameras, s.options.pyramid);
   gpu::Buffer results = gpu::Buffer::create(s.context, ICP_SUMS * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(s.context, s.icp_kernels, s.cameras, pyramid, s.captured, results, 0);
-  gpu::Buffer partials = gpu::Buffer::create(s.context, s.count_groups * sizeof(float), gpu::BufferKind::device);
-  gpu::Buffer total = gpu::Buffer::create(s.context, sizeof(float), gpu::BufferKind::readback);
-  gpu::DescriptorSet count_set = gpu::DescriptorSet::create(s.context, s.count_pipeline);
-  count_set.bind(0, pyramid.vertices(0)).bind(1, pyramid.normals(0)).bind(2, partials);
-  gpu::DescriptorSet count_reduce_set = gpu::DescriptorSet::create(s.context, s.count_reduce_pipeline);
-  count_reduce_set.bind(0, partials).bind(1, total);
   s.objects.push_back(State::Object{.name = name,
                                     .options = options,
                                     .box_samples = box_samples(mesh::bounding_box(model)),
@@ -364,11 +327,7 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
                                     .renderer = std::move(renderer),
                                     .model = std::move(pyramid),
                                     .results = std::move(results),
-                                    .icp = std::move(icp),
-                                    .count_partials = std::move(partials),
-                                    .count_total = std::move(total),
-                                    .count_set = std::move(count_set),
-                                    .count_reduce_set = std::move(count_reduce_set)});
+                                    .icp = std::move(icp)});
   s.level_streams_recorded = false;
   return ObjectId(s.objects.size() - 1);
 }

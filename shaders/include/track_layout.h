@@ -16,13 +16,18 @@ struct PyramidPush {
   ivec4 source_rect;  // the source pixels computed this frame; others count as no depth
 };
 
+// Gathering a level's model pixels into the ICP's point list (push constants).
+struct CompactPush {
+  uvec4 size;  // level width, height, 0, 0
+  ivec4 rect;  // the pixels gathered: x0, y0, x1, y1 (exclusive)
+};
+
 // One object's ICP step at one pyramid level (uniform buffer, written by the host before
 // each submission so that the recorded commands can be run again).
 struct IcpParams {
   mat4 model_to_captured;  // the current guess: model (rendered) camera into the captured one
   CameraParams camera;     // the captured camera at this level
   vec4 gates;              // delta_d (m), cos(delta_theta), robust scale (m), robust kernel
-  ivec4 rect;              // model pixels x0, y0, x1, y1 (exclusive) at this level
   ivec4 captured_rect;     // captured pixels computed this frame, at this level
   uvec4 size_active;       // level width, height, 1 if the object still iterates, 0
 };
@@ -34,7 +39,8 @@ struct ReducePush {
 
 #ifdef __cplusplus
 static_assert(sizeof(PyramidPush) == 64);
-static_assert(sizeof(IcpParams) == 208);
+static_assert(sizeof(CompactPush) == 32);
+static_assert(sizeof(IcpParams) == 192);
 static_assert(sizeof(ReducePush) == 16);
 }  // namespace vkloco::shader_layout
 #endif

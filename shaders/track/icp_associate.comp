@@ -1,6 +1,7 @@
 #version 460
 // One point-to-plane ICP step at one pyramid level (DESIGN.md, tracker step 5; paper
-// eq. 3-4): every model pixel with a vertex and a normal is moved by the current guess,
+// eq. 3-4): every model pixel with a vertex and a normal (the frame's point list, see
+// compact_model_points.comp) is moved by the current guess,
 // projected with the distorted captured camera, and kept if the captured pixel there has
 // a vertex within delta_d and a normal within delta_theta facing the same way. Kept pixels
 // add their row [n, p x n] to the 29 sums, which the workgroups reduce in a fixed order.
@@ -9,7 +10,6 @@
 // in memory.
 #extension GL_EXT_control_flow_attributes : require
 #include "camera.glsl"
-#include "rect_cursor.glsl"
 #include "track_layout.h"
 #define REDUCTION_WIDTH ICP_SUMS
 #include "reduction.glsl"
@@ -17,8 +17,8 @@
 layout(local_size_x = REDUCTION_WORKGROUP_SIZE) in;
 
 layout(std140, set = 0, binding = 0) uniform Params { IcpParams p; };
-layout(std430, set = 0, binding = 1) readonly buffer ModelVertices { vec4 model_vertices[]; };
-layout(std430, set = 0, binding = 2) readonly buffer ModelNormals { vec4 model_normals[]; };
+layout(std430, set = 0, binding = 1) readonly buffer ModelPoints { vec4 model_points[]; };
+layout(std430, set = 0, binding = 2) readonly buffer ModelCounts { uint model_counts[]; };
 layout(std430, set = 0, binding = 3) readonly buffer CapturedVertices { vec4 captured_vertices[]; };
 layout(std430, set = 0, binding = 4) readonly buffer CapturedNormals { vec4 captured_normals[]; };
 layout(std430, set = 0, binding = 5) writeonly buffer Partials { float partials[]; };
@@ -35,10 +35,9 @@ float robust_weight(float r) {
   return 1.0;
 }
 
-void add_pixel(uint i, inout float sums[ICP_SUMS]) {
-  vec4 vm = model_vertices[i];
-  vec4 nm = model_normals[i];
-  if (vm.w == 0.0 || nm.w == 0.0) return;
+void add_point(uint e, inout float sums[ICP_SUMS]) {
+  vec4 vm = model_points[2u * e];
+  vec4 nm = model_points[2u * e + 1u];
   vec3 pc = (p.model_to_captured * vec4(vm.xyz, 1.0)).xyz;
   vec2 uv;
   if (!camera_project(p.camera, pc, uv)) return;
@@ -96,9 +95,11 @@ void main() {
   float sums[ICP_SUMS];
   [[unroll]] for (int k = 0; k < ICP_SUMS; ++k) sums[k] = 0.0;
   if (p.size_active.z != 0u) {
-    for (RectCursor c = rect_cursor(p.rect, gl_WorkGroupSize.x); rect_cursor_inside(c, p.rect); rect_cursor_advance(c, p.rect)) {
-      add_pixel(uint(c.q.y) * p.size_active.x + uint(c.q.x), sums);
-    }
+    // This invocation's column of the list, written by the same invocation index.
+    uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+    uint k = gl_GlobalInvocationID.x;
+    uint n = model_counts[k];
+    for (uint j = 0u; j < n; ++j) add_point(j * stride + k, sums);
   }
   float total = workgroup_reduce(sums);
   if (gl_LocalInvocationIndex < ICP_SUMS) {

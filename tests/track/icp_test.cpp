@@ -34,25 +34,40 @@ TEST_F(Icp, GpuStepMatchesTheCpuReferenceAtEveryLevel) {
   GpuPyramid captured = GpuPyramid::create(context(), pyramid_kernels, scene.cameras);
   model.depth(0).upload_span(std::span<const float>(frames.model_depth));
   captured.depth(0).upload_span(std::span<const float>(frames.captured_depth));
+  const IcpKernels kernels = IcpKernels::create(context());
+  const gpu::Buffer results = gpu::Buffer::create(context(), 29 * sizeof(float), gpu::BufferKind::readback);
+  GpuIcp icp = GpuIcp::create(context(), kernels, scene.cameras, model, captured, results, 0);
+  // The model's pixels gathered from a rectangle that cuts through the box: the steps must
+  // see exactly the pixels inside it.
+  const PixelRect model_rect0{120, 90, 300, 330};
   gpu::CommandStream stream = gpu::CommandStream::create(context());
   stream.begin();
   model.record(stream);
   captured.record(stream);
+  icp.record_model_points(stream, model_rect0);
   stream.submit_and_wait();
-  const IcpKernels kernels = IcpKernels::create(context());
-  const gpu::Buffer results = gpu::Buffer::create(context(), 29 * sizeof(float), gpu::BufferKind::readback);
-  GpuIcp icp = GpuIcp::create(context(), kernels, scene.cameras, model, captured, results, 0);
+  const PyramidLevel model0 = model.download(0);
+  int expected_pixels = 0;
+  for (int y = model_rect0.y0; y < model_rect0.y1; ++y) {
+    for (int x = model_rect0.x0; x < model_rect0.x1; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(model0.width) + std::size_t(x);
+      expected_pixels += model0.vertices[i].w() != 0.0f && model0.normals[i].w() != 0.0f ? 1 : 0;
+    }
+  }
+  EXPECT_GT(expected_pixels, 1000);
+  EXPECT_EQ(icp.model_pixels(), expected_pixels);
   const Eigen::Isometry3d step = test::pose(0.002, -0.001, 0.003, 0.3, -0.2, 0.1);
   for (int l = 0; l < 3; ++l) {
     SCOPED_TRACE(l);
-    const PixelRect rect{0, 0, scene.cameras.intrinsics(l).width, scene.cameras.intrinsics(l).height};
-    icp.set_step(l, step, rect, rect, {}, true);
+    const camera::Intrinsics& at = scene.cameras.intrinsics(l);
+    const PixelRect all{0, 0, at.width, at.height};
+    const PixelRect rect = level_rect(model_rect0, l, at.width, at.height);
+    icp.set_step(l, step, all, {}, true);
     stream.begin();
     icp.record(stream, l);
     stream.submit_and_wait();
     const IcpSums gpu_sums = icp.sums();
-    const IcpSums cpu_sums = associate_and_reduce(model.download(l), captured.download(l),
-                                                  scene.cameras.intrinsics(l), step, rect, rect, {});
+    const IcpSums cpu_sums = associate_and_reduce(model.download(l), captured.download(l), at, step, rect, all, {});
     EXPECT_GT(cpu_sums[28], 100.0f);
     // Rounding of a projected pixel or a gate may flip a handful of correspondences.
     EXPECT_NEAR(gpu_sums[28], cpu_sums[28], 2e-3 * cpu_sums[28]);
@@ -75,11 +90,12 @@ TEST_F(Icp, TheSameStepIsBitIdenticalWhenRunAgain) {
   const IcpKernels kernels = IcpKernels::create(context());
   const gpu::Buffer results = gpu::Buffer::create(context(), 29 * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(context(), kernels, scene.cameras, model, captured, results, 0);
-  icp.set_step(0, Eigen::Isometry3d::Identity(), {0, 0, 512, 512}, {0, 0, 512, 512}, {}, true);
+  icp.set_step(0, Eigen::Isometry3d::Identity(), {0, 0, 512, 512}, {}, true);
   gpu::CommandStream stream = gpu::CommandStream::create(context());
   stream.begin();
   model.record(stream);
   captured.record(stream);
+  icp.record_model_points(stream, {0, 0, 512, 512});
   stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
   icp.record(stream, 0);
   stream.submit_and_wait();

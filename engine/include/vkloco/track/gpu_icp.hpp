@@ -1,7 +1,8 @@
 #pragma once
-// The GPU side of one object's ICP: per pyramid level a parameter block the host rewrites
-// before each step, the association + first reduction pass, and the final pass that
-// writes the object's 29 sums into a results buffer shared by all objects.
+// The GPU side of one object's ICP: per pyramid level the list of the model's pixels
+// (gathered once per frame), a parameter block the host rewrites before each step, the
+// association + first reduction pass, and the final pass that writes the object's 29 sums
+// into a results buffer shared by all objects.
 
 #include <vector>
 
@@ -18,12 +19,17 @@ namespace vkloco::track {
 class IcpKernels {
  public:
   static IcpKernels create(const gpu::Context& context);
+  const gpu::Pipeline& compact() const { return compact_; }
+  const gpu::Pipeline& count() const { return count_; }
   const gpu::Pipeline& associate() const { return associate_; }
   const gpu::Pipeline& reduce() const { return reduce_; }
 
  private:
-  IcpKernels(gpu::Pipeline associate, gpu::Pipeline reduce)
-      : associate_(std::move(associate)), reduce_(std::move(reduce)) {}
+  IcpKernels(gpu::Pipeline compact, gpu::Pipeline count, gpu::Pipeline associate, gpu::Pipeline reduce)
+      : compact_(std::move(compact)), count_(std::move(count)), associate_(std::move(associate)),
+        reduce_(std::move(reduce)) {}
+  gpu::Pipeline compact_;
+  gpu::Pipeline count_;
   gpu::Pipeline associate_;
   gpu::Pipeline reduce_;
 };
@@ -37,11 +43,17 @@ class GpuIcp {
                        const GpuPyramid& captured, const gpu::Buffer& results,
                        std::uint32_t result_offset);
 
-  // Sets what the next step at `level` computes: model pixels in `rect`, matched to
-  // captured pixels in `captured_rect` (both at that level); an inactive object's step
-  // adds nothing.
-  void set_step(int level, const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
-                const PixelRect& captured_rect, const IcpOptions& options, bool active);
+  // Records, after the model pyramid, the gathering of its pixels with a vertex and a
+  // normal inside level_rect(rect, level) at every level into the lists that the steps
+  // visit, and their count at level 0 (model_pixels()). Starts with a barrier after the
+  // pyramid's compute work.
+  void record_model_points(gpu::CommandStream& stream, const PixelRect& rect) const;
+
+  // Sets what the next step at `level` computes: the gathered model pixels, matched to
+  // captured pixels in `captured_rect` (at that level); an inactive object's step adds
+  // nothing.
+  void set_step(int level, const Eigen::Isometry3d& model_to_captured, const PixelRect& captured_rect,
+                const IcpOptions& options, bool active);
 
   // Records the step at `level`: association and the final reduction into the results.
   void record(gpu::CommandStream& stream, int level) const;
@@ -49,22 +61,33 @@ class GpuIcp {
   // This object's sums after the submission of a recorded step has finished.
   IcpSums sums() const;
 
+  // The model's pixels with a vertex and a normal at level 0, after the submission of
+  // record_model_points() has finished.
+  int model_pixels() const;
+
  private:
   struct Level {
-    gpu::Buffer params;    // upload: IcpParams, written by the host per step
-    gpu::Buffer partials;  // per-workgroup sums
+    gpu::Buffer points;          // the model pixels' (vertex, normal) pairs, one column per invocation
+    gpu::Buffer point_counts;    // entries per column
+    gpu::Buffer count_partials;  // per-workgroup entries
+    gpu::Buffer params;          // upload: IcpParams, written by the host per step
+    gpu::Buffer partials;        // per-workgroup sums
+    gpu::DescriptorSet compact_set;
     gpu::DescriptorSet associate_set;
     gpu::DescriptorSet reduce_set;
-    std::uint32_t groups;
+    std::uint32_t groups;        // of both the gathering and the steps: they share the columns
     camera::Intrinsics camera;
   };
-  GpuIcp(IcpKernels kernels, std::vector<Level> levels, gpu::Buffer results, std::uint32_t offset)
+  GpuIcp(IcpKernels kernels, std::vector<Level> levels, gpu::Buffer results, std::uint32_t offset,
+         gpu::Buffer model_pixels, gpu::DescriptorSet count_set)
       : kernels_(std::move(kernels)), levels_(std::move(levels)), results_(std::move(results)),
-        result_offset_(offset) {}
+        result_offset_(offset), model_pixels_(std::move(model_pixels)), count_set_(std::move(count_set)) {}
   IcpKernels kernels_;
   std::vector<Level> levels_;
   gpu::Buffer results_;
   std::uint32_t result_offset_;
+  gpu::Buffer model_pixels_;  // readback: one float, level 0
+  gpu::DescriptorSet count_set_;
 };
 
 }  // namespace vkloco::track
