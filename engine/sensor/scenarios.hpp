@@ -9,9 +9,12 @@
 namespace vkloco::sensor {
 
 // Longest edges after subdivision. Depth inside a triangle is exact whatever its size
-// (ray-plane intersection), so only silhouettes follow the chords; 40 cm keeps the lab at
-// 32k triangles, which lavapipe rasterizes twice per frame (depth and colour). The bobbin,
-// the tracked object, is seen closer and its rims and spokes must bend with the lens.
+// (ray-plane intersection), so only silhouettes and creases follow the chords; 40 cm keeps
+// the lab, the background, at 32k triangles, which lavapipe rasterizes twice per frame
+// (depth and colour). The objects with ground truth (bobbin, unwinder, fuselage) are what
+// the tracker is measured on: their outlines must bend with the lens as the real ones do
+// (6 cm: under a pixel from 0.3 m), or the frames themselves carry a chord error of
+// several pixels that the tracker's own lens-correct render cannot match.
 inline constexpr double kSceneMaxEdgeM = 0.4;
 inline constexpr double kObjectMaxEdgeM = 0.06;
 
