@@ -59,12 +59,13 @@ void vertex_normal(PyramidLevel& level, const camera::RayTable& rays, const Pixe
       const Eigen::Vector4f v = vertex_at(x, y);
       level.vertices[i] = v;
       if (v.w() == 0.0f) continue;
-      const Eigen::Vector4f right = vertex_at(x + 1, y), down = vertex_at(x, y + 1);
-      if (right.w() == 0.0f || down.w() == 0.0f || std::abs(right.z() - v.z()) > depth_jump_m ||
-          std::abs(down.z() - v.z()) > depth_jump_m) {
-        continue;
-      }
-      const Eigen::Vector3f c = (down - v).head<3>().cross((right - v).head<3>());
+      const Eigen::Vector4f left = vertex_at(x - 1, y), right = vertex_at(x + 1, y);
+      const Eigen::Vector4f up = vertex_at(x, y - 1), down = vertex_at(x, y + 1);
+      const auto near = [&](const Eigen::Vector4f& n) {
+        return n.w() != 0.0f && std::abs(n.z() - v.z()) <= depth_jump_m;
+      };
+      if (!near(left) || !near(right) || !near(up) || !near(down)) continue;
+      const Eigen::Vector3f c = (down - up).head<3>().cross((right - left).head<3>());
       const float length = c.norm();
       if (length > 0.0f) level.normals[i] << c / length, 1.0f;
     }

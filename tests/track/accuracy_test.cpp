@@ -93,13 +93,7 @@ TEST_F(TrackerAccuracy, StaticUnwinderWithAMovingCamera) {
 }
 
 TEST_F(TrackerAccuracy, FuselageSeenFromInsideLocalizesTheCamera) {
-  // Not yet within the 3 mm target: the shell is seen mostly at 2-2.9 m, where the sensor's
-  // noise is 6-12 mm, and looking along its axis constrains the axial translation only
-  // through the thin ribs (measured: 4-8 mm RMSE, 0.1-0.2 deg). Held here to what it does.
-  const RunResult r = track_scenario(context(), "fuselage-walkin", 30);
-  EXPECT_EQ(r.lost, 0);
-  EXPECT_LE(r.rmse_t_m, 0.01);
-  EXPECT_LE(r.rmse_r_deg, 0.3);
+  expect_within_targets(track_scenario(context(), "fuselage-walkin", 30));
 }
 
 }  // namespace
