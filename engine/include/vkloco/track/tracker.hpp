@@ -37,11 +37,12 @@ struct TrackerOptions {
   double tracking_min_inlier_ratio = 0.5;
   double degraded_min_inlier_ratio = 0.25;
   double tracking_max_rms_m = 0.01;
-  // Measured on the synthetic Kinect: about 0.06 for the bobbin, 0.008 for the fuselage
-  // seen from inside (weak along its axis), below 0.004 for a machine seen as a small
-  // corner; the unwinder seen close on its long side frames slid along them with the ratio
-  // falling from 0.02 to 0.01 while inliers stayed high. Below this: degraded at best.
-  double tracking_min_constraint = 0.015;
+  // Measured on 300 noisy frames of the synthetic Kinect (2026-12-15): 0.046-0.055 for the
+  // bobbin, 0.006-0.007 for the fuselage seen from inside (weak along its axis; tracked to
+  // 0.7 mm RMSE), and 0.003-0.004 for the unwinder seen close on its long side frames,
+  // where the pose drifted along them by 4-17 mm. Above 0.005 its error stayed within
+  // 3 mm. Below this: degraded at best.
+  double tracking_min_constraint = 0.005;
   int min_model_pixels = 200;  // fewer rendered pixels: too little to track (lost)
   // The depth sensor's range: model parts outside it are not rendered, since the camera
   // cannot see them and they would count against the inlier ratio. Default: the Azure
