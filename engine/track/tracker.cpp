@@ -143,8 +143,17 @@ struct Tracker::State {
 
   int levels() const { return int(options.iterations_coarse_to_fine.size()); }
   PixelRect model_rect(const Object& o) const;
+  // Timestamp regions only when asked for: on lavapipe each costs about 0.1 ms.
+  void begin_region(gpu::CommandStream& s, const std::string& name) const {
+    if (options.gpu_stage_times) s.begin_region(name);
+  }
+  void end_region(gpu::CommandStream& s) const {
+    if (options.gpu_stage_times) s.end_region();
+  }
   void record_prepare();
   void record_level_streams();
+  void read_prepare_times();
+  void submit_level(int level);
   void run_level(int level, int iterations);
   void evaluate_and_decide();
 };
@@ -169,42 +178,64 @@ PixelRect Tracker::State::model_rect(const Object& o) const {
 void Tracker::State::record_prepare() {
   gpu::CommandStream& s = prepare_stream;
   s.begin();
-  s.begin_region("upload");
+  begin_region(s, "upload");
   s.copy(captured_upload, captured.depth(0), captured_upload.size_bytes());
-  s.end_region();
-  s.begin_region("captured pyramid");
+  end_region(s);
+  begin_region(s, "captured pyramid");
   captured.record(s, captured_rect);
-  s.end_region();
-  s.begin_region("render");
+  end_region(s);
+  // One region per object and stage, so that each object reports its own GPU times.
   for (Object& o : objects) {
     if (!o.active || o.rect.area() <= 0) continue;
+    begin_region(s, "render " + o.name);
     const std::vector<render::MeshInstance> instance{{.mesh = 0, .c_T_o = o.estimate.c_T_o}};
     o.renderer.record(s, instance, to_gpu_rect(o.rect));
+    end_region(s);
   }
   s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
   for (Object& o : objects) {
-    if (o.active && o.rect.area() > 0) s.copy(o.renderer.depth_image(), o.model.depth(0), to_gpu_rect(o.rect));
+    if (!o.active) continue;
+    begin_region(s, "model pyramid " + o.name);
+    if (o.rect.area() > 0) s.copy(o.renderer.depth_image(), o.model.depth(0), to_gpu_rect(o.rect));
+    o.model.record(s, o.rect);
+    o.icp.record_model_points(s, o.rect);
+    end_region(s);
   }
-  s.end_region();
-  s.begin_region("model pyramids");
-  for (Object& o : objects) {
-    if (o.active) o.model.record(s, o.rect);
+}
+
+void Tracker::State::read_prepare_times() {
+  for (const gpu::RegionTime& r : prepare_stream.region_times()) {
+    timings.gpu_regions_ms.emplace_back(r.name, r.ms);
+    for (Object& o : objects) {
+      if (r.name == "render " + o.name) o.estimate.gpu_times.render_ms = r.ms;
+      if (r.name == "model pyramid " + o.name) o.estimate.gpu_times.model_pyramid_ms = r.ms;
+    }
   }
-  for (Object& o : objects) {
-    if (o.active) o.icp.record_model_points(s, o.rect);
-  }
-  s.end_region();
 }
 
 void Tracker::State::record_level_streams() {
   level_streams.clear();
   for (int l = 0; l < levels(); ++l) {
-    gpu::CommandStream& s = level_streams.emplace_back(gpu::CommandStream::create(context));
+    gpu::CommandStream& s = level_streams.emplace_back(gpu::CommandStream::create(context, std::uint32_t(objects.size())));
     s.begin();
-    for (const Object& o : objects) o.icp.record(s, l);
+    for (const Object& o : objects) {
+      begin_region(s, "icp " + o.name);
+      o.icp.record(s, l);
+      end_region(s);
+    }
     s.end();
   }
   level_streams_recorded = true;
+}
+
+// Runs the recorded steps of `level` and adds each object's GPU time (one region each, in
+// object order) to its ICP time.
+void Tracker::State::submit_level(int level) {
+  gpu::CommandStream& stream = level_streams[std::size_t(level)];
+  stream.submit_and_wait();
+  ++timings.submissions;
+  const std::vector<gpu::RegionTime>& times = stream.region_times();
+  for (std::size_t i = 0; i < objects.size() && i < times.size(); ++i) objects[i].estimate.gpu_times.icp_ms += times[i].ms;
 }
 
 void Tracker::State::run_level(int level, int iterations) {
@@ -219,8 +250,7 @@ void Tracker::State::run_level(int level, int iterations) {
       any = any || moving[i];
     }
     if (!any) return;
-    level_streams[std::size_t(level)].submit_and_wait();
-    ++timings.submissions;
+    submit_level(level);
     for (std::size_t i = 0; i < objects.size(); ++i) {
       if (!moving[i]) continue;
       Object& o = objects[i];
@@ -243,8 +273,7 @@ void Tracker::State::evaluate_and_decide() {
   for (Object& o : objects) {
     o.icp.set_step(0, o.T, captured_rect, options.icp, o.active && !o.failed);
   }
-  level_streams[0].submit_and_wait();
-  ++timings.submissions;
+  submit_level(0);
   for (Object& o : objects) {
     if (!o.active) continue;
     ObjectEstimate& e = o.estimate;
@@ -329,6 +358,8 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
                                     .results = std::move(results),
                                     .icp = std::move(icp)});
   s.level_streams_recorded = false;
+  // Timestamp regions: upload, captured pyramid, and two per object.
+  s.prepare_stream = gpu::CommandStream::create(s.context, std::uint32_t(2 + 2 * s.objects.size()));
   return ObjectId(s.objects.size() - 1);
 }
 
@@ -366,6 +397,7 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
     o.failed = false;
     o.T = Eigen::Isometry3d::Identity();
     o.estimate.iterations = 0;
+    o.estimate.gpu_times = {};
     if (o.active) o.rect = s.model_rect(o);
   }
   s.captured_rect = {s.intrinsics.width, s.intrinsics.height, 0, 0};
@@ -381,7 +413,7 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
   s.prepare_stream.submit_and_wait();
   ++timings.submissions;
   timings.prepare_ms = ms_since(start);
-  for (const gpu::RegionTime& r : s.prepare_stream.region_times()) timings.gpu_regions_ms.emplace_back(r.name, r.ms);
+  s.read_prepare_times();
   const auto icp_start = Clock::now();
   for (int level = s.levels() - 1; level >= 0; --level) {
     s.run_level(level, s.options.iterations_coarse_to_fine[std::size_t(s.levels() - 1 - level)]);

@@ -108,8 +108,8 @@ struct VklocoRun {
 };
 
 VklocoRun run_tracker(const gpu::Context& context, const camera::Intrinsics& intrinsics,
-                      const Captures& captures, const std::vector<const mesh::Mesh*>& models) {
-  track::Tracker tracker = track::Tracker::create(context, intrinsics);
+                      const Captures& captures, const std::vector<const mesh::Mesh*>& models, bool stage_times) {
+  track::Tracker tracker = track::Tracker::create(context, intrinsics, {.gpu_stage_times = stage_times});
   for (std::size_t m = 0; m < models.size(); ++m) {
     const track::ObjectId id = tracker.add_object(*models[m], m == 0 ? "bobbin" : "unwinder");
     tracker.initialize(id, m == 0 ? bobbin_pose(0) : unwinder_pose());
@@ -124,9 +124,13 @@ VklocoRun run_tracker(const gpu::Context& context, const camera::Intrinsics& int
     run.frame_ms.push_back(t.total_ms);
     run.icp_ms.push_back(t.icp_ms);
     run.prepare_ms.push_back(t.prepare_ms);
-    for (std::size_t r = 0; r < t.gpu_regions_ms.size(); ++r) {
-      if (run.regions.size() <= r) run.regions.push_back({t.gpu_regions_ms[r].first, {}});
-      run.regions[r].second.push_back(t.gpu_regions_ms[r].second);
+    std::vector<std::pair<std::string, double>> regions = t.gpu_regions_ms;
+    for (track::ObjectId id = 0; id < tracker.object_count(); ++id) {
+      regions.emplace_back("icp " + tracker.name(id), tracker.estimate(id).gpu_times.icp_ms);
+    }
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      if (run.regions.size() <= r) run.regions.push_back({regions[r].first, {}});
+      run.regions[r].second.push_back(regions[r].second);
     }
   }
   return run;
@@ -160,9 +164,12 @@ int run_bench(const BenchOptions& o, const GlobalOptions& global) {
   std::fprintf(stderr, "bench track: rendering %d frames on %s\n", o.frames, context.device().name.c_str());
   const Captures captures = render_captures(context, intrinsics, bobbin, unwinder, o.frames);
   std::fprintf(stderr, "bench track: vkloco, one object\n");
-  const VklocoRun one = run_tracker(context, intrinsics, captures, {&bobbin});
+  const VklocoRun one = run_tracker(context, intrinsics, captures, {&bobbin}, false);
   std::fprintf(stderr, "bench track: vkloco, two objects\n");
-  const VklocoRun two = run_tracker(context, intrinsics, captures, {&bobbin, &unwinder});
+  const VklocoRun two = run_tracker(context, intrinsics, captures, {&bobbin, &unwinder}, false);
+  // The stages apart, in a run of their own: timestamps cost time on CPU drivers.
+  std::fprintf(stderr, "bench track: vkloco, one object, with GPU timestamps around each stage\n");
+  const VklocoRun stages = run_tracker(context, intrinsics, captures, {&bobbin}, true);
   std::fprintf(stderr, "bench track: OpenCV ICPOdometry, default 7 %% of the points and all points\n");
   const double opencv_ms = median(run_opencv(intrinsics, captures, cv::rgbd::Odometry::DEFAULT_MAX_POINTS_PART()));
   const double opencv_dense_ms = median(run_opencv(intrinsics, captures, 1.0f));
@@ -172,7 +179,8 @@ int run_bench(const BenchOptions& o, const GlobalOptions& global) {
               bobbin.indices.size() / 3);
   std::printf("  vkloco frame (median)        %8.2f ms  (prepare %.2f, ICP %.2f)\n", frame_ms,
               median(one.prepare_ms), median(one.icp_ms));
-  for (const auto& [name, values] : one.regions) std::printf("    GPU region %-18s %8.2f ms\n", name.c_str(), median(values));
+  std::printf("  stages, from GPU timestamps in a run of their own (frame %.2f ms there):\n", median(stages.frame_ms));
+  for (const auto& [name, values] : stages.regions) std::printf("    %-28s %8.2f ms\n", name.c_str(), median(values));
   std::printf("  vkloco two objects (median)  %8.2f ms\n", median(two.frame_ms));
   std::printf("  OpenCV ICPOdometry 7 %%       %8.2f ms\n", opencv_ms);
   std::printf("  OpenCV ICPOdometry all points %7.2f ms  (vkloco speed-up %.2fx)\n", opencv_dense_ms, opencv_dense_ms / frame_ms);

@@ -37,6 +37,7 @@ struct TrackOptions {
   std::vector<int> iterations{10, 5, 4};
   std::string robust = "none";
   double robust_scale_m = 0.01;
+  bool stage_times = false;
   std::vector<double> range_m{0.25, 2.88};
   double subdivide_nearest_m = 0.5;
 };
@@ -126,8 +127,9 @@ io::ColorImage overlay(const io::DepthImage& depth, double depth_scale, const re
   return out;
 }
 
-std::string quality_header(bool with_truth) {
+std::string quality_header(bool stage_times, bool with_truth) {
   return std::string("frame,timestamp,object,state,model_pixels,inliers,inlier_ratio,rms_mm,constraint,iterations,frame_ms") +
+         (stage_times ? ",gpu_render_ms,gpu_model_pyramid_ms,gpu_icp_ms" : "") +
          (with_truth ? ",error_t_mm,error_r_deg" : "") + "\n";
 }
 
@@ -151,6 +153,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
   if (o.range_m.size() != 2) throw Error("--range takes two numbers, min and max metres");
   options.sensor_min_m = o.range_m[0];
   options.sensor_max_m = o.range_m[1];
+  options.gpu_stage_times = o.stage_times;
   track::Tracker tracker = track::Tracker::create(context, sequence.calibration.depth, options);
   std::vector<TrackedObject> objects;
   for (std::size_t m = 0; m < o.models.size(); ++m) {
@@ -169,7 +172,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
     for (const TrackedObject& object : objects) overlay_renderer->add_mesh(object.model.positions, object.model.indices);
   }
   const bool with_truth = !sequence.objects.empty();
-  std::string quality = quality_header(with_truth);
+  std::string quality = quality_header(o.stage_times, with_truth);
   std::vector<double> frame_ms;
   int lost_frames = 0;
   const Progress progress("track", int(sequence.depth.size()));
@@ -193,6 +196,11 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
                     object.name.c_str(), std::string(track::to_string(e.state)).c_str(), e.model_pixels, e.inliers,
                     e.inlier_ratio, 1000.0 * e.rms_m, e.constraint, e.iterations, timings.total_ms);
       quality += line;
+      if (o.stage_times) {
+        std::snprintf(line, sizeof line, ",%.3f,%.3f,%.3f", e.gpu_times.render_ms, e.gpu_times.model_pyramid_ms,
+                      e.gpu_times.icp_ms);
+        quality += line;
+      }
       if (with_truth) {
         if (const auto truth = truth_at(sequence, object.name, timestamp)) {
           const Eigen::Isometry3d d = truth->inverse() * e.c_T_o;
@@ -265,6 +273,8 @@ void add_track_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   cmd->add_option("--iterations", o->iterations, "ICP iterations per level, coarse to fine")->capture_default_str();
   cmd->add_option("--robust", o->robust, "residual weights: none, huber or tukey")->capture_default_str();
   cmd->add_option("--robust-scale", o->robust_scale_m, "Huber k or Tukey c, metres")->capture_default_str();
+  cmd->add_flag("--stage-times", o->stage_times,
+                "GPU timestamps around each object's stages, as gpu_*_ms columns of quality.csv (slower on CPU drivers)");
   cmd->add_option("--subdivide-nearest", o->subdivide_nearest_m,
                   "nearest working distance (m) the models are subdivided for; 0: as in the file")
       ->capture_default_str();

@@ -49,6 +49,10 @@ struct TrackerOptions {
   // Kinect's WFOV 2x2 binned mode (0.25 - 2.88 m); set it for other modes and sensors.
   double sensor_min_m = 0.25;
   double sensor_max_m = 2.88;
+  // GPU timestamps around every stage of every object (ObjectEstimate::gpu_times,
+  // FrameTimings::gpu_regions_ms). Off by default: on lavapipe a timestamp waits for all
+  // earlier work, which cost 10 ms per frame in `vkloco bench track`; on GPUs it is cheap.
+  bool gpu_stage_times = false;
 };
 
 enum class TrackingState { uninitialized, tracking, degraded, lost };
@@ -66,6 +70,14 @@ struct ObjectEstimate {
   // when a direction is free, e.g. a plane seen alone or a small corner of a machine.
   double constraint = 0.0;
   int iterations = 0;    // ICP steps run over all levels
+  // This object's GPU time in the last frame, from timestamps, with
+  // TrackerOptions::gpu_stage_times only (zero otherwise; on lavapipe they are CPU times
+  // and can be wrong: reference/lavapipe.md, pitfall 6).
+  struct GpuTimes {
+    double render_ms = 0.0;
+    double model_pyramid_ms = 0.0;  // the copy of its render, its pyramid, its point lists
+    double icp_ms = 0.0;            // every ICP step and the final evaluation
+  } gpu_times;
 };
 
 struct FrameTimings {
@@ -73,8 +85,10 @@ struct FrameTimings {
   double icp_ms = 0.0;      // every ICP step and the final evaluation (wall clock)
   double total_ms = 0.0;
   int submissions = 0;
-  // GPU timestamps of the preparing submission's regions (on lavapipe they are CPU times
-  // and can be wrong: reference/lavapipe.md, pitfall 6).
+  // With TrackerOptions::gpu_stage_times, GPU timestamps of the preparing submission's
+  // regions: upload, captured pyramid, and per object "render <name>" and "model pyramid
+  // <name>" (on lavapipe they are CPU times and can be wrong: reference/lavapipe.md,
+  // pitfall 6).
   std::vector<std::pair<std::string, double>> gpu_regions_ms;
 };
 
