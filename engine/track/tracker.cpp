@@ -44,8 +44,10 @@ std::vector<Eigen::Vector3d> box_samples(const Eigen::AlignedBox3f& box) {
 
 // Captured pixels around the objects that an ICP step may match: the objects' rectangles
 // grown by the largest expected image motion between frames (the model is rendered at the
-// previous pose), in level-0 pixels.
-constexpr int kCapturedMarginPx = 48;
+// previous pose), in level-0 pixels. The WFOV binned camera has about 250 px per radian:
+// the worst case, 2 cm and 2 deg of the bobbin per frame at 0.6 m, moves its rim
+// by about 20 px, and a head turning at 60 deg/s adds 9 px.
+constexpr int kCapturedMarginPx = 32;
 
 gpu::Rect to_gpu_rect(const PixelRect& r) {
   return {std::uint32_t(r.x0), std::uint32_t(r.y0), std::uint32_t(r.x1 - r.x0), std::uint32_t(r.y1 - r.y0)};
