@@ -8,6 +8,7 @@
 #include "vkloco/error.hpp"
 #include "vkloco/gpu/buffer.hpp"
 #include "vkloco/gpu/pipeline.hpp"
+#include "vkloco/mesh/orientation.hpp"
 
 namespace vkloco::render {
 namespace {
@@ -19,6 +20,7 @@ struct GpuMesh {
   gpu::Buffer indices;
   std::uint32_t index_count = 0;
   std::uint32_t first_triangle = 0;  // into the shared plane buffer
+  bool closed = false;               // triangles facing away are hidden: skip them
 };
 
 // Planes n . p + w = 0 of each triangle in its object frame (unit n; zero for degenerate
@@ -44,7 +46,8 @@ std::vector<layout::vec4> triangle_planes(std::span<const Eigen::Vector3f> posit
 struct DepthRenderer::State {
   gpu::Context context;
   camera::Intrinsics intrinsics;
-  gpu::Pipeline pipeline;
+  gpu::Pipeline pipeline;          // every triangle
+  gpu::Pipeline culling_pipeline;  // closed meshes: without the triangles facing away
   gpu::Buffer uniforms;
   gpu::Buffer rays;
   gpu::Image depth;
@@ -53,7 +56,8 @@ struct DepthRenderer::State {
   std::vector<GpuMesh> meshes;
   std::vector<layout::vec4> planes;      // all meshes' triangles, in add order
   std::optional<gpu::Buffer> plane_buffer;
-  std::optional<gpu::DescriptorSet> set;
+  std::optional<gpu::DescriptorSet> set;          // for `pipeline`
+  std::optional<gpu::DescriptorSet> culling_set;  // the same bindings, for `culling_pipeline`
 };
 
 DepthRenderer::DepthRenderer(std::unique_ptr<State> state) : state_(std::move(state)) {}
@@ -76,16 +80,21 @@ DepthRenderer DepthRenderer::create(const gpu::Context& context,
                 std::to_string(options.near_m) + ", far_m " + std::to_string(options.far_m));
   }
   using gpu::BindingType;
-  gpu::Pipeline pipeline = gpu::Pipeline::create_graphics(
-      context, {.vertex_shader = "render/depth.vert",
-                .fragment_shader = "render/depth.frag",
-                .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer,
-                             BindingType::storage_buffer},
-                .push_constant_bytes = sizeof(layout::DrawPush),
-                .vertex_stride_bytes = sizeof(Eigen::Vector3f),
-                .vertex_attributes = {{.location = 0, .format = gpu::VertexFormat::float32x3}},
-                .color_formats = {gpu::ImageFormat::r32_float, gpu::ImageFormat::r32_uint},
-                .depth_format = gpu::ImageFormat::depth32_float});
+  gpu::GraphicsPipelineDesc desc{.vertex_shader = "render/depth.vert",
+                                 .fragment_shader = "render/depth.frag",
+                                 .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer,
+                                              BindingType::storage_buffer},
+                                 .push_constant_bytes = sizeof(layout::DrawPush),
+                                 .vertex_stride_bytes = sizeof(Eigen::Vector3f),
+                                 .vertex_attributes = {{.location = 0, .format = gpu::VertexFormat::float32x3}},
+                                 .color_formats = {gpu::ImageFormat::r32_float, gpu::ImageFormat::r32_uint},
+                                 .depth_format = gpu::ImageFormat::depth32_float};
+  gpu::Pipeline pipeline = gpu::Pipeline::create_graphics(context, desc);
+  // The projection keeps the camera's axes (x right, y down, in the camera and in the
+  // framebuffer), so a triangle counter-clockwise seen from outside stays so on screen:
+  // Vulkan's front face (counter-clockwise in the pipeline); the faces turned away are back.
+  desc.cull = gpu::CullMode::back;
+  gpu::Pipeline culling_pipeline = gpu::Pipeline::create_graphics(context, desc);
   const layout::RenderUniforms u{
       .camera = camera::to_gpu_params(intrinsics),
       .depth_range = {float(options.near_m), float(options.far_m), float(1.0 / options.far_m), 0.0f}};
@@ -101,6 +110,7 @@ DepthRenderer DepthRenderer::create(const gpu::Context& context,
       .context = context,
       .intrinsics = intrinsics,
       .pipeline = std::move(pipeline),
+      .culling_pipeline = std::move(culling_pipeline),
       .uniforms = std::move(uniforms),
       .rays = std::move(ray_buffer),
       .depth = gpu::Image::create(context, w, h, gpu::ImageFormat::r32_float),
@@ -123,14 +133,23 @@ std::uint32_t DepthRenderer::add_mesh(std::span<const Eigen::Vector3f> positions
     }
   }
   State& s = *state_;
+  // A closed mesh hides the back of every triangle, whichever way it was wound: one wound
+  // inside out is reversed so that culling drops the right ones. On lavapipe the culled
+  // half of a closed model's triangles is a third of its render time.
+  const mesh::Closure closure = mesh::closure(positions_m, triangle_indices);
+  std::vector<std::uint32_t> indices(triangle_indices.begin(), triangle_indices.end());
+  if (closure == mesh::Closure::closed_inward) {
+    for (std::size_t t = 0; t + 2 < indices.size(); t += 3) std::swap(indices[t + 1], indices[t + 2]);
+  }
   GpuMesh mesh{
       .vertices = gpu::Buffer::create(s.context, positions_m.size_bytes(), gpu::BufferKind::device),
       .indices = gpu::Buffer::create(s.context, triangle_indices.size_bytes(), gpu::BufferKind::device),
       .index_count = static_cast<std::uint32_t>(triangle_indices.size()),
-      .first_triangle = static_cast<std::uint32_t>(s.planes.size())};
+      .first_triangle = static_cast<std::uint32_t>(s.planes.size()),
+      .closed = closure != mesh::Closure::open};
   mesh.vertices.upload_span(positions_m);
-  mesh.indices.upload_span(triangle_indices);
-  const std::vector<layout::vec4> planes = triangle_planes(positions_m, triangle_indices);
+  mesh.indices.upload_span(std::span<const std::uint32_t>(indices));
+  const std::vector<layout::vec4> planes = triangle_planes(positions_m, indices);
   s.planes.insert(s.planes.end(), planes.begin(), planes.end());
   // The plane buffer holds every mesh's triangles, so it is rebuilt when one is added
   // (set-up time, not per frame).
@@ -139,6 +158,8 @@ std::uint32_t DepthRenderer::add_mesh(std::span<const Eigen::Vector3f> positions
   s.plane_buffer->upload_span(std::span<const layout::vec4>(s.planes));
   s.set.emplace(gpu::DescriptorSet::create(s.context, s.pipeline));
   s.set->bind(0, s.uniforms).bind(1, s.rays).bind(2, *s.plane_buffer);
+  s.culling_set.emplace(gpu::DescriptorSet::create(s.context, s.culling_pipeline));
+  s.culling_set->bind(0, s.uniforms).bind(1, s.rays).bind(2, *s.plane_buffer);
   s.meshes.push_back(std::move(mesh));
   return static_cast<std::uint32_t>(s.meshes.size() - 1);
 }
@@ -158,7 +179,7 @@ void DepthRenderer::record(gpu::CommandStream& stream, std::span<const MeshInsta
     const GpuMesh& mesh = s.meshes[instance.mesh];
     const layout::DrawPush push{.c_T_o = render::to_gpu_mat4(instance.c_T_o),
                                 .triangles_object = {mesh.first_triangle, instance.object_id, 0, 0}};
-    stream.draw_indexed(s.pipeline, &*s.set, std::as_bytes(std::span(&push, 1)), mesh.vertices,
+    stream.draw_indexed(mesh.closed ? s.culling_pipeline : s.pipeline, mesh.closed ? &*s.culling_set : &*s.set, std::as_bytes(std::span(&push, 1)), mesh.vertices,
                         mesh.indices, mesh.index_count);
   }
   stream.end_rendering();

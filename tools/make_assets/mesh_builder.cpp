@@ -84,13 +84,16 @@ Vector3f ring_point(float radius, float angle, float z) {
   return {radius * std::cos(angle), radius * std::sin(angle), z};
 }
 
-float section_angle(const RevolvedSection& s, int i) {
-  return s.angle_begin_rad + (s.angle_end_rad - s.angle_begin_rad) * static_cast<float>(i) /
-                                 static_cast<float>(s.segments);
-}
-
 bool is_full_turn(const RevolvedSection& s) {
   return std::abs(s.angle_end_rad - s.angle_begin_rad) >= 6.283185f;
+}
+
+// The angle of ring step i. A full turn ends on its first step's angle itself: cos and
+// sin of 2 pi in float are not exactly those of 0, and the seam would stay open.
+float section_angle(const RevolvedSection& s, int i) {
+  if (is_full_turn(s) && i == s.segments) i = 0;
+  return s.angle_begin_rad + (s.angle_end_rad - s.angle_begin_rad) * static_cast<float>(i) /
+                                 static_cast<float>(s.segments);
 }
 
 }  // namespace

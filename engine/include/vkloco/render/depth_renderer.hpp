@@ -48,8 +48,9 @@ class DepthRenderer {
                               const camera::RayTable& rays, const DepthRenderOptions& options = {});
 
   // Uploads a triangle mesh (object-frame positions in metres, three indices per
-  // triangle) and returns its handle. Throws vkloco::Error for an empty mesh or indices
-  // out of range.
+  // triangle) and returns its handle. A closed mesh (mesh::closure), either winding, is
+  // drawn without the triangles that face away; any other is drawn whole. Throws
+  // vkloco::Error for an empty mesh or indices out of range.
   std::uint32_t add_mesh(std::span<const Eigen::Vector3f> positions_m,
                          std::span<const std::uint32_t> triangle_indices);
 
