@@ -35,7 +35,7 @@ IcpKernels IcpKernels::create(const gpu::Context& context) {
           context, {.shader = "track/compact_model_points.comp",
                     .bindings = {BindingType::storage_buffer, BindingType::storage_buffer,
                                  BindingType::storage_buffer, BindingType::storage_buffer,
-                                 BindingType::storage_buffer},
+                                 BindingType::storage_buffer, BindingType::storage_buffer},
                     .push_constant_bytes = sizeof(layout::CompactPush)}),
       gpu::Pipeline::create_compute(
           context, {.shader = "gpu/reduce_sum_final.comp",
@@ -45,7 +45,8 @@ IcpKernels IcpKernels::create(const gpu::Context& context) {
           context, {.shader = "track/icp_associate.comp",
                     .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer,
                                  BindingType::storage_buffer, BindingType::storage_buffer,
-                                 BindingType::storage_buffer, BindingType::storage_buffer}}),
+                                 BindingType::storage_buffer, BindingType::storage_buffer,
+                                 BindingType::storage_buffer}}),
       gpu::Pipeline::create_compute(
           context, {.shader = "track/icp_reduce.comp",
                     .bindings = {BindingType::storage_buffer, BindingType::storage_buffer},
@@ -78,17 +79,19 @@ GpuIcp GpuIcp::create(const gpu::Context& context, const IcpKernels& kernels,
         .reduce_set = gpu::DescriptorSet::create(context, kernels.reduce()),
         .groups = groups,
         .camera = in};
-    level.compact_set.bind(0, model.vertices(l))
-        .bind(1, model.normals(l))
-        .bind(2, level.points)
-        .bind(3, level.point_counts)
-        .bind(4, level.count_partials);
+    level.compact_set.bind(0, model.depth(l))
+        .bind(1, cameras.gpu_rays(l))
+        .bind(2, model.normals(l))
+        .bind(3, level.points)
+        .bind(4, level.point_counts)
+        .bind(5, level.count_partials);
     level.associate_set.bind(0, level.params)
         .bind(1, level.points)
         .bind(2, level.point_counts)
-        .bind(3, captured.vertices(l))
-        .bind(4, captured.normals(l))
-        .bind(5, level.partials);
+        .bind(3, captured.depth(l))
+        .bind(4, cameras.gpu_rays(l))
+        .bind(5, captured.normals(l))
+        .bind(6, level.partials);
     level.reduce_set.bind(0, level.partials).bind(1, results);
     levels.push_back(std::move(level));
   }

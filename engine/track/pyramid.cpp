@@ -134,7 +134,7 @@ PyramidKernels PyramidKernels::create(const gpu::Context& context) {
                                               .push_constant_bytes = bytes}),
       gpu::Pipeline::create_compute(context, {.shader = "track/vertex_normal.comp",
                                               .bindings = {BindingType::storage_buffer, BindingType::storage_buffer,
-                                                           BindingType::storage_buffer, BindingType::storage_buffer},
+                                                           BindingType::storage_buffer},
                                               .push_constant_bytes = bytes}));
 }
 
@@ -147,11 +147,11 @@ GpuPyramid GpuPyramid::create(const gpu::Context& context, const PyramidKernels&
     const std::size_t pixels = std::size_t(w) * h;
     Level level{.width = w, .height = h,
                 .depth = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::device),
-                .vertices = gpu::Buffer::create(context, pixels * 16, gpu::BufferKind::device),
                 .normals = gpu::Buffer::create(context, pixels * 16, gpu::BufferKind::device),
+                .rays = cameras.gpu_rays(l),
                 .vertex_normal_set = gpu::DescriptorSet::create(context, kernels.vertex_normal()),
                 .downsample_set = std::nullopt};
-    level.vertex_normal_set.bind(0, level.depth).bind(1, cameras.gpu_rays(l)).bind(2, level.vertices).bind(3, level.normals);
+    level.vertex_normal_set.bind(0, level.depth).bind(1, level.rays).bind(2, level.normals);
     if (l > 0) {
       level.downsample_set.emplace(gpu::DescriptorSet::create(context, kernels.downsample()));
       level.downsample_set->bind(0, levels.back().depth).bind(1, level.depth);
@@ -195,11 +195,16 @@ PyramidLevel GpuPyramid::download(int level) const {
   PyramidLevel out{.width = int(l.width), .height = int(l.height)};
   const std::size_t pixels = std::size_t(l.width) * l.height;
   out.depth_m.resize(pixels);
-  out.vertices.resize(pixels);
   out.normals.resize(pixels);
+  std::vector<Eigen::Vector2f> rays(pixels);
   l.depth.download_span(std::span(out.depth_m));
-  l.vertices.download_span(std::span(out.vertices));
   l.normals.download_span(std::span(out.normals));
+  l.rays.download_span(std::span(rays));
+  out.vertices.assign(pixels, Eigen::Vector4f::Zero());
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const float d = out.depth_m[i];
+    if (d > 0.0f && rays[i].x() < float(VKLOCO_INVALID_RAY)) out.vertices[i] << rays[i] * d, d, 1.0f;
+  }
   return out;
 }
 

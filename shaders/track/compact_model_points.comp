@@ -1,5 +1,5 @@
 #version 460
-// Gathers the rendered model's pixels that have a vertex and a normal at one pyramid level
+// Gathers the rendered model's pixels that have a normal (and so a vertex) at one pyramid level
 // into a list, once per frame, so that every ICP step of that level visits the model's
 // pixels only, not the rectangle around them (DESIGN.md, tracker step 5). Invocation k of
 // this kernel walks the rectangle as the grid-stride cursor does and appends its pixels
@@ -16,12 +16,13 @@
 
 layout(local_size_x = REDUCTION_WORKGROUP_SIZE) in;
 
-layout(std430, set = 0, binding = 0) readonly buffer Vertices { vec4 vertices[]; };
-layout(std430, set = 0, binding = 1) readonly buffer Normals { vec4 normals[]; };
+layout(std430, set = 0, binding = 0) readonly buffer Depth { float depth_m[]; };
+layout(std430, set = 0, binding = 1) readonly buffer Rays { vec2 rays[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Normals { vec4 normals[]; };
 // Entry e is points[2e] (vertex, w = 1) and points[2e + 1] (normal).
-layout(std430, set = 0, binding = 2) writeonly buffer Points { vec4 points[]; };
-layout(std430, set = 0, binding = 3) writeonly buffer Counts { uint counts[]; };
-layout(std430, set = 0, binding = 4) writeonly buffer Partials { float partials[]; };
+layout(std430, set = 0, binding = 3) writeonly buffer Points { vec4 points[]; };
+layout(std430, set = 0, binding = 4) writeonly buffer Counts { uint counts[]; };
+layout(std430, set = 0, binding = 5) writeonly buffer Partials { float partials[]; };
 layout(push_constant) uniform Push { CompactPush p; };
 
 void main() {
@@ -30,11 +31,12 @@ void main() {
   uint n = 0u;
   for (RectCursor c = rect_cursor(p.rect, gl_WorkGroupSize.x); rect_cursor_inside(c, p.rect); rect_cursor_advance(c, p.rect)) {
     uint i = uint(c.q.y) * p.size.x + uint(c.q.x);
-    vec4 v = vertices[i];
     vec4 normal = normals[i];
-    if (v.w == 0.0 || normal.w == 0.0) continue;
+    // A normal is valid only where the pixel has a vertex.
+    if (normal.w == 0.0) continue;
+    float d = depth_m[i];
     uint e = n * stride + k;
-    points[2u * e] = v;
+    points[2u * e] = vec4(rays[i] * d, d, 1.0);
     points[2u * e + 1u] = normal;
     ++n;
   }

@@ -19,9 +19,10 @@ layout(local_size_x = REDUCTION_WORKGROUP_SIZE) in;
 layout(std140, set = 0, binding = 0) uniform Params { IcpParams p; };
 layout(std430, set = 0, binding = 1) readonly buffer ModelPoints { vec4 model_points[]; };
 layout(std430, set = 0, binding = 2) readonly buffer ModelCounts { uint model_counts[]; };
-layout(std430, set = 0, binding = 3) readonly buffer CapturedVertices { vec4 captured_vertices[]; };
-layout(std430, set = 0, binding = 4) readonly buffer CapturedNormals { vec4 captured_normals[]; };
-layout(std430, set = 0, binding = 5) writeonly buffer Partials { float partials[]; };
+layout(std430, set = 0, binding = 3) readonly buffer CapturedDepth { float captured_depth_m[]; };
+layout(std430, set = 0, binding = 4) readonly buffer Rays { vec2 rays[]; };
+layout(std430, set = 0, binding = 5) readonly buffer CapturedNormals { vec4 captured_normals[]; };
+layout(std430, set = 0, binding = 6) writeonly buffer Partials { float partials[]; };
 
 float robust_weight(float r) {
   float scale = p.gates.z;
@@ -45,10 +46,11 @@ void add_point(uint e, inout float sums[ICP_SUMS]) {
   // Only the captured pixels computed this frame (and so inside the image).
   if (any(lessThan(q, p.captured_rect.xy)) || any(greaterThanEqual(q, p.captured_rect.zw))) return;
   uint j = uint(q.y) * p.size_active.x + uint(q.x);
-  vec4 vc = captured_vertices[j];
+  // A captured normal is valid only where the pixel has a vertex: depth times its ray.
   vec4 nc = captured_normals[j];
-  if (vc.w == 0.0 || nc.w == 0.0) return;
-  vec3 d = pc - vc.xyz;
+  if (nc.w == 0.0) return;
+  float depth = captured_depth_m[j];
+  vec3 d = pc - vec3(rays[j] * depth, depth);
   if (dot(d, d) > p.gates.x * p.gates.x) return;
   vec3 n_moved = mat3(p.model_to_captured) * nm.xyz;
   if (dot(n_moved, nc.xyz) < p.gates.y) return;

@@ -1,14 +1,16 @@
 #version 460
-// Vertex and normal maps of one pyramid level (DESIGN.md, tracker step 2): vertex = depth
-// times the level's ray (so the distortion costs nothing per frame); normal from the four
-// neighbours' vertices (central differences), invalid where a neighbour is or lies across
-// a depth jump. The pixel's own vertex stays out of its normal: with forward differences
-// its depth noise tilted its normal, the association's angle gate then kept pixels by the
-// sign of their noise, and at 2-3 m (noise 6-12 mm against 9 mm between pixels) that
-// biased the pose by millimetres. cross(down - up, right - left) points towards the
-// camera for surfaces that face it, and the captured and rendered maps are built alike,
-// so their normals face the same way. Only the rectangle around the objects is computed;
-// pixels outside it count as no depth.
+// The normal map of one pyramid level (DESIGN.md, tracker step 2). A vertex is depth
+// times the level's ray (so the distortion costs nothing per frame); it is computed here
+// and wherever else one is read, not stored (writing a vertex map cost lavapipe more than
+// the rest of this kernel). Normals come from the four neighbours' vertices (central
+// differences), invalid where a neighbour is or lies across a depth jump. The pixel's own
+// vertex stays out of its normal: with forward differences its depth noise tilted its
+// normal, the association's angle gate then kept pixels by the sign of their noise, and
+// at 2-3 m (noise 6-12 mm against 9 mm between pixels) that biased the pose by
+// millimetres. cross(down - up, right - left) points towards the camera for surfaces that
+// face it, and the captured and rendered maps are built alike, so their normals face the
+// same way. Only the rectangle around the objects is computed; pixels outside it count as
+// no depth.
 #extension GL_GOOGLE_include_directive : require
 #include "rect_cursor.glsl"
 #include "track_layout.h"
@@ -17,8 +19,7 @@ layout(local_size_x = 256) in;
 
 layout(std430, set = 0, binding = 0) readonly buffer Depth { float depth_m[]; };
 layout(std430, set = 0, binding = 1) readonly buffer Rays { vec2 rays[]; };
-layout(std430, set = 0, binding = 2) writeonly buffer Vertices { vec4 vertices[]; };
-layout(std430, set = 0, binding = 3) writeonly buffer Normals { vec4 normals[]; };
+layout(std430, set = 0, binding = 2) writeonly buffer Normals { vec4 normals[]; };
 layout(push_constant) uniform Push { PyramidPush p; };
 
 // (x, y, z, 1) in metres, or 0 where there is no depth or no ray.
@@ -49,7 +50,6 @@ void compute_pixel(ivec2 q) {
       if (len > 0.0) n = vec4(c / len, 1.0);
     }
   }
-  vertices[i] = v;
   normals[i] = n;
 }
 

@@ -71,22 +71,25 @@ class GpuPyramid {
                            const CameraLevels& cameras, const PyramidOptions& options = {});
 
   int levels() const { return static_cast<int>(levels_.size()); }
+  // On the GPU a level is its depth and normal maps; a vertex is depth times the level's
+  // ray (CameraLevels::gpu_rays), computed where it is read: storing a vertex map took
+  // lavapipe longer than computing both maps. A valid normal implies a valid vertex.
   const gpu::Buffer& depth(int level) const { return levels_.at(level).depth; }
-  const gpu::Buffer& vertices(int level) const { return levels_.at(level).vertices; }
   const gpu::Buffer& normals(int level) const { return levels_.at(level).normals; }
 
-  // Records the downsampling of depth(0) and every level's vertex and normal maps inside
+  // Records the downsampling of depth(0) and every level's normal map inside
   // level_rect(rect, level) (no rect: everywhere); outside it the maps keep older contents
   // and must not be read.
   void record(gpu::CommandStream& stream, std::optional<PixelRect> rect = std::nullopt) const;
 
-  // Downloads one level (tests and tools).
+  // Downloads one level (tests and tools), its vertices computed as the kernels do.
   PyramidLevel download(int level) const;
 
  private:
   struct Level {
     std::uint32_t width, height;
-    gpu::Buffer depth, vertices, normals;
+    gpu::Buffer depth, normals;
+    gpu::Buffer rays;  // the level's ray table, shared
     gpu::DescriptorSet vertex_normal_set;
     std::optional<gpu::DescriptorSet> downsample_set;  // from the level above; none at 0
   };
