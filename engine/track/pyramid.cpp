@@ -67,9 +67,26 @@ void vertex_normal(PyramidLevel& level, const camera::RayTable& rays, const Pixe
       if (!near(left) || !near(right) || !near(up) || !near(down)) continue;
       const Eigen::Vector3f c = (down - up).head<3>().cross((right - left).head<3>());
       const float length = c.norm();
-      if (length > 0.0f) level.normals[i] << c / length, 1.0f;
+      if (length > 0.0f) level.normals[i] = Eigen::Vector4f(c.x() / length, c.y() / length, c.z() / length, 1.0f);
     }
   }
+}
+
+// shaders/include/normal_code.glsl's decode_normal.
+Eigen::Vector4f decode_normal(std::uint32_t code) {
+  if (code == 0) return Eigen::Vector4f::Zero();
+  const auto snorm = [](std::uint32_t bits) {
+    return std::clamp(float(std::int16_t(std::uint16_t(bits))) / 32767.0f, -1.0f, 1.0f);
+  };
+  Eigen::Vector3f n(snorm(code & 0xffffu), snorm(code >> 16), 0.0f);
+  n.z() = 1.0f - std::abs(n.x()) - std::abs(n.y());
+  if (n.z() < 0.0f) {
+    const float x = n.x(), y = n.y();
+    n.x() = (1.0f - std::abs(y)) * (x >= 0.0f ? 1.0f : -1.0f);
+    n.y() = (1.0f - std::abs(x)) * (y >= 0.0f ? 1.0f : -1.0f);
+  }
+  n.normalize();
+  return {n.x(), n.y(), n.z(), 1.0f};
 }
 
 layout::PyramidPush push_for(std::uint32_t width, std::uint32_t height, std::uint32_t source_width,
@@ -147,7 +164,7 @@ GpuPyramid GpuPyramid::create(const gpu::Context& context, const PyramidKernels&
     const std::size_t pixels = std::size_t(w) * h;
     Level level{.width = w, .height = h,
                 .depth = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::device),
-                .normals = gpu::Buffer::create(context, pixels * 16, gpu::BufferKind::device),
+                .normals = gpu::Buffer::create(context, pixels * sizeof(std::uint32_t), gpu::BufferKind::device),
                 .rays = cameras.gpu_rays(l),
                 .vertex_normal_set = gpu::DescriptorSet::create(context, kernels.vertex_normal()),
                 .downsample_set = std::nullopt};
@@ -195,11 +212,13 @@ PyramidLevel GpuPyramid::download(int level) const {
   PyramidLevel out{.width = int(l.width), .height = int(l.height)};
   const std::size_t pixels = std::size_t(l.width) * l.height;
   out.depth_m.resize(pixels);
-  out.normals.resize(pixels);
+  std::vector<std::uint32_t> normal_codes(pixels);
   std::vector<Eigen::Vector2f> rays(pixels);
   l.depth.download_span(std::span(out.depth_m));
-  l.normals.download_span(std::span(out.normals));
+  l.normals.download_span(std::span(normal_codes));
   l.rays.download_span(std::span(rays));
+  out.normals.resize(pixels);
+  for (std::size_t i = 0; i < pixels; ++i) out.normals[i] = decode_normal(normal_codes[i]);
   out.vertices.assign(pixels, Eigen::Vector4f::Zero());
   for (std::size_t i = 0; i < pixels; ++i) {
     const float d = out.depth_m[i];

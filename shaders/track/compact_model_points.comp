@@ -9,6 +9,7 @@
 // are added up by gpu/reduce_sum_final.comp into the model's pixel count (the silhouette
 // of the inlier ratio, step 6).
 #extension GL_GOOGLE_include_directive : require
+#include "normal_code.glsl"
 #include "rect_cursor.glsl"
 #include "track_layout.h"
 #define REDUCTION_WIDTH 1
@@ -18,7 +19,7 @@ layout(local_size_x = REDUCTION_WORKGROUP_SIZE) in;
 
 layout(std430, set = 0, binding = 0) readonly buffer Depth { float depth_m[]; };
 layout(std430, set = 0, binding = 1) readonly buffer Rays { vec2 rays[]; };
-layout(std430, set = 0, binding = 2) readonly buffer Normals { vec4 normals[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Normals { uint normals[]; };  // normal_code.glsl
 // Entry e is points[2e] (vertex, w = 1) and points[2e + 1] (normal).
 layout(std430, set = 0, binding = 3) writeonly buffer Points { vec4 points[]; };
 layout(std430, set = 0, binding = 4) writeonly buffer Counts { uint counts[]; };
@@ -31,13 +32,13 @@ void main() {
   uint n = 0u;
   for (RectCursor c = rect_cursor(p.rect, gl_WorkGroupSize.x); rect_cursor_inside(c, p.rect); rect_cursor_advance(c, p.rect)) {
     uint i = uint(c.q.y) * p.size.x + uint(c.q.x);
-    vec4 normal = normals[i];
+    uint code = normals[i];
     // A normal is valid only where the pixel has a vertex.
-    if (normal.w == 0.0) continue;
+    if (code == 0u) continue;
     float d = depth_m[i];
     uint e = n * stride + k;
     points[2u * e] = vec4(rays[i] * d, d, 1.0);
-    points[2u * e + 1u] = normal;
+    points[2u * e + 1u] = decode_normal(code);
     ++n;
   }
   counts[k] = n;

@@ -10,6 +10,7 @@
 // in memory.
 #extension GL_EXT_control_flow_attributes : require
 #include "camera.glsl"
+#include "normal_code.glsl"
 #include "track_layout.h"
 #define REDUCTION_WIDTH ICP_SUMS
 #include "reduction.glsl"
@@ -21,7 +22,7 @@ layout(std430, set = 0, binding = 1) readonly buffer ModelPoints { vec4 model_po
 layout(std430, set = 0, binding = 2) readonly buffer ModelCounts { uint model_counts[]; };
 layout(std430, set = 0, binding = 3) readonly buffer CapturedDepth { float captured_depth_m[]; };
 layout(std430, set = 0, binding = 4) readonly buffer Rays { vec2 rays[]; };
-layout(std430, set = 0, binding = 5) readonly buffer CapturedNormals { vec4 captured_normals[]; };
+layout(std430, set = 0, binding = 5) readonly buffer CapturedNormals { uint captured_normals[]; };  // normal_code.glsl
 layout(std430, set = 0, binding = 6) writeonly buffer Partials { float partials[]; };
 
 float robust_weight(float r) {
@@ -47,8 +48,9 @@ void add_point(uint e, inout float sums[ICP_SUMS]) {
   if (any(lessThan(q, p.captured_rect.xy)) || any(greaterThanEqual(q, p.captured_rect.zw))) return;
   uint j = uint(q.y) * p.size_active.x + uint(q.x);
   // A captured normal is valid only where the pixel has a vertex: depth times its ray.
-  vec4 nc = captured_normals[j];
-  if (nc.w == 0.0) return;
+  uint code = captured_normals[j];
+  if (code == 0u) return;
+  vec3 nc = decode_normal(code).xyz;
   float depth = captured_depth_m[j];
   vec3 d = pc - vec3(rays[j] * depth, depth);
   if (dot(d, d) > p.gates.x * p.gates.x) return;

@@ -12,6 +12,7 @@
 // same way. Only the rectangle around the objects is computed; pixels outside it count as
 // no depth.
 #extension GL_GOOGLE_include_directive : require
+#include "normal_code.glsl"
 #include "rect_cursor.glsl"
 #include "track_layout.h"
 
@@ -19,7 +20,7 @@ layout(local_size_x = 256) in;
 
 layout(std430, set = 0, binding = 0) readonly buffer Depth { float depth_m[]; };
 layout(std430, set = 0, binding = 1) readonly buffer Rays { vec2 rays[]; };
-layout(std430, set = 0, binding = 2) writeonly buffer Normals { vec4 normals[]; };
+layout(std430, set = 0, binding = 2) writeonly buffer Normals { uint normals[]; };  // normal_code.glsl
 layout(push_constant) uniform Push { PyramidPush p; };
 
 // (x, y, z, 1) in metres, or 0 where there is no depth or no ray.
@@ -38,7 +39,7 @@ bool near_vertex(vec4 neighbour, vec4 v) { return neighbour.w > 0.0 && abs(neigh
 void compute_pixel(ivec2 q) {
   uint i = uint(q.y) * p.size.x + uint(q.x);
   vec4 v = vertex_at(q);
-  vec4 n = vec4(0.0);
+  uint n = 0u;
   if (v.w > 0.0) {
     vec4 left = vertex_at(q - ivec2(1, 0));
     vec4 right = vertex_at(q + ivec2(1, 0));
@@ -47,7 +48,7 @@ void compute_pixel(ivec2 q) {
     if (near_vertex(left, v) && near_vertex(right, v) && near_vertex(up, v) && near_vertex(down, v)) {
       vec3 c = cross(down.xyz - up.xyz, right.xyz - left.xyz);
       float len = length(c);
-      if (len > 0.0) n = vec4(c / len, 1.0);
+      if (len > 0.0) n = encode_normal(c / len);
     }
   }
   normals[i] = n;

@@ -34,7 +34,8 @@ TEST_F(Pyramid, GpuLevelsMatchTheCpuReference) {
       ASSERT_EQ(g.vertices[i].w(), c.vertices[i].w()) << i;
       ASSERT_LE((g.vertices[i] - c.vertices[i]).norm(), 1e-6f) << i;
       ASSERT_EQ(g.normals[i].w(), c.normals[i].w()) << i;
-      ASSERT_LE((g.normals[i] - c.normals[i]).norm(), 1e-4f) << i;
+      // The GPU stores normals in 16-bit octahedral codes (about 1e-4 rad).
+      ASSERT_LE((g.normals[i] - c.normals[i]).norm(), 3e-4f) << i;
       valid_normals += c.normals[i].w() != 0.0f;
     }
     EXPECT_GT(valid_normals, 100u >> l);
@@ -67,7 +68,7 @@ TEST_F(Pyramid, ARectangleLimitsTheWorkAndMatchesTheCpuReference) {
         const std::size_t i = std::size_t(y) * std::size_t(c.width) + std::size_t(x);
         ASSERT_EQ(g.depth_m[i], c.depth_m[i]) << x << "," << y;
         ASSERT_EQ(g.normals[i].w(), c.normals[i].w()) << x << "," << y;
-        ASSERT_LE((g.normals[i] - c.normals[i]).norm(), 1e-4f);
+        ASSERT_LE((g.normals[i] - c.normals[i]).norm(), 3e-4f);
         valid += c.normals[i].w() != 0.0f;
       }
     }

@@ -71,8 +71,9 @@ class GpuPyramid {
                            const CameraLevels& cameras, const PyramidOptions& options = {});
 
   int levels() const { return static_cast<int>(levels_.size()); }
-  // On the GPU a level is its depth and normal maps; a vertex is depth times the level's
-  // ray (CameraLevels::gpu_rays), computed where it is read: storing a vertex map took
+  // On the GPU a level is its depth map and its normal map, one 32-bit code per pixel
+  // (shaders/include/normal_code.glsl, 0 = none); a vertex is depth times the level's ray
+  // (CameraLevels::gpu_rays), computed where it is read: storing a vertex map took
   // lavapipe longer than computing both maps. A valid normal implies a valid vertex.
   const gpu::Buffer& depth(int level) const { return levels_.at(level).depth; }
   const gpu::Buffer& normals(int level) const { return levels_.at(level).normals; }
