@@ -16,10 +16,13 @@ printf "%-16s %-9s %7s %9s %10s %9s %10s %6s %9s %9s\n" scenario object frames "
 json=()
 # lab-walk is left out: its unwinder is mostly out of view or range (a mapping walk).
 for scenario in bobbin-handheld bobbin-robot unwinder-orbit fuselage-walkin; do
-  "$vkloco" synth --scenario "$scenario" --frames "$frames" --depth-only --out "$work/$scenario" >/dev/null 2>&1
-  object=$(grep -v '^#' "$work/$scenario/objects.txt" | head -1 | awk '{print $2}')
+  log="$work/$scenario.log"
+  fail() { echo "track_accuracy: $1 failed for $scenario:" >&2; cat "$log" >&2; exit 1; }
+  "$vkloco" synth --scenario "$scenario" --frames "$frames" --depth-only --out "$work/$scenario" >"$log" 2>&1 ||
+    fail "vkloco synth"
+  object=$(awk '!/^#/ {print $2; exit}' "$work/$scenario/objects.txt")
   "$vkloco" track --sequence "$work/$scenario" --model "$models/$object.glb" --init-from-groundtruth \
-    --out "$work/$scenario-track" >/dev/null 2>&1
+    --out "$work/$scenario-track" >"$log" 2>&1 || fail "vkloco track"
   line=$(python3 - "$work/$scenario-track/summary.json" "$scenario" "$object" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); o = s["objects"][sys.argv[3]]
@@ -32,7 +35,8 @@ print(json.dumps({"scenario": sys.argv[2], "object": sys.argv[3], "frames": s["f
                   "ms_p95": s["ms_p95"]}))
 PY
 )
-  echo "$line" | head -1
-  json+=("$(echo "$line" | tail -1)")
+  # The table row, then the JSON line (no head/tail: with pipefail a closed pipe fails).
+  printf '%s\n' "${line%%$'\n'*}"
+  json+=("${line##*$'\n'}")
 done
 printf "%s\n" "${json[@]}"
