@@ -167,6 +167,41 @@ TEST(HorizontalAxis, IsTheSmallestRotationThatLevelsTheAxis) {
   EXPECT_NEAR((fixed.translation() - level.translation()).norm(), 0.0, 1e-12);
 }
 
+TEST_F(TrackerTest, ReportsEachObjectsGpuStageTimesOnlyWhenAsked) {
+  const Scene scene(context());
+  const mesh::Mesh bobbin = load("bobbin.glb");
+  const mesh::Mesh unwinder = load("unwinder.glb");
+  const Eigen::Isometry3d bobbin_pose = bobbin_in_camera(-0.4, 0.2, 1.4, 30, 0);
+  Eigen::Isometry3d unwinder_pose = Eigen::Isometry3d::Identity();
+  unwinder_pose.linear() << 0, 1, 0, 0, 0, -1, -1, 0, 0;
+  unwinder_pose.translation() = Eigen::Vector3d(0.5, 0.9, 2.4);
+  const std::vector<std::uint16_t> depth = scene.capture({{&bobbin, bobbin_pose}, {&unwinder, unwinder_pose}});
+  for (const bool stage_times : {false, true}) {
+    SCOPED_TRACE(stage_times);
+    Tracker tracker = Tracker::create(context(), scene.scene().intrinsics, {.gpu_stage_times = stage_times});
+    const ObjectId b = tracker.add_object(bobbin, "bobbin");
+    const ObjectId u = tracker.add_object(unwinder, "unwinder");
+    tracker.initialize(b, bobbin_pose);
+    tracker.initialize(u, unwinder_pose);
+    const FrameTimings& timings = tracker.track(depth, 0.001);
+    for (const ObjectId id : {b, u}) {
+      const ObjectEstimate::GpuTimes& t = tracker.estimate(id).gpu_times;
+      if (stage_times) {
+        EXPECT_GT(t.render_ms, 0.0);
+        EXPECT_GT(t.model_pyramid_ms, 0.0);
+        EXPECT_GT(t.icp_ms, 0.0);
+      } else {
+        EXPECT_EQ(t.render_ms + t.model_pyramid_ms + t.icp_ms, 0.0);
+      }
+    }
+    std::vector<std::string> names;
+    for (const auto& [name, ms] : timings.gpu_regions_ms) names.push_back(name);
+    const std::vector<std::string> expected{"upload", "captured pyramid", "render bobbin", "render unwinder",
+                                            "model pyramid bobbin", "model pyramid unwinder"};
+    EXPECT_EQ(names, stage_times ? expected : std::vector<std::string>{});
+  }
+}
+
 TEST_F(TrackerTest, BadInputIsAnError) {
   const Scene scene(context());
   Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
