@@ -9,6 +9,8 @@
 #include "support/shapes.hpp"
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/error.hpp"
+#include "vkloco/mesh/load_model.hpp"
+#include "vkloco/mesh/orientation.hpp"
 #include "vkloco/render/depth_renderer.hpp"
 #include "vkloco/render/ray_caster.hpp"
 
@@ -63,6 +65,21 @@ TEST_F(DepthRendering, SeveralObjectsInOnePassOccludeEachOther) {
                    {{.mesh = 0, .c_T_o = pose(0.0, 0.0, 1.0, 10, 20, 0), .object_id = 1},
                     {.mesh = 1, .c_T_o = pose(0.2, 0.0, 1.6, 0, 0, 90), .object_id = 2},
                     {.mesh = 0, .c_T_o = pose(-0.6, 0.3, 2.0, 0, 45, 0), .object_id = 3}});
+}
+
+TEST_F(DepthRendering, ClosedMeshesAreCulledFromTheRightSideWhicheverWayTheyAreWound) {
+  // Closed meshes are drawn without the triangles facing away: the bobbin as the asset
+  // winds it and turned inside out must both match the ray-caster, which ignores winding.
+  const mesh::Mesh bobbin = mesh::merge_meshes(mesh::load_model(VKLOCO_ASSETS_DIR "/models/bobbin.glb"));
+  test::Shape outward{bobbin.positions, bobbin.indices};
+  test::Shape inward = outward;
+  for (std::size_t t = 0; t < inward.indices.size(); t += 3) std::swap(inward.indices[t + 1], inward.indices[t + 2]);
+  ASSERT_EQ(mesh::closure(outward.positions, outward.indices), mesh::Closure::closed_outward);
+  ASSERT_EQ(mesh::closure(inward.positions, inward.indices), mesh::Closure::closed_inward);
+  // Upright, axle 50 deg from the image's x axis, rim and spokes in front of each other.
+  const Eigen::Isometry3d at = pose(0.0, 0.1, 1.8, 90, 0, 50);
+  expect_agreement({outward}, {{.mesh = 0, .c_T_o = at}});
+  expect_agreement({inward}, {{.mesh = 0, .c_T_o = at}});
 }
 
 TEST_F(DepthRendering, NothingIsDrawnBeyondTheMetricRadius) {
