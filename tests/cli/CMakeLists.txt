@@ -151,7 +151,7 @@ vkloco_cli_test(TrackFromGroundTruthWritesTrajectoryAndSummary
                 ARGS track --sequence ${track_seq} --model ${bobbin} --init-from-groundtruth
                      --out ${track_out}/gt --overwrite --overlays --json
                 EXPECT_RC 0
-                EXPECT_OUTPUT "tracked 12 frames.*0 with an object lost.*bobbin +lost 0 frames; vs ground truth: RMSE [0-2]\\.[0-9]+ mm.*\"lost_frames\":0")
+                EXPECT_OUTPUT "tracked 12 frames.*0 with an object lost.*bobbin +lost 0, degraded 0 frames; vs ground truth: RMSE [0-2]\\.[0-9]+ mm.*\"degraded_frames\":0,\"lost_frames\":0")
 vkloco_cli_test(TrackNeedsAnInitialPose ARGS track --sequence ${track_seq} --model ${bobbin} --out ${track_out}/none
                 EXPECT_RC 1 EXPECT_OUTPUT "give either --init POSEFILE \\(one per --model\\) or --init-from-groundtruth")
 vkloco_cli_test(TrackInitCountMustMatchModels

@@ -49,6 +49,7 @@ struct TrackedObject {
   std::vector<io::StampedPose> trajectory;
   std::vector<double> error_t_m, error_r_deg;
   int lost_frames = 0;
+  int degraded_frames = 0;
 };
 
 track::RobustKernel parse_robust(const std::string& name) {
@@ -190,6 +191,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
       const bool lost = e.state == track::TrackingState::lost;
       any_lost = any_lost || lost;
       object.lost_frames += lost ? 1 : 0;
+      object.degraded_frames += e.state == track::TrackingState::degraded ? 1 : 0;
       instances.push_back({.mesh = object.id, .c_T_o = e.c_T_o, .object_id = object.id + 1});
       char line[256];
       std::snprintf(line, sizeof line, "%zu,%.6f,%s,%s,%d,%d,%.4f,%.3f,%.4f,%d,%.3f", f, timestamp,
@@ -236,18 +238,21 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
               percentile(frame_ms, 0.5), percentile(frame_ms, 0.95));
   for (const TrackedObject& object : objects) {
     io::write_tum_trajectory(out / (object.name + ".txt"), object.trajectory);
-    nlohmann::json entry{{"lost_frames", object.lost_frames}, {"trajectory", (out / (object.name + ".txt")).string()}};
+    nlohmann::json entry{{"lost_frames", object.lost_frames},
+                         {"degraded_frames", object.degraded_frames},
+                         {"trajectory", (out / (object.name + ".txt")).string()}};
     if (!object.error_t_m.empty()) {
       entry["rmse_t_m"] = rms(object.error_t_m);
       entry["rmse_r_deg"] = rms(object.error_r_deg);
       entry["max_t_m"] = *std::max_element(object.error_t_m.begin(), object.error_t_m.end());
       entry["max_r_deg"] = *std::max_element(object.error_r_deg.begin(), object.error_r_deg.end());
-      std::printf("  %-10s lost %d frames; vs ground truth: RMSE %.2f mm / %.3f deg, max %.2f mm / %.3f deg\n",
-                  object.name.c_str(), object.lost_frames, 1000.0 * entry["rmse_t_m"].get<double>(),
+      std::printf("  %-10s lost %d, degraded %d frames; vs ground truth: RMSE %.2f mm / %.3f deg, max %.2f mm / %.3f deg\n",
+                  object.name.c_str(), object.lost_frames, object.degraded_frames, 1000.0 * entry["rmse_t_m"].get<double>(),
                   entry["rmse_r_deg"].get<double>(), 1000.0 * entry["max_t_m"].get<double>(),
                   entry["max_r_deg"].get<double>());
     } else {
-      std::printf("  %-10s lost %d frames (no ground truth)\n", object.name.c_str(), object.lost_frames);
+      std::printf("  %-10s lost %d, degraded %d frames (no ground truth)\n", object.name.c_str(), object.lost_frames,
+                  object.degraded_frames);
     }
     summary["objects"][object.name] = entry;
   }
