@@ -24,7 +24,8 @@ double ms_since(Clock::time_point start) {
 }
 
 // Points on the faces of the model's bounding box: their projections bound the model's
-// pixels, so ICP steps visit a rectangle around the object instead of the whole image.
+// pixels, so the pyramids and the gathering of model points visit a rectangle around the
+// object instead of the whole image.
 std::vector<Eigen::Vector3d> box_samples(const Eigen::AlignedBox3f& box) {
   constexpr int kPerEdge = 6;
   std::vector<Eigen::Vector3d> samples;
