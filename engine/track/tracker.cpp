@@ -136,8 +136,13 @@ struct Tracker::State {
     gpu::Buffer results;
     GpuIcp icp;
     ObjectEstimate estimate;
+    // The last frame's motion in the camera, c_T_o(t-1) * c_T_o(t-2)^-1, when both poses
+    // came from consecutive frames that were not lost (an initial pose is no frame's).
+    std::optional<Eigen::Isometry3d> motion;
+    bool pose_from_last_frame = false;
     // Per frame:
     bool active = false;
+    Eigen::Isometry3d rendered_c_T_o = Eigen::Isometry3d::Identity();  // the predicted pose
     PixelRect rect;  // level 0 pixels the model can cover
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // rendered camera into captured
     bool failed = false;
@@ -164,7 +169,7 @@ struct Tracker::State {
 PixelRect Tracker::State::model_rect(const Object& o) const {
   double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
   for (const Eigen::Vector3d& p : o.box_samples) {
-    const auto uv = camera_model.project(o.estimate.c_T_o * p);
+    const auto uv = camera_model.project(o.rendered_c_T_o * p);
     // A sample behind the camera or beyond the metric radius: the object may reach the
     // image's rim, so visit the whole image.
     if (!uv) return {0, 0, intrinsics.width, intrinsics.height};
@@ -191,7 +196,7 @@ void Tracker::State::record_prepare() {
   for (Object& o : objects) {
     if (!o.active || o.rect.area() <= 0) continue;
     begin_region(s, "render " + o.name);
-    const std::vector<render::MeshInstance> instance{{.mesh = 0, .c_T_o = o.estimate.c_T_o}};
+    const std::vector<render::MeshInstance> instance{{.mesh = 0, .c_T_o = o.rendered_c_T_o}};
     o.renderer.record(s, instance, to_gpu_rect(o.rect));
     end_region(s);
   }
@@ -285,7 +290,7 @@ void Tracker::State::evaluate_and_decide() {
     e.inliers = o.failed ? 0 : int(final_step.count);
     e.inlier_ratio = e.model_pixels > 0 ? double(e.inliers) / double(e.model_pixels) : 0.0;
     e.rms_m = e.inliers > 0 ? std::sqrt(final_step.sum_r2 / final_step.count) : 0.0;
-    const Eigen::Vector3d centre_c = o.T * (e.c_T_o * o.centre_o);
+    const Eigen::Vector3d centre_c = o.T * (o.rendered_c_T_o * o.centre_o);
     e.constraint = e.inliers > 0 ? constraint_ratio(final_step, centre_c, o.radius_m) : 0.0;
     const bool enough = !o.failed && e.model_pixels >= options.min_model_pixels;
     if (enough && e.inlier_ratio >= options.tracking_min_inlier_ratio && e.rms_m <= options.tracking_max_rms_m &&
@@ -296,11 +301,22 @@ void Tracker::State::evaluate_and_decide() {
     } else {
       e.state = TrackingState::lost;
     }
-    // A lost object keeps its last good pose; the data do not support the new one.
-    if (e.state != TrackingState::lost) {
-      e.c_T_o = o.T * e.c_T_o;
-      if (o.options.rolling_axis_o && gravity_c) e.c_T_o = with_horizontal_axis(e.c_T_o, *o.options.rolling_axis_o, *gravity_c);
+    // A lost object keeps its last good pose, and no motion: the data do not support the
+    // new one.
+    if (e.state == TrackingState::lost) {
+      o.motion.reset();
+      o.pose_from_last_frame = false;
+      continue;
     }
+    Eigen::Isometry3d c_T_o = o.T * o.rendered_c_T_o;
+    if (o.options.rolling_axis_o && gravity_c) c_T_o = with_horizontal_axis(c_T_o, *o.options.rolling_axis_o, *gravity_c);
+    if (o.pose_from_last_frame) {
+      o.motion = c_T_o * e.c_T_o.inverse();
+    } else {
+      o.motion.reset();
+    }
+    o.pose_from_last_frame = true;
+    e.c_T_o = c_T_o;
   }
 }
 
@@ -374,6 +390,8 @@ void Tracker::set_gravity(const Eigen::Vector3d& gravity_c) {
 void Tracker::initialize(ObjectId object, const Eigen::Isometry3d& c_T_o) {
   if (object >= state_->objects.size()) throw Error("no tracked object " + std::to_string(object));
   if (!c_T_o.matrix().allFinite()) throw Error("initial pose of '" + state_->objects[object].name + "' is not finite");
+  state_->objects[object].motion.reset();
+  state_->objects[object].pose_from_last_frame = false;
   ObjectEstimate& e = state_->objects[object].estimate;
   e = ObjectEstimate{};
   e.c_T_o = c_T_o;
@@ -401,7 +419,9 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
     o.T = Eigen::Isometry3d::Identity();
     o.estimate.iterations = 0;
     o.estimate.gpu_times = {};
-    if (o.active) o.rect = s.model_rect(o);
+    if (!o.active) continue;
+    o.rendered_c_T_o = s.options.predict_motion && o.motion ? *o.motion * o.estimate.c_T_o : o.estimate.c_T_o;
+    o.rect = s.model_rect(o);
   }
   s.captured_rect = {s.intrinsics.width, s.intrinsics.height, 0, 0};
   for (const State::Object& o : s.objects) {

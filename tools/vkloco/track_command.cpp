@@ -38,6 +38,7 @@ struct TrackOptions {
   std::string robust = "none";
   double robust_scale_m = 0.01;
   bool stage_times = false;
+  bool no_prediction = false;
   std::vector<double> range_m{0.25, 2.88};
   double subdivide_nearest_m = 0.5;
 };
@@ -155,6 +156,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
   options.sensor_min_m = o.range_m[0];
   options.sensor_max_m = o.range_m[1];
   options.gpu_stage_times = o.stage_times;
+  options.predict_motion = !o.no_prediction;
   track::Tracker tracker = track::Tracker::create(context, sequence.calibration.depth, options);
   std::vector<TrackedObject> objects;
   for (std::size_t m = 0; m < o.models.size(); ++m) {
@@ -278,6 +280,8 @@ void add_track_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   cmd->add_option("--iterations", o->iterations, "ICP iterations per level, coarse to fine")->capture_default_str();
   cmd->add_option("--robust", o->robust, "residual weights: none, huber or tukey")->capture_default_str();
   cmd->add_option("--robust-scale", o->robust_scale_m, "Huber k or Tukey c, metres")->capture_default_str();
+  cmd->add_flag("--no-prediction", o->no_prediction,
+                "render each object at its last pose, not at the one its last two frames predict");
   cmd->add_flag("--stage-times", o->stage_times,
                 "GPU timestamps around each object's stages, as gpu_*_ms columns of quality.csv (slower on CPU drivers)");
   cmd->add_option("--subdivide-nearest", o->subdivide_nearest_m,

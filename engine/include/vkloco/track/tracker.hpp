@@ -34,6 +34,13 @@ struct TrackerOptions {
   // unchanged against 1e-5), and stopping there ran 20 % fewer steps.
   double stop_translation_m = 1e-4;
   double stop_rotation_rad = 1e-4;
+  // Render each object at the pose its last two frames predict (constant velocity in the
+  // camera) instead of at its last pose. ICP is then left the change of motion only,
+  // which matters most along weakly constrained directions: on 300 noisy frames the
+  // unwinder seen close on its side frames drifted 4-23 mm without it (RMSE 3.3 mm) and
+  // stays within 1.3 mm with it (0.28 mm), with 6 instead of 8-11 ICP steps per frame.
+  // Off: the last pose.
+  bool predict_motion = true;
   // Tracking state from the final pose's inliers over the rendered silhouette's pixels
   // and the RMS point-to-plane residual.
   double tracking_min_inlier_ratio = 0.5;
