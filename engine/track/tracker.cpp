@@ -50,6 +50,16 @@ std::vector<Eigen::Vector3d> box_samples(const Eigen::AlignedBox3f& box) {
 // by about 20 px, and a head turning at 60 deg/s adds 9 px.
 constexpr int kCapturedMarginPx = 32;
 
+// The pose with its rotation made exactly orthonormal again. Isometry3d inverts by
+// transposing, so a pose fed back into the next frame's prediction must be one: the
+// rounding error of a non-orthonormal rotation doubled with every predicted frame and
+// tore the pose apart after 35-45 frames.
+Eigen::Isometry3d orthonormalized(const Eigen::Isometry3d& T) {
+  Eigen::Isometry3d out = T;
+  out.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();
+  return out;
+}
+
 gpu::Rect to_gpu_rect(const PixelRect& r) {
   return {std::uint32_t(r.x0), std::uint32_t(r.y0), std::uint32_t(r.x1 - r.x0), std::uint32_t(r.y1 - r.y0)};
 }
@@ -308,10 +318,10 @@ void Tracker::State::evaluate_and_decide() {
       o.pose_from_last_frame = false;
       continue;
     }
-    Eigen::Isometry3d c_T_o = o.T * o.rendered_c_T_o;
+    Eigen::Isometry3d c_T_o = orthonormalized(o.T * o.rendered_c_T_o);
     if (o.options.rolling_axis_o && gravity_c) c_T_o = with_horizontal_axis(c_T_o, *o.options.rolling_axis_o, *gravity_c);
     if (o.pose_from_last_frame) {
-      o.motion = c_T_o * e.c_T_o.inverse();
+      o.motion = orthonormalized(c_T_o * e.c_T_o.inverse());
     } else {
       o.motion.reset();
     }

@@ -87,6 +87,32 @@ TEST_F(TrackerTest, FollowsARollingTurningBobbinToAMillimetre) {
   }
 }
 
+TEST_F(TrackerTest, PredictsASteadyMotionForHundredsOfFramesWithoutDrift) {
+  // The predicted pose feeds the next prediction: any rounding that grows from frame to
+  // frame (a rotation drifting off orthonormal doubled every frame and broke the pose
+  // after 35-45 frames) shows long before 120.
+  const Scene scene(context());
+  const mesh::Mesh bobbin = load("bobbin.glb");
+  Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
+  const ObjectId id = tracker.add_object(bobbin, "bobbin");
+  const auto truth_at = [](int frame) {
+    return bobbin_in_camera(-0.3 + 0.005 * frame, 0.15, 1.6, 40, 1.0 * frame);
+  };
+  tracker.initialize(id, truth_at(0));
+  int most_steps = 0;
+  for (int frame = 1; frame <= 120; ++frame) {
+    tracker.track(scene.capture({{&bobbin, truth_at(frame)}}), 0.001);
+    const ObjectEstimate& e = tracker.estimate(id);
+    if (frame > 5) most_steps = std::max(most_steps, e.iterations);
+    ASSERT_EQ(e.state, TrackingState::tracking) << "frame " << frame;
+    ASSERT_LT(error_between(e.c_T_o, truth_at(frame)).translation_m, 0.002) << "frame " << frame;
+    const Eigen::Matrix3d R = e.c_T_o.linear();
+    ASSERT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-9) << "frame " << frame;
+  }
+  // A steady motion, once predicted, leaves ICP little to do.
+  EXPECT_LE(most_steps, 12);
+}
+
 TEST_F(TrackerTest, ReportsLostWhenStartIs25cmAnd20degOff) {
   const Scene scene(context());
   const mesh::Mesh bobbin = load("bobbin.glb");
