@@ -113,6 +113,36 @@ TEST_F(TrackerTest, PredictsASteadyMotionForHundredsOfFramesWithoutDrift) {
   EXPECT_LE(most_steps, 12);
 }
 
+TEST_F(TrackerTest, TracksThroughAPinholeCameraWithTumDepthUnits) {
+  // A TUM-like camera: pinhole, 640 x 480, depth in 1/5000 m.
+  const camera::Intrinsics pinhole{.model = camera::LensModel::pinhole, .width = 640, .height = 480,
+                                   .fx = 525.0, .fy = 525.0, .cx = 319.5, .cy = 239.5};
+  const camera::RayTable rays(pinhole);
+  render::DepthRenderer renderer = render::DepthRenderer::create(context(), pinhole, rays, {.near_m = 0.25, .far_m = 8.0});
+  const mesh::Mesh bobbin = load("bobbin.glb");
+  renderer.add_mesh(bobbin.positions, bobbin.indices);
+  constexpr double kDepthScale = 1.0 / 5000.0;
+  const auto capture = [&](const Eigen::Isometry3d& c_T_o) {
+    const std::vector<render::MeshInstance> instances{{.mesh = 0, .c_T_o = c_T_o}};
+    const std::vector<float> depth_m = renderer.render(instances).depth_m;
+    std::vector<std::uint16_t> units(depth_m.size());
+    for (std::size_t i = 0; i < units.size(); ++i) units[i] = std::uint16_t(std::lround(depth_m[i] / kDepthScale));
+    return units;
+  };
+  Tracker tracker = Tracker::create(context(), pinhole, {.sensor_min_m = 0.25, .sensor_max_m = 8.0});
+  const ObjectId id = tracker.add_object(bobbin, "bobbin");
+  const auto truth_at = [](int frame) { return bobbin_in_camera(-0.1 + 0.01 * frame, 0.1, 2.4, 40, 1.5 * frame); };
+  tracker.initialize(id, truth_at(0));
+  for (int frame = 1; frame <= 6; ++frame) {
+    tracker.track(capture(truth_at(frame)), kDepthScale);
+    const ObjectEstimate& e = tracker.estimate(id);
+    SCOPED_TRACE(frame);
+    EXPECT_EQ(e.state, TrackingState::tracking);
+    EXPECT_LT(error_between(e.c_T_o, truth_at(frame)).translation_m, 0.002);
+    EXPECT_LT(error_between(e.c_T_o, truth_at(frame)).rotation_deg, 0.2);
+  }
+}
+
 TEST_F(TrackerTest, ReportsLostWhenStartIs25cmAnd20degOff) {
   const Scene scene(context());
   const mesh::Mesh bobbin = load("bobbin.glb");
