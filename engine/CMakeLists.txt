@@ -32,12 +32,12 @@ vkloco_engine_module(render
 
 vkloco_engine_module(track
   PUBLIC_DEPS vkloco_render vkloco_mesh vkloco_camera vkloco_gpu Eigen3::Eigen
-  PRIVATE_DEPS vkloco_mesh vkloco_shader_layouts)
+  PRIVATE_DEPS vkloco_shader_layouts)
 
 vkloco_engine_module(io PUBLIC_DEPS vkloco_camera vkloco_files Eigen3::Eigen PRIVATE_DEPS PNG::PNG)
 vkloco_engine_module(sensor
   PUBLIC_DEPS vkloco_render vkloco_mesh vkloco_camera vkloco_gpu vkloco_io Eigen3::Eigen
-  PRIVATE_DEPS vkloco_mesh vkloco_shader_layouts)
+  PRIVATE_DEPS vkloco_shader_layouts)
 
 add_library(vkloco_engine INTERFACE)
 target_link_libraries(vkloco_engine INTERFACE vkloco_files vkloco_camera vkloco_gpu vkloco_render vkloco_track vkloco_mesh vkloco_io vkloco_sensor)

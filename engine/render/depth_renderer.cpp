@@ -179,8 +179,10 @@ void DepthRenderer::record(gpu::CommandStream& stream, std::span<const MeshInsta
     const GpuMesh& mesh = s.meshes[instance.mesh];
     const layout::DrawPush push{.c_T_o = render::to_gpu_mat4(instance.c_T_o),
                                 .triangles_object = {mesh.first_triangle, instance.object_id, 0, 0}};
-    stream.draw_indexed(mesh.closed ? s.culling_pipeline : s.pipeline, mesh.closed ? &*s.culling_set : &*s.set, std::as_bytes(std::span(&push, 1)), mesh.vertices,
-                        mesh.indices, mesh.index_count);
+    const gpu::Pipeline& pipeline = mesh.closed ? s.culling_pipeline : s.pipeline;
+    const gpu::DescriptorSet& set = mesh.closed ? *s.culling_set : *s.set;
+    stream.draw_indexed(pipeline, &set, std::as_bytes(std::span(&push, 1)), mesh.vertices, mesh.indices,
+                        mesh.index_count);
   }
   stream.end_rendering();
 }

@@ -137,6 +137,7 @@ struct Tracker::State {
 
   struct Object {
     std::string name;
+    std::string render_region, pyramid_region, icp_region;  // timestamp region names
     ObjectOptions options;
     std::vector<Eigen::Vector3d> box_samples;
     Eigen::Vector3d centre_o;  // of the model's bounding box
@@ -205,7 +206,7 @@ void Tracker::State::record_prepare() {
   // One region per object and stage, so that each object reports its own GPU times.
   for (Object& o : objects) {
     if (!o.active || o.rect.area() <= 0) continue;
-    begin_region(s, "render " + o.name);
+    begin_region(s, o.render_region);
     const std::vector<render::MeshInstance> instance{{.mesh = 0, .c_T_o = o.rendered_c_T_o}};
     o.renderer.record(s, instance, to_gpu_rect(o.rect));
     end_region(s);
@@ -213,7 +214,7 @@ void Tracker::State::record_prepare() {
   s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
   for (Object& o : objects) {
     if (!o.active) continue;
-    begin_region(s, "model pyramid " + o.name);
+    begin_region(s, o.pyramid_region);
     if (o.rect.area() > 0) s.copy(o.renderer.depth_image(), o.model.depth(0), to_gpu_rect(o.rect));
     o.model.record(s, o.rect);
     o.icp.record_model_points(s, o.rect);
@@ -225,8 +226,8 @@ void Tracker::State::read_prepare_times() {
   for (const gpu::RegionTime& r : prepare_stream.region_times()) {
     timings.gpu_regions_ms.emplace_back(r.name, r.ms);
     for (Object& o : objects) {
-      if (r.name == "render " + o.name) o.estimate.gpu_times.render_ms = r.ms;
-      if (r.name == "model pyramid " + o.name) o.estimate.gpu_times.model_pyramid_ms = r.ms;
+      if (r.name == o.render_region) o.estimate.gpu_times.render_ms = r.ms;
+      if (r.name == o.pyramid_region) o.estimate.gpu_times.model_pyramid_ms = r.ms;
     }
   }
 }
@@ -237,7 +238,7 @@ void Tracker::State::record_level_streams() {
     gpu::CommandStream& s = level_streams.emplace_back(gpu::CommandStream::create(context, std::uint32_t(objects.size())));
     s.begin();
     for (const Object& o : objects) {
-      begin_region(s, "icp " + o.name);
+      begin_region(s, o.icp_region);
       o.icp.record(s, l);
       end_region(s);
     }
@@ -320,11 +321,8 @@ void Tracker::State::evaluate_and_decide() {
     }
     Eigen::Isometry3d c_T_o = orthonormalized(o.T * o.rendered_c_T_o);
     if (o.options.rolling_axis_o && gravity_c) c_T_o = with_horizontal_axis(c_T_o, *o.options.rolling_axis_o, *gravity_c);
-    if (o.pose_from_last_frame) {
-      o.motion = orthonormalized(c_T_o * e.c_T_o.inverse());
-    } else {
-      o.motion.reset();
-    }
+    // Without a pose from the last frame, motion was reset with it (initialize, lost).
+    if (o.pose_from_last_frame) o.motion = orthonormalized(c_T_o * e.c_T_o.inverse());
     o.pose_from_last_frame = true;
     e.c_T_o = c_T_o;
   }
@@ -378,6 +376,9 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
   gpu::Buffer results = gpu::Buffer::create(s.context, ICP_SUMS * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(s.context, s.icp_kernels, s.cameras, pyramid, s.captured, results, 0);
   s.objects.push_back(State::Object{.name = name,
+                                    .render_region = "render " + name,
+                                    .pyramid_region = "model pyramid " + name,
+                                    .icp_region = "icp " + name,
                                     .options = options,
                                     .box_samples = box_samples(mesh::bounding_box(model)),
                                     .centre_o = mesh::bounding_box(model).center().cast<double>(),
