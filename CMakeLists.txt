@@ -27,6 +27,22 @@ find_package(TinyGLTF REQUIRED)
 find_package(draco REQUIRED)
 find_package(PNG REQUIRED)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core rgbd)
+# Optional: ViSP's dense depth tracker, the same-problem peer of `vkloco bench track`
+# (Debian: libvisp-dev; -DCMAKE_DISABLE_FIND_PACKAGE_VISP=ON builds without it). ViSP's
+# package configuration sets CMAKE_CXX_STANDARD to 17 and appends -fopenmp -fPIC to
+# CMAKE_CXX_FLAGS for whoever finds it; found inside a function, that stays there.
+function(vkloco_find_visp)
+  find_package(VISP 3.5 QUIET)
+  set(VISP_FOUND ${VISP_FOUND} PARENT_SCOPE)
+  set(VISP_VERSION ${VISP_VERSION} PARENT_SCOPE)
+  set(VISP_INCLUDE_DIRS ${VISP_INCLUDE_DIRS} PARENT_SCOPE)
+endfunction()
+vkloco_find_visp()
+if(VISP_FOUND)
+  message(STATUS "ViSP ${VISP_VERSION}: vkloco bench track compares with its dense depth tracker")
+else()
+  message(STATUS "ViSP not found: vkloco bench track will skip its ViSP peer")
+endif()
 find_package(glfw3 3.3 REQUIRED)
 find_package(OpenGL REQUIRED)
 find_program(GLSLC glslc REQUIRED)
