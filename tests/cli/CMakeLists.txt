@@ -175,3 +175,16 @@ set_tests_properties(cli.TrackFromGroundTruthWritesTrajectoryAndSummary cli.Trac
                      cli.TrackInitCountMustMatchModels cli.TrackModelNotInGroundTruth cli.TrackBadPoseFile
                      cli.TrackMissingModel
                      PROPERTIES FIXTURES_REQUIRED track_sequence)
+
+# vkloco bench track: its help says what each peer is; a run of the fewest frames ends with
+# the JSON line, accuracy of both same-problem trackers in it (or that ViSP is not built in).
+vkloco_cli_test(BenchTrackHelpNamesItsPeers ARGS bench track --help EXPECT_RC 0
+                EXPECT_OUTPUT "ICPOdometry is whole-frame odometry.*ViSP's dense depth model-based tracker")
+vkloco_cli_test(BenchTrackNeedsEightFrames ARGS bench track --frames 2 EXPECT_RC 1
+                EXPECT_OUTPUT "error: --frames must be at least 8, got 2")
+if(VISP_FOUND)
+  set(bench_visp_output "\"rmse_t_m\":[0-9.e-]+.*\"visp_built_in\":true.*\"visp_rmse_t_m\":[0-9.e-]+")
+else()
+  set(bench_visp_output "\"rmse_t_m\":[0-9.e-]+.*\"visp_built_in\":false")
+endif()
+vkloco_cli_test(BenchTrackShortRun ARGS bench track --frames 8 EXPECT_RC 0 EXPECT_OUTPUT "${bench_visp_output}")

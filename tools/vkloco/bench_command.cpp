@@ -1,19 +1,28 @@
-// `vkloco bench track`: the whole tracking step on the chosen device, per stage, beside
-// OpenCV contrib's ICPOdometry on the same frame pairs with the same levels and iterations.
+// `vkloco bench track`: the whole tracking step on the chosen device, per stage, beside two
+// peers. OpenCV contrib's ICPOdometry runs on the same wide-angle frame pairs with the same
+// levels and iterations; it is whole-frame odometry (camera motion between two frames, no
+// model), given a pinhole K on distorted frames, so it compares time only. ViSP's dense
+// depth model-based tracker solves the same problem as vkloco (one object's pose from its
+// CAD model), on noisy pinhole frames of the same scene that vkloco tracks in the same run:
+// accuracy and time side by side.
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/rgbd.hpp>
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
+#include "bench_visp.hpp"
 #include "commands.hpp"
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/mesh/load_model.hpp"
 #include "vkloco/render/depth_renderer.hpp"
+#include "vkloco/sensor/synthetic_kinect.hpp"
 #include "vkloco/track/tracker.hpp"
 
 namespace vkloco::cli {
@@ -23,6 +32,10 @@ struct BenchOptions {
   int frames = 60;
   std::string calibration = VKLOCO_DEFAULT_CALIBRATION;
   std::string assets = VKLOCO_ASSETS_DIR;
+  VispOptions visp;
+  // The bench runs ViSP twice: with these track() calls per frame and, as its API is mostly
+  // used, with one.
+  unsigned visp_passes = 3;
 };
 
 double median(std::vector<double> values) {
@@ -30,6 +43,9 @@ double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   return values[values.size() / 2];
 }
+
+// The first tracked frames warm caches and allocate; timings leave them out.
+constexpr std::size_t kWarmUpFrames = 3;
 
 double elapsed_ms(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -115,12 +131,11 @@ VklocoRun run_tracker(const gpu::Context& context, const camera::Intrinsics& int
     tracker.initialize(id, m == 0 ? bobbin_pose(0) : unwinder_pose());
   }
   VklocoRun run;
-  constexpr int kWarmUp = 3;
   for (std::size_t f = 1; f < captures.depth_mm.size(); ++f) {
     const track::FrameTimings& t = tracker.track(captures.depth_mm[f], 0.001);
     run.max_error_m = std::max(run.max_error_m,
                                (tracker.estimate(0).c_T_o.translation() - bobbin_pose(int(f)).translation()).norm());
-    if (int(f) <= kWarmUp) continue;
+    if (f <= kWarmUpFrames) continue;
     run.frame_ms.push_back(t.total_ms);
     run.icp_ms.push_back(t.icp_ms);
     run.prepare_ms.push_back(t.prepare_ms);
@@ -148,20 +163,148 @@ std::vector<double> run_opencv(const camera::Intrinsics& in, const Captures& cap
     const cv::Mat none;
     const auto start = std::chrono::steady_clock::now();
     odometry->compute(none, captures.depth_m[f - 1], none, none, captures.depth_m[f], none, Rt);
-    if (f > 3) ms.push_back(elapsed_ms(start));
+    if (f > kWarmUpFrames) ms.push_back(elapsed_ms(start));
   }
   return ms;
 }
 
-int run_bench(const BenchOptions& o, const GlobalOptions& global) {
-  if (o.frames < 8) throw Error("--frames must be at least 8, got " + std::to_string(o.frames));
-  const gpu::Context context = gpu::Context::create({.device_selector = global.device});
+// The same-problem comparison's camera: 640x480 pinhole with a field of view of 74.6 x 59.5
+// deg (the Azure Kinect's narrow mode: 75 x 65), at the wide-angle camera's place and
+// pitched down 15 deg towards the bobbin's path; the bobbin then fills most of the image,
+// the tops and bottoms of its rims just outside, and late in the roll its right end too.
+// ViSP models no lens distortion, so both trackers get these frames.
+camera::Calibration pinhole_calibration() {
+  camera::Calibration calibration;
+  calibration.depth = {.model = camera::LensModel::pinhole, .width = 640, .height = 480,
+                       .fx = 420.0, .fy = 420.0, .cx = 319.5, .cy = 239.5};
+  return calibration;
+}
+
+Eigen::Isometry3d pinhole_w_T_c() {
+  Eigen::Isometry3d w_T_c = Eigen::Isometry3d::Identity();
+  w_T_c.linear() = Eigen::AngleAxisd(-15.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  return w_T_c;
+}
+
+// The synthetic Kinect behind the accuracy frames, with its default depth noise. The one
+// place that chooses the sensor's depth source: today its GPU render of the models it is
+// given, here the unsubdivided assets.
+sensor::SensorOptions accuracy_sensor_options() { return {.seed = 7, .color = false}; }
+
+struct PinholeFrames {
+  camera::Calibration calibration;
+  std::vector<std::vector<std::uint16_t>> depth;
+  std::vector<Eigen::Isometry3d> bobbin_c_T_o;  // ground truth per frame
+};
+
+// The bench's scene (the bobbin rolling in front of the unwinder, over the floor; its
+// poses are in the wide-angle camera's frame, here the world) through the pinhole camera.
+PinholeFrames capture_pinhole_frames(const gpu::Context& context, const mesh::Model& bobbin,
+                                     const mesh::Model& unwinder, int frames) {
+  PinholeFrames out{.calibration = pinhole_calibration()};
+  sensor::SyntheticKinect kinect = sensor::SyntheticKinect::create(context, out.calibration, accuracy_sensor_options());
+  const std::uint32_t bobbin_model = kinect.add_model(bobbin);
+  const std::uint32_t unwinder_model = kinect.add_model(unwinder);
+  const std::uint32_t floor_model = kinect.add_model(mesh::Model{.meshes = {floor_mesh()}});
+  for (int f = 0; f < frames; ++f) {
+    const std::vector<sensor::Placement> scene{{.model = bobbin_model, .w_T_o = bobbin_pose(f), .name = "bobbin"},
+                                               {.model = unwinder_model, .w_T_o = unwinder_pose()},
+                                               {.model = floor_model}};
+    sensor::SensorFrame frame = kinect.capture(std::uint64_t(f), pinhole_w_T_c(), scene);
+    out.depth.push_back(std::move(frame.depth.pixels));
+    out.bobbin_c_T_o.push_back(frame.objects.front().c_T_o);
+  }
+  return out;
+}
+
+// ViSP models no lens distortion: it only ever gets the pinhole camera.
+PinholeCamera visp_camera(const camera::Intrinsics& in) {
+  assert(in.model == camera::LensModel::pinhole);
+  return {.width = in.width, .height = in.height, .fx = in.fx, .fy = in.fy, .cx = in.cx, .cy = in.cy};
+}
+
+struct PoseRun {
+  std::vector<Eigen::Isometry3d> c_T_o;  // per tracked frame (the frames after the first)
+  std::vector<double> frame_ms;
+  int lost_frames = 0;
+};
+
+PoseRun track_pinhole_with_vkloco(const gpu::Context& context, const PinholeFrames& frames, const mesh::Mesh& model) {
+  track::Tracker tracker = track::Tracker::create(context, frames.calibration.depth);
+  const track::ObjectId id = tracker.add_object(model, "bobbin");
+  tracker.initialize(id, frames.bobbin_c_T_o.front());
+  PoseRun run;
+  for (std::size_t f = 1; f < frames.depth.size(); ++f) {
+    run.frame_ms.push_back(tracker.track(frames.depth[f], frames.calibration.depth_scale).total_ms);
+    run.c_T_o.push_back(tracker.estimate(id).c_T_o);
+    run.lost_frames += tracker.estimate(id).state == track::TrackingState::lost ? 1 : 0;
+  }
+  return run;
+}
+
+// Errors against each frame's ground truth: translation in metres, rotation as the
+// geodesic angle in degrees (as `vkloco track` reports them).
+struct PoseErrors {
+  double rmse_t_m = 0.0, rmse_r_deg = 0.0, max_t_m = 0.0, max_r_deg = 0.0;
+};
+
+PoseErrors pose_errors(const std::vector<Eigen::Isometry3d>& c_T_o, const PinholeFrames& frames) {
+  PoseErrors e;
+  for (std::size_t f = 0; f < c_T_o.size(); ++f) {
+    const Eigen::Isometry3d d = frames.bobbin_c_T_o[f + 1].inverse() * c_T_o[f];
+    const double t_m = d.translation().norm();
+    const double r_deg = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI;
+    e.rmse_t_m += t_m * t_m;
+    e.rmse_r_deg += r_deg * r_deg;
+    e.max_t_m = std::max(e.max_t_m, t_m);
+    e.max_r_deg = std::max(e.max_r_deg, r_deg);
+  }
+  const double n = double(std::max<std::size_t>(c_T_o.size(), 1));
+  e.rmse_t_m = std::sqrt(e.rmse_t_m / n);
+  e.rmse_r_deg = std::sqrt(e.rmse_r_deg / n);
+  return e;
+}
+
+double median_after_warm_up(const std::vector<double>& ms) {
+  return median(std::vector<double>(ms.begin() + std::ptrdiff_t(std::min(kWarmUpFrames, ms.size())), ms.end()));
+}
+
+struct WideAngleFigures {
+  std::string device;
+  int width = 0, height = 0;
+  double frame_ms = 0.0, prepare_ms = 0.0, icp_ms = 0.0, stages_frame_ms = 0.0, two_objects_ms = 0.0;
+  std::vector<std::pair<std::string, double>> stages_ms;
+  double opencv_ms = 0.0, opencv_all_points_ms = 0.0;
+  double max_error_m = 0.0;
+  std::size_t timed_frames = 0, triangles = 0;
+};
+
+struct VispFigures {
+  VispRun run;
+  unsigned passes = 0;
+  double ms = 0.0, point_cloud_ms = 0.0;
+  PoseErrors errors;
+};
+
+struct SameProblemFigures {
+  camera::Intrinsics pinhole;
+  std::size_t frames = 0, triangles = 0;
+  double frame_ms = 0.0;
+  PoseErrors errors;
+  int lost_frames = 0;
+  std::optional<VispFigures> visp, visp_one_pass;  // without ViSP at build time: none
+  std::size_t visp_faces = 0;
+  double visp_setup_ms = 0.0;
+  unsigned visp_sampling_step_px = 0;
+};
+
+WideAngleFigures measure_wide_angle(const gpu::Context& context, const BenchOptions& o) {
   const camera::Intrinsics intrinsics = camera::read_calibration(o.calibration).depth;
   // Subdivided as `vkloco track` does by default (from 0.5 m), both for the frames and the
   // tracked models.
   const mesh::Mesh bobbin = track::tracked_mesh(mesh::load_model(o.assets + "/models/bobbin.glb"), intrinsics);
   const mesh::Mesh unwinder = track::tracked_mesh(mesh::load_model(o.assets + "/models/unwinder.glb"), intrinsics);
-  std::fprintf(stderr, "bench track: rendering %d frames on %s\n", o.frames, context.device().name.c_str());
+  std::fprintf(stderr, "bench track: rendering %d wide-angle frames on %s\n", o.frames, context.device().name.c_str());
   const Captures captures = render_captures(context, intrinsics, bobbin, unwinder, o.frames);
   std::fprintf(stderr, "bench track: vkloco, one object\n");
   const VklocoRun one = run_tracker(context, intrinsics, captures, {&bobbin}, false);
@@ -170,31 +313,151 @@ int run_bench(const BenchOptions& o, const GlobalOptions& global) {
   // The stages apart, in a run of their own: timestamps cost time on CPU drivers.
   std::fprintf(stderr, "bench track: vkloco, one object, with GPU timestamps around each stage\n");
   const VklocoRun stages = run_tracker(context, intrinsics, captures, {&bobbin}, true);
-  std::fprintf(stderr, "bench track: OpenCV ICPOdometry, default 7 %% of the points and all points\n");
-  const double opencv_ms = median(run_opencv(intrinsics, captures, cv::rgbd::Odometry::DEFAULT_MAX_POINTS_PART()));
-  const double opencv_dense_ms = median(run_opencv(intrinsics, captures, 1.0f));
-  const double frame_ms = median(one.frame_ms);
-  std::printf("vkloco bench track on %s (%dx%d, %zu timed frames, iterations 10/5/4, bobbin %zu triangles)\n",
-              context.device().name.c_str(), intrinsics.width, intrinsics.height, one.frame_ms.size(),
-              bobbin.indices.size() / 3);
-  std::printf("  vkloco frame (median)        %8.2f ms  (prepare %.2f, ICP %.2f)\n", frame_ms,
-              median(one.prepare_ms), median(one.icp_ms));
-  std::printf("  stages, from GPU timestamps in a run of their own (frame %.2f ms there):\n", median(stages.frame_ms));
-  for (const auto& [name, values] : stages.regions) std::printf("    %-28s %8.2f ms\n", name.c_str(), median(values));
-  std::printf("  vkloco two objects (median)  %8.2f ms\n", median(two.frame_ms));
-  std::printf("  OpenCV ICPOdometry 7 %%       %8.2f ms\n", opencv_ms);
-  std::printf("  OpenCV ICPOdometry all points %7.2f ms  (vkloco speed-up %.2fx)\n", opencv_dense_ms, opencv_dense_ms / frame_ms);
-  std::printf("  largest bobbin translation error %.2f mm\n", 1000.0 * one.max_error_m);
-  const nlohmann::json summary{{"device", context.device().name},
-                               {"width", intrinsics.width},
-                               {"height", intrinsics.height},
-                               {"frame_ms_median", frame_ms},
-                               {"icp_ms_median", median(one.icp_ms)},
-                               {"opencv_icp_ms_median", opencv_ms},
-                               {"opencv_icp_dense_ms_median", opencv_dense_ms},
-                               {"speedup_vs_opencv_dense", opencv_dense_ms / frame_ms},
-                               {"two_objects_ms_median", median(two.frame_ms)}};
-  std::printf("%s\n", summary.dump().c_str());
+  std::fprintf(stderr, "bench track: OpenCV ICPOdometry (whole-frame odometry), default 7 %% of the points and all points\n");
+  WideAngleFigures w{.device = context.device().name, .width = intrinsics.width, .height = intrinsics.height,
+                     .frame_ms = median(one.frame_ms), .prepare_ms = median(one.prepare_ms),
+                     .icp_ms = median(one.icp_ms), .stages_frame_ms = median(stages.frame_ms),
+                     .two_objects_ms = median(two.frame_ms),
+                     .opencv_ms = median(run_opencv(intrinsics, captures, cv::rgbd::Odometry::DEFAULT_MAX_POINTS_PART())),
+                     .opencv_all_points_ms = median(run_opencv(intrinsics, captures, 1.0f)),
+                     .max_error_m = one.max_error_m, .timed_frames = one.frame_ms.size(),
+                     .triangles = bobbin.indices.size() / 3};
+  for (const auto& [name, values] : stages.regions) w.stages_ms.emplace_back(name, median(values));
+  return w;
+}
+
+VispFigures track_pinhole_with_visp(VispDepthTracker& visp, const PinholeFrames& frames, unsigned passes) {
+  std::fprintf(stderr, "bench track: ViSP %s dense depth tracker on the pinhole frames, %u track() calls a frame\n",
+               visp_version().c_str(), passes);
+  VispFigures v{.run = visp.track(frames.depth, frames.calibration.depth_scale, frames.bobbin_c_T_o.front(), passes),
+                .passes = passes};
+  v.ms = median_after_warm_up(v.run.track_ms);
+  v.point_cloud_ms = median_after_warm_up(v.run.point_cloud_ms);
+  v.errors = pose_errors(v.run.c_T_o, frames);
+  return v;
+}
+
+SameProblemFigures measure_same_problem(const gpu::Context& context, const BenchOptions& o) {
+  const mesh::Model bobbin = mesh::load_model(o.assets + "/models/bobbin.glb");
+  const mesh::Model unwinder = mesh::load_model(o.assets + "/models/unwinder.glb");
+  std::fprintf(stderr, "bench track: %d noisy pinhole frames from the synthetic Kinect\n", o.frames);
+  const PinholeFrames frames = capture_pinhole_frames(context, bobbin, unwinder, o.frames);
+  // `vkloco track`'s model for this camera; a pinhole bends no edge, so it is nearly the asset.
+  const mesh::Mesh model = track::tracked_mesh(bobbin, frames.calibration.depth);
+  std::fprintf(stderr, "bench track: vkloco on the pinhole frames\n");
+  const PoseRun vkloco = track_pinhole_with_vkloco(context, frames, model);
+  SameProblemFigures s{.pinhole = frames.calibration.depth, .frames = vkloco.c_T_o.size(),
+                       .triangles = model.indices.size() / 3, .frame_ms = median_after_warm_up(vkloco.frame_ms),
+                       .errors = pose_errors(vkloco.c_T_o, frames), .lost_frames = vkloco.lost_frames};
+  if (!visp_built_in()) return s;
+  std::fprintf(stderr, "bench track: ViSP %s loads the model\n", visp_version().c_str());
+  VispDepthTracker visp(visp_camera(frames.calibration.depth), model.positions, model.indices, o.visp);
+  s.visp = track_pinhole_with_visp(visp, frames, o.visp_passes);
+  s.visp_one_pass = track_pinhole_with_visp(visp, frames, 1);
+  s.visp_faces = visp.faces();
+  s.visp_setup_ms = visp.setup_ms();
+  s.visp_sampling_step_px = o.visp.sampling_step_px;
+  return s;
+}
+
+void print_wide_angle(const WideAngleFigures& w) {
+  std::printf("vkloco bench track on %s (%dx%d wide-angle, %zu timed frames, iterations 10/5/4, bobbin %zu triangles)\n",
+              w.device.c_str(), w.width, w.height, w.timed_frames, w.triangles);
+  std::printf("  vkloco frame (median)        %8.2f ms  (prepare %.2f, ICP %.2f)\n", w.frame_ms, w.prepare_ms, w.icp_ms);
+  std::printf("  stages, from GPU timestamps in a run of their own (frame %.2f ms there):\n", w.stages_frame_ms);
+  for (const auto& [name, ms] : w.stages_ms) std::printf("    %-28s %8.2f ms\n", name.c_str(), ms);
+  std::printf("  vkloco two objects (median)  %8.2f ms\n", w.two_objects_ms);
+  std::printf("  OpenCV ICPOdometry: whole-frame odometry between frame pairs (no model), given a pinhole K\n"
+              "  on these distorted frames; a time reference only\n");
+  std::printf("    7 %% of the points         %8.2f ms\n", w.opencv_ms);
+  std::printf("    all points                 %8.2f ms  (vkloco speed-up %.2fx)\n", w.opencv_all_points_ms,
+              w.opencv_all_points_ms / w.frame_ms);
+  std::printf("  largest bobbin translation error %.2f mm (noise-free renders of the tracked mesh itself)\n",
+              1000.0 * w.max_error_m);
+}
+
+void print_errors(const std::string& name, double ms, const PoseErrors& e, int lost_frames) {
+  std::printf("    %-21s %8.2f ms  RMSE %.3f mm %.4f deg, max %.3f mm %.4f deg, lost %d frames\n", name.c_str(), ms,
+              1000.0 * e.rmse_t_m, e.rmse_r_deg, 1000.0 * e.max_t_m, e.max_r_deg, lost_frames);
+}
+
+void print_visp(const VispFigures& v) {
+  print_errors("ViSP, " + std::to_string(v.passes) + (v.passes == 1 ? " track()" : " track()s"), v.ms, v.errors,
+               v.run.lost_frames);
+}
+
+void print_same_problem(const SameProblemFigures& s) {
+  std::printf("  same problem on noisy pinhole frames (%dx%d, fx = fy = %.0f, synthetic Kinect noise), bobbin\n"
+              "  model %zu triangles, both started at the first frame's ground truth, %zu tracked frames:\n",
+              s.pinhole.width, s.pinhole.height, s.pinhole.fx, s.triangles, s.frames);
+  print_errors("vkloco", s.frame_ms, s.errors, s.lost_frames);
+  if (!s.visp) {
+    std::printf("    ViSP                  not built in (install libvisp-dev and configure again): skipped\n");
+    return;
+  }
+  print_visp(*s.visp);
+  print_visp(*s.visp_one_pass);
+  std::printf("    (ViSP on the CPU: dense depth tracker, %zu faces, sampling step %u px; time of its track() calls,\n"
+              "    each matching points to faces once; the point cloud from the depth %.2f ms more a frame;\n"
+              "    loading its model took %.1f s)\n",
+              s.visp_faces, s.visp_sampling_step_px, s.visp->point_cloud_ms, 0.001 * s.visp_setup_ms);
+}
+
+nlohmann::json summary_json(const WideAngleFigures& w, const SameProblemFigures& s) {
+  nlohmann::json j{{"device", w.device},
+                   {"width", w.width},
+                   {"height", w.height},
+                   {"frame_ms_median", w.frame_ms},
+                   {"icp_ms_median", w.icp_ms},
+                   {"two_objects_ms_median", w.two_objects_ms},
+                   {"opencv_odometry", "cv::rgbd::ICPOdometry: whole-frame odometry, not model tracking; "
+                                       "pinhole K on the distorted wide-angle frames"},
+                   {"opencv_odometry_ms_median", w.opencv_ms},
+                   {"opencv_odometry_all_points_ms_median", w.opencv_all_points_ms},
+                   {"speedup_vs_opencv_odometry_all_points", w.opencv_all_points_ms / w.frame_ms},
+                   {"pinhole_width", s.pinhole.width},
+                   {"pinhole_height", s.pinhole.height},
+                   {"pinhole_fx", s.pinhole.fx},
+                   {"accuracy_frames", s.frames},
+                   {"pinhole_frame_ms_median", s.frame_ms},
+                   {"rmse_t_m", s.errors.rmse_t_m},
+                   {"rmse_r_deg", s.errors.rmse_r_deg},
+                   {"max_t_m", s.errors.max_t_m},
+                   {"max_r_deg", s.errors.max_r_deg},
+                   {"lost_frames", s.lost_frames},
+                   {"visp_built_in", s.visp.has_value()}};
+  if (!s.visp) return j;
+  const VispFigures& v = *s.visp;
+  const VispFigures& one = *s.visp_one_pass;
+  j.update({{"visp_version", visp_version()},
+            {"visp_faces", s.visp_faces},
+            {"visp_sampling_step_px", s.visp_sampling_step_px},
+            {"visp_passes", v.passes},
+            {"visp_ms_median", v.ms},
+            {"visp_point_cloud_ms_median", v.point_cloud_ms},
+            {"visp_setup_ms", s.visp_setup_ms},
+            {"visp_rmse_t_m", v.errors.rmse_t_m},
+            {"visp_rmse_r_deg", v.errors.rmse_r_deg},
+            {"visp_max_t_m", v.errors.max_t_m},
+            {"visp_max_r_deg", v.errors.max_r_deg},
+            {"visp_lost_frames", v.run.lost_frames},
+            {"visp_one_pass_ms_median", one.ms},
+            {"visp_one_pass_rmse_t_m", one.errors.rmse_t_m},
+            {"visp_one_pass_rmse_r_deg", one.errors.rmse_r_deg},
+            {"visp_one_pass_max_t_m", one.errors.max_t_m},
+            {"visp_one_pass_max_r_deg", one.errors.max_r_deg},
+            {"visp_one_pass_lost_frames", one.run.lost_frames}});
+  return j;
+}
+
+int run_bench(const BenchOptions& o, const GlobalOptions& global) {
+  if (o.frames < 8) throw Error("--frames must be at least 8, got " + std::to_string(o.frames));
+  const gpu::Context context = gpu::Context::create({.device_selector = global.device});
+  const WideAngleFigures wide = measure_wide_angle(context, o);
+  const SameProblemFigures same = measure_same_problem(context, o);
+  print_wide_angle(wide);
+  print_same_problem(same);
+  std::printf("%s\n", summary_json(wide, same).dump().c_str());
   return 0;
 }
 
@@ -205,9 +468,33 @@ void add_bench_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   bench->require_subcommand(1);
   auto options = std::make_shared<BenchOptions>();
   CLI::App* track = bench->add_subcommand(
-      "track", "The tracking step (render, pyramids, 10/5/4 ICP, readback) vs OpenCV ICPOdometry");
-  track->add_option("--frames", options->frames, "frames to track (at least 8)")->capture_default_str();
-  track->add_option("--calibration", options->calibration, "depth camera calibration.json")->capture_default_str();
+      "track", "The tracking step (render, pyramids, 10/5/4 ICP, readback) beside OpenCV's ICPOdometry and ViSP");
+  track->footer(
+      "Part 1, time: the bobbin rolling in front of the unwinder over a floor, noise-free renders through\n"
+      "the wide-angle calibration; vkloco with one and two objects and per stage, and OpenCV contrib's\n"
+      "cv::rgbd::ICPOdometry on the same frame pairs. ICPOdometry is whole-frame odometry (the camera's\n"
+      "motion between two frames, no model), given a pinhole K on distorted frames: a time reference,\n"
+      "not a tracker of the same problem.\n"
+      "Part 2, accuracy and time: the same scene through a 640x480 pinhole (fx = fy = 420) from the\n"
+      "synthetic Kinect with its depth noise; vkloco and ViSP's dense depth model-based tracker\n"
+      "(vpMbGenericTracker, DEPTH_DENSE_TRACKER; ViSP models no lens distortion) track the bobbin from\n"
+      "the first frame's ground truth, with the same model, intrinsics and frames. ViSP matches points\n"
+      "to faces once per track() call, at the pose the call starts from: it runs with --visp-passes\n"
+      "calls per frame (JSON visp_*) and with one, as its API is mostly used (visp_one_pass_*). Errors\n"
+      "against each frame's ground truth: rmse_t_m, rmse_r_deg (geodesic), max_*, lost_frames.\n"
+      "Without ViSP at build time part 2 runs vkloco alone and the JSON says \"visp_built_in\": false.\n"
+      "Ends with one JSON line.\n");
+  track->add_option("--frames", options->frames, "frames of each part (at least 8)")->capture_default_str();
+  track->add_option("--calibration", options->calibration, "wide-angle depth camera calibration.json (part 1)")
+      ->capture_default_str();
+  track->add_option("--visp-step", options->visp.sampling_step_px,
+                    "ViSP's dense sampling: every n-th pixel along x and y")
+      ->check(CLI::Range(1u, 16u))
+      ->capture_default_str();
+  track->add_option("--visp-passes", options->visp_passes,
+                    "ViSP's track() calls per frame, each matching points to faces again (the bench also runs 1)")
+      ->check(CLI::Range(1u, 10u))
+      ->capture_default_str();
   track->callback([&run, &global, options] { run = [&global, options] { return run_bench(*options, global); }; });
 }
 
