@@ -26,7 +26,7 @@ struct PinholeCamera {
 };
 
 // The settings the bench gives ViSP: ViSP 3.5's defaults unless said otherwise. Figures are
-// from the bench's 60 noisy pinhole frames (2026-12-17, 2-core machine).
+// from the bench's 60 noisy pinhole frames (2026-12-16, 2-core machine).
 struct VispOptions {
   // Every n-th pixel along x and y is matched to a face. 4, as in ViSP's regression test on
   // its castle sequence; its default 2 took twice the time for about the same accuracy
@@ -36,12 +36,13 @@ struct VispOptions {
   double angle_appear_deg = 89.0;
   double angle_disappear_deg = 89.0;
   // Off, as by default: ViSP's CPU scan-line renderer, which leaves out faces hidden behind
-  // nearer faces of the model, cost 10 times the time here (0.5-1 s a frame) and was less
-  // accurate in one pass (8.4 against 4.4 mm RMSE).
+  // nearer faces of the model, cost 8 times the time here (0.49 against 0.06 s a frame)
+  // and was less accurate in one pass (8.4 against 4.4 mm RMSE).
   bool scan_line_visibility = false;
   // Not ViSP's default (no clipping): faces are clipped to the sensor's working range and
-  // to the image. Without any clipping ViSP 3.5 failed on these frames with
-  // std::length_error (vector::reserve) in its face sampling.
+  // to the image's field of view. Without the field of view (near and far alone, or no
+  // clipping) ViSP 3.5 failed on these frames, where parts of the bobbin lie outside the
+  // image, with std::length_error (vector::reserve) in its face sampling.
   double near_clip_m = 0.25;
   double far_clip_m = 2.88;
   // Gauss-Newton steps per track() call; it stops earlier once the residual settles (200
