@@ -327,8 +327,8 @@ WideAngleFigures measure_wide_angle(const gpu::Context& context, const BenchOpti
 }
 
 VispFigures track_pinhole_with_visp(VispDepthTracker& visp, const PinholeFrames& frames, unsigned passes) {
-  std::fprintf(stderr, "bench track: ViSP %s dense depth tracker on the pinhole frames, %u track() calls a frame\n",
-               visp_version().c_str(), passes);
+  std::fprintf(stderr, "bench track: ViSP %s dense depth tracker on the pinhole frames, %u track() %s a frame\n",
+               visp_version().c_str(), passes, passes == 1 ? "call" : "calls");
   VispFigures v{.run = visp.track(frames.depth, frames.calibration.depth_scale, frames.bobbin_c_T_o.front(), passes),
                 .passes = passes};
   v.ms = median_after_warm_up(v.run.track_ms);
