@@ -43,13 +43,13 @@ Eigen::Isometry3d from_visp(const vpHomogeneousMatrix& M) {
   return T;
 }
 
-// Triangles without area give ViSP a face without a plane (a NaN normal); they cover no
-// surface, so they are left out.
 struct TriangleMesh {
   const std::vector<Eigen::Vector3f>& positions;
   const std::vector<std::uint32_t>& indices;
 };
 
+// Triangles without area give ViSP a face without a plane (a NaN normal); they cover no
+// surface, so they are left out.
 bool has_area(const TriangleMesh& mesh, std::size_t triangle) {
   const Eigen::Vector3f& a = mesh.positions[mesh.indices[3 * triangle]];
   const Eigen::Vector3f& b = mesh.positions[mesh.indices[3 * triangle + 1]];
