@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
-#include <thread>
 
 #include "gpu_objects.hpp"
 #include "vkloco/error.hpp"
@@ -19,16 +18,16 @@ constexpr std::uint32_t kRequiredApi = VK_API_VERSION_1_3;
 // The fixed-order reduction keeps one shared slot per subgroup of a 256-wide workgroup
 // (shaders/include/reduction.glsl), so it needs subgroups of at least 4 invocations.
 constexpr std::uint32_t kMinSubgroupSize = 4;
+// Compute pipelines require full subgroups of the pinned size, so the narrowest
+// workgroup (64, shaders/camera/project_points.comp) must hold whole subgroups.
+constexpr std::uint32_t kMaxPinnedSubgroupSize = 64;
+constexpr std::uint32_t kReductionWorkgroupSize = 256;  // REDUCTION_WORKGROUP_SIZE
 constexpr auto kSubmitTimeout = std::chrono::seconds(60);
-
-// lavapipe runs LP_NUM_THREADS workers, one per core by default.
-std::uint32_t cpu_worker_threads() {
-  if (const char* env = std::getenv("LP_NUM_THREADS")) {
-    const int n = std::atoi(env);
-    if (n > 0) return std::uint32_t(n);
-  }
-  return std::max(1u, std::thread::hardware_concurrency());
-}
+// Grid-stride kernels on a CPU device run this many workgroups whatever the number of
+// lavapipe's threads (LP_NUM_THREADS, cores): the reductions' partial sums, and so their
+// bits, follow the workgroup count. Each workgroup with shared memory and a barrier costs
+// lavapipe about 60 us, so few: 4 keeps up to 4 threads busy.
+constexpr std::uint32_t kCpuDeviceWorkgroups = 4;
 
 bool env_flag(const char* name, bool fallback) {
   const char* value = std::getenv(name);
@@ -58,9 +57,19 @@ std::optional<std::uint32_t> find_queue_family(const vk::raii::PhysicalDevice& d
   return std::nullopt;
 }
 
+// The subgroup size to pin compute pipelines to: the driver's default where it fits
+// the workgroups, else the widest that does; 0 when none does.
+std::uint32_t pinned_subgroup_size(const DeviceInfo& info, std::uint32_t max_workgroup_subgroups) {
+  std::uint32_t size = std::clamp(std::min(info.subgroup_size, kMaxPinnedSubgroupSize), info.min_subgroup_size,
+                                  info.max_subgroup_size);
+  if (size > kMaxPinnedSubgroupSize || size == 0 || size * max_workgroup_subgroups < kReductionWorkgroupSize) return 0;
+  return size;
+}
+
 std::string unsupported_reason(const vk::raii::PhysicalDevice& device,
                                const vk::PhysicalDeviceProperties& props,
-                               const vk::PhysicalDeviceSubgroupProperties& subgroup) {
+                               const vk::PhysicalDeviceSubgroupProperties& subgroup,
+                               const DeviceInfo& info) {
   if (props.apiVersion < kRequiredApi) {
     return "Vulkan " + api_version_string(props.apiVersion) + " < 1.3 required";
   }
@@ -68,6 +77,9 @@ std::string unsupported_reason(const vk::raii::PhysicalDevice& device,
   const auto chain = device.getFeatures2<vk::PhysicalDeviceFeatures2,
                                          vk::PhysicalDeviceVulkan13Features>();
   const auto& f13 = chain.get<vk::PhysicalDeviceVulkan13Features>();
+  if (!f13.subgroupSizeControl || !f13.computeFullSubgroups) {
+    return "no subgroup size control for compute shaders (subgroupSizeControl, computeFullSubgroups)";
+  }
   // The depth renderer reads gl_PrimitiveID in its fragment shader, which Vulkan ties to
   // the geometry shader feature.
   if (!chain.get<vk::PhysicalDeviceFeatures2>().features.geometryShader) {
@@ -84,6 +96,11 @@ std::string unsupported_reason(const vk::raii::PhysicalDevice& device,
   if (subgroup.subgroupSize < kMinSubgroupSize) {
     return "subgroup size " + std::to_string(subgroup.subgroupSize) + " < " +
            std::to_string(kMinSubgroupSize);
+  }
+  if (info.pinned_subgroup_size < kMinSubgroupSize) {
+    return "no required subgroup size between " + std::to_string(kMinSubgroupSize) + " and " +
+           std::to_string(kMaxPinnedSubgroupSize) + " for compute shaders (device range " +
+           std::to_string(info.min_subgroup_size) + "-" + std::to_string(info.max_subgroup_size) + ")";
   }
   return {};
 }
@@ -108,7 +125,18 @@ DeviceInfo describe(const vk::raii::PhysicalDevice& device, std::uint32_t index)
     info.heaps.push_back({memory.memoryHeaps[h].size,
                           bool(memory.memoryHeaps[h].flags & vk::MemoryHeapFlagBits::eDeviceLocal)});
   }
-  info.unsupported_reason = unsupported_reason(device, props, subgroup);
+  // The subgroup size range is Vulkan 1.3's: an older device is refused below anyway.
+  if (props.apiVersion >= kRequiredApi) {
+    const auto control = device.getProperties2<vk::PhysicalDeviceProperties2,
+                                               vk::PhysicalDeviceSubgroupSizeControlProperties>()
+                             .get<vk::PhysicalDeviceSubgroupSizeControlProperties>();
+    info.min_subgroup_size = control.minSubgroupSize;
+    info.max_subgroup_size = control.maxSubgroupSize;
+    if (control.requiredSubgroupSizeStages & vk::ShaderStageFlagBits::eCompute) {
+      info.pinned_subgroup_size = pinned_subgroup_size(info, control.maxComputeWorkgroupSubgroups);
+    }
+  }
+  info.unsupported_reason = unsupported_reason(device, props, subgroup, info);
   return info;
 }
 
@@ -196,7 +224,9 @@ void create_device(Context::Impl& impl) {
   const vk::DeviceQueueCreateInfo queue_info{.queueFamilyIndex = impl.queue_family,
                                              .queueCount = 1,
                                              .pQueuePriorities = &priority};
-  vk::PhysicalDeviceVulkan13Features f13{.synchronization2 = VK_TRUE,
+  vk::PhysicalDeviceVulkan13Features f13{.subgroupSizeControl = VK_TRUE,
+                                         .computeFullSubgroups = VK_TRUE,
+                                         .synchronization2 = VK_TRUE,
                                          .dynamicRendering = VK_TRUE,
                                          .maintenance4 = VK_TRUE};
   vk::PhysicalDeviceVulkan12Features f12{.pNext = &f13, .hostQueryReset = VK_FALSE};
@@ -298,7 +328,7 @@ void Context::wait_idle() const { impl_->device.waitIdle(); }
 
 std::uint32_t Context::grid_stride_groups(std::uint32_t items) const {
   const std::uint32_t needed = std::max<std::uint32_t>(1, (items + 255) / 256);
-  if (impl_->info.type == DeviceType::cpu) return std::min(needed, cpu_worker_threads());
+  if (impl_->info.type == DeviceType::cpu) return std::min(needed, kCpuDeviceWorkgroups);
   return std::min<std::uint32_t>(needed, std::clamp<std::uint32_t>(items / 2048, 8, 256));
 }
 

@@ -97,8 +97,14 @@ Pipeline Pipeline::create_compute(const Context& context, const ComputePipelineD
       .pMapEntries = entries.data(),
       .dataSize = desc.specialization.size() * 4,
       .pData = desc.specialization.data()};
+  // Pinned subgroups: the fixed-order reductions give the same bits on every run, build
+  // and driver version of a device only if each subgroup always has the same size.
+  const vk::PipelineShaderStageRequiredSubgroupSizeCreateInfo subgroup_size{
+      .requiredSubgroupSize = impl->context->info.pinned_subgroup_size};
   const vk::ComputePipelineCreateInfo info{
-      .stage = {.stage = vk::ShaderStageFlagBits::eCompute, .module = *module, .pName = "main",
+      .stage = {.pNext = &subgroup_size,
+                .flags = vk::PipelineShaderStageCreateFlagBits::eRequireFullSubgroups,
+                .stage = vk::ShaderStageFlagBits::eCompute, .module = *module, .pName = "main",
                 .pSpecializationInfo = entries.empty() ? nullptr : &specialization},
       .layout = *impl->layout};
   impl->pipeline = create_or_explain(impl->name, [&] {

@@ -33,6 +33,8 @@ nlohmann::json to_json(const gpu::DeviceInfo& d) {
           {"driver_info", d.driver_info},
           {"api_version", gpu::api_version_string(d.api_version)},
           {"subgroup_size", d.subgroup_size},
+          {"subgroup_size_range", {d.min_subgroup_size, d.max_subgroup_size}},
+          {"pinned_subgroup_size", d.pinned_subgroup_size},
           {"memory_heaps", heaps},
           {"usable", d.unsupported_reason.empty()},
           {"unusable_reason", d.unsupported_reason}};
@@ -55,10 +57,10 @@ int print_devices(const GlobalOptions& global) {
   for (std::size_t i = 0; i < devices.size(); ++i) {
     const gpu::DeviceInfo& d = devices[i];
     std::printf("%s %u: %s\n", i == chosen ? "*" : " ", d.index, d.name.c_str());
-    std::printf("     type %s, driver %s (%s), Vulkan %s, subgroup size %u\n",
+    std::printf("     type %s, driver %s (%s), Vulkan %s, subgroup size %u (%u-%u, pinned %u)\n",
                 std::string(gpu::to_string(d.type)).c_str(), d.driver_name.c_str(),
                 d.driver_info.c_str(), gpu::api_version_string(d.api_version).c_str(),
-                d.subgroup_size);
+                d.subgroup_size, d.min_subgroup_size, d.max_subgroup_size, d.pinned_subgroup_size);
     std::printf("     memory heaps: %s\n", heaps_text(d).c_str());
     if (!d.unsupported_reason.empty()) std::printf("     unusable: %s\n", d.unsupported_reason.c_str());
   }

@@ -43,10 +43,11 @@ class Context {
   void wait_idle() const;
 
   // How many 256-wide workgroups a grid-stride kernel over `items` should use: on a GPU
-  // enough to fill it; on a CPU driver one per worker thread, because lavapipe pays a
-  // large fixed cost per workgroup of a kernel with shared memory and a barrier (measured:
-  // an ICP step at 512 x 512 took 3 ms with 2 groups, 10 ms with 128, 34 ms with 512).
-  // Fixed for a device and a count, so fixed-order reductions stay reproducible.
+  // enough to fill it; on a CPU driver a few (4), because lavapipe pays a large fixed
+  // cost per workgroup of a kernel with shared memory and a barrier (measured: an ICP
+  // step at 512 x 512 took 3 ms with 2 groups, 10 ms with 128, 34 ms with 512). A
+  // function of the device and the count only, never of the environment (LP_NUM_THREADS,
+  // cores), so that fixed-order reductions give the same bits everywhere.
   std::uint32_t grid_stride_groups(std::uint32_t items) const;
 
   // For engine/gpu's own types, which share the device.

@@ -27,7 +27,13 @@ struct DeviceInfo {
   std::string driver_name;
   std::string driver_info;
   std::uint32_t api_version = 0;  // VK_MAKE_API_VERSION encoding
-  std::uint32_t subgroup_size = 0;
+  std::uint32_t subgroup_size = 0;      // the driver's default for compute shaders
+  std::uint32_t min_subgroup_size = 0;  // the range a pipeline may require (Vulkan 1.3)
+  std::uint32_t max_subgroup_size = 0;
+  // The size every compute pipeline is created with (requiredSubgroupSize, full
+  // subgroups): the reductions' order, and so their bits, depend on it, and a driver free
+  // to choose could pick another per pipeline or per build (Intel 8-32, AMD 32/64).
+  std::uint32_t pinned_subgroup_size = 0;
   std::vector<MemoryHeap> heaps;
   // Empty when vkloco can run on the device; otherwise why it cannot.
   std::string unsupported_reason;
