@@ -15,6 +15,8 @@ vkloco_add_shaders(vkloco_shaders SOURCES
   sensor/color.frag
   track/downsample_depth.comp
   track/vertex_normal.comp
+  track/icp_residuals.comp
+  track/icp_scale.comp
   track/icp_associate.comp
   track/icp_reduce.comp
   track/compact_model_points.comp

@@ -30,6 +30,13 @@ float robust_code(RobustKernel kernel) {
 
 IcpKernels IcpKernels::create(const gpu::Context& context) {
   using gpu::BindingType;
+  // Bindings 0-5 of the step's first and third kernels (icp_association.glsl).
+  const std::vector<BindingType> association = {BindingType::uniform_buffer, BindingType::storage_buffer,
+                                                BindingType::storage_buffer, BindingType::storage_buffer,
+                                                BindingType::storage_buffer, BindingType::storage_buffer};
+  std::vector<BindingType> residuals = association, associate = association;
+  residuals.push_back(BindingType::storage_buffer);
+  associate.insert(associate.end(), {BindingType::storage_buffer, BindingType::storage_buffer});
   return IcpKernels(
       gpu::Pipeline::create_compute(
           context, {.shader = "track/compact_model_points.comp",
@@ -41,15 +48,14 @@ IcpKernels IcpKernels::create(const gpu::Context& context) {
           context, {.shader = "gpu/reduce_sum_final.comp",
                     .bindings = {BindingType::storage_buffer, BindingType::storage_buffer},
                     .push_constant_bytes = sizeof(std::uint32_t)}),
+      gpu::Pipeline::create_compute(context, {.shader = "track/icp_residuals.comp", .bindings = residuals}),
       gpu::Pipeline::create_compute(
-          context, {.shader = "track/icp_associate.comp",
-                    .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer,
-                                 BindingType::storage_buffer, BindingType::storage_buffer,
-                                 BindingType::storage_buffer, BindingType::storage_buffer,
-                                 BindingType::storage_buffer}}),
+          context, {.shader = "track/icp_scale.comp",
+                    .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer, BindingType::storage_buffer}}),
+      gpu::Pipeline::create_compute(context, {.shader = "track/icp_associate.comp", .bindings = associate}),
       gpu::Pipeline::create_compute(
           context, {.shader = "track/icp_reduce.comp",
-                    .bindings = {BindingType::storage_buffer, BindingType::storage_buffer},
+                    .bindings = {BindingType::storage_buffer, BindingType::storage_buffer, BindingType::storage_buffer},
                     .push_constant_bytes = sizeof(layout::ReducePush)}));
 }
 
@@ -57,9 +63,15 @@ GpuIcp GpuIcp::create(const gpu::Context& context, const IcpKernels& kernels,
                       const CameraLevels& cameras, const GpuPyramid& model,
                       const GpuPyramid& captured, const gpu::Buffer& results,
                       std::uint32_t result_offset) {
-  if ((result_offset + ICP_SUMS) * sizeof(float) > results.size_bytes()) {
+  if ((result_offset + ICP_RESULT_FLOATS) * sizeof(float) > results.size_bytes()) {
     throw Error("ICP results buffer too small for offset " + std::to_string(result_offset));
   }
+  StepBuffers step_buffers{
+      .histogram = gpu::Buffer::create(context, ICP_HISTOGRAM_BINS * sizeof(std::uint32_t), gpu::BufferKind::device),
+      .scale = gpu::Buffer::create(context, sizeof(layout::vec4), gpu::BufferKind::device)};
+  // The scale kernel clears the histogram after each step; the first step needs it clear.
+  const std::vector<std::uint32_t> zeros(ICP_HISTOGRAM_BINS, 0u);
+  step_buffers.histogram.upload_span(std::span<const std::uint32_t>(zeros));
   std::vector<Level> levels;
   for (int l = 0; l < cameras.levels(); ++l) {
     const camera::Intrinsics& in = cameras.intrinsics(l);
@@ -75,6 +87,8 @@ GpuIcp GpuIcp::create(const gpu::Context& context, const IcpKernels& kernels,
         .params = gpu::Buffer::create(context, sizeof(layout::IcpParams), gpu::BufferKind::upload),
         .partials = gpu::Buffer::create(context, groups * ICP_SUMS * sizeof(float), gpu::BufferKind::device),
         .compact_set = gpu::DescriptorSet::create(context, kernels.compact()),
+        .residuals_set = gpu::DescriptorSet::create(context, kernels.residuals()),
+        .scale_set = gpu::DescriptorSet::create(context, kernels.scale()),
         .associate_set = gpu::DescriptorSet::create(context, kernels.associate()),
         .reduce_set = gpu::DescriptorSet::create(context, kernels.reduce()),
         .groups = groups,
@@ -85,20 +99,25 @@ GpuIcp GpuIcp::create(const gpu::Context& context, const IcpKernels& kernels,
         .bind(3, level.points)
         .bind(4, level.point_counts)
         .bind(5, level.count_partials);
-    level.associate_set.bind(0, level.params)
-        .bind(1, level.points)
-        .bind(2, level.point_counts)
-        .bind(3, captured.depth(l))
-        .bind(4, cameras.gpu_rays(l))
-        .bind(5, captured.normals(l))
-        .bind(6, level.partials);
-    level.reduce_set.bind(0, level.partials).bind(1, results);
+    for (gpu::DescriptorSet* set : {&level.residuals_set, &level.associate_set}) {
+      set->bind(0, level.params)
+          .bind(1, level.points)
+          .bind(2, level.point_counts)
+          .bind(3, captured.depth(l))
+          .bind(4, cameras.gpu_rays(l))
+          .bind(5, captured.normals(l));
+    }
+    level.residuals_set.bind(6, step_buffers.histogram);
+    level.scale_set.bind(0, level.params).bind(1, step_buffers.histogram).bind(2, step_buffers.scale);
+    level.associate_set.bind(6, level.partials).bind(7, step_buffers.scale);
+    level.reduce_set.bind(0, level.partials).bind(1, results).bind(2, step_buffers.scale);
     levels.push_back(std::move(level));
   }
   gpu::Buffer model_pixels = gpu::Buffer::create(context, sizeof(float), gpu::BufferKind::readback);
   gpu::DescriptorSet count_set = gpu::DescriptorSet::create(context, kernels.count());
   count_set.bind(0, levels[0].count_partials).bind(1, model_pixels);
-  GpuIcp icp(kernels, std::move(levels), results, result_offset, std::move(model_pixels), std::move(count_set));
+  GpuIcp icp(kernels, std::move(step_buffers), std::move(levels), results, result_offset, std::move(model_pixels),
+             std::move(count_set));
   for (int l = 0; l < cameras.levels(); ++l) {
     icp.set_step(l, Eigen::Isometry3d::Identity(), {}, {}, false);
   }
@@ -125,7 +144,9 @@ void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, con
       .model_to_captured = render::to_gpu_mat4(model_to_captured),
       .camera = camera::to_gpu_params(l.camera),
       .gates = {float(options.delta_d_m), float(std::cos(options.delta_theta_rad)),
-                float(options.robust_scale_m), robust_code(options.robust)},
+                float(options.robust_scale_m.value_or(0.0)), robust_code(options.robust)},
+      .robust = {float(robust_kernel_factor(options.robust)), float(options.robust_min_scale_m),
+                 options.robust_scale_m ? 0.0f : 1.0f, float(options.robust_min_kept)},
       .captured_rect = {captured_rect.x0, captured_rect.y0, captured_rect.x1, captured_rect.y1},
       .size_active = {std::uint32_t(l.camera.width), std::uint32_t(l.camera.height),
                       active ? 1u : 0u, 0u}};
@@ -134,7 +155,12 @@ void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, con
 
 void GpuIcp::record(gpu::CommandStream& stream, int level) const {
   const Level& l = levels_.at(std::size_t(level));
-  stream.dispatch(kernels_.associate(), l.associate_set, std::span<const std::byte>{}, l.groups);
+  const std::span<const std::byte> no_push;
+  stream.dispatch(kernels_.residuals(), l.residuals_set, no_push, l.groups);
+  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  stream.dispatch(kernels_.scale(), l.scale_set, no_push, 1);
+  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  stream.dispatch(kernels_.associate(), l.associate_set, no_push, l.groups);
   stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
   const layout::ReducePush push{.groups_offset = {l.groups, result_offset_, 0, 0}};
   stream.dispatch(kernels_.reduce(), l.reduce_set, push, 1);
@@ -146,9 +172,12 @@ int GpuIcp::model_pixels() const {
   return int(count);
 }
 
-IcpSums GpuIcp::sums() const {
-  IcpSums out{};
-  results_.download_span(std::span<float>(out), result_offset_ * sizeof(float));
+IcpStep GpuIcp::step() const {
+  std::array<float, ICP_RESULT_FLOATS> results{};
+  results_.download_span(std::span<float>(results), result_offset_ * sizeof(float));
+  IcpStep out;
+  std::copy_n(results.begin(), ICP_SUMS, out.sums.begin());
+  out.robust_scale_m = results[ICP_SUMS];
   return out;
 }
 

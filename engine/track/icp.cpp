@@ -1,52 +1,46 @@
 #include "vkloco/track/icp.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
+#include "track_layout.h"
 #include "vkloco/camera/camera_model.hpp"
 
 namespace vkloco::track {
 namespace {
 
-double robust_weight(const IcpOptions& o, double r) {
+double robust_weight(RobustKernel kernel, double scale_m, double r) {
   const double a = std::abs(r);
-  switch (o.robust) {
+  switch (kernel) {
     case RobustKernel::none: return 1.0;
-    case RobustKernel::huber: return a <= o.robust_scale_m ? 1.0 : o.robust_scale_m / a;
+    case RobustKernel::huber: return a <= scale_m ? 1.0 : scale_m / a;
     case RobustKernel::tukey: {
-      const double t = a / o.robust_scale_m;
+      const double t = a / scale_m;
       return t < 1.0 ? (1.0 - t * t) * (1.0 - t * t) : 0.0;
     }
   }
   return 1.0;
 }
 
-}  // namespace
+struct Correspondence {
+  Eigen::Vector3d point;   // the model point moved into the captured camera
+  Eigen::Vector3d normal;  // the captured normal
+  double r = 0.0;          // point-to-plane residual
+};
 
-NormalEquations to_normal_equations(const IcpSums& sums) {
-  NormalEquations e;
-  int k = 0;
-  for (int a = 0; a < 6; ++a) {
-    for (int b = a; b < 6; ++b) {
-      e.JtJ(a, b) = e.JtJ(b, a) = sums[std::size_t(k++)];
-    }
-  }
-  for (int a = 0; a < 6; ++a) e.Jtr(a) = sums[std::size_t(21 + a)];
-  e.sum_r2 = sums[27];
-  e.count = sums[28];
-  return e;
-}
-
-IcpSums associate_and_reduce(const PyramidLevel& model, const PyramidLevel& captured,
-                             const camera::Intrinsics& captured_camera,
-                             const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
-                             const PixelRect& captured_rect, const IcpOptions& options) {
-  // Float projection, as camera.glsl does, so that both pick the same captured pixels.
+// The correspondences of one step, as shaders/include/icp_association.glsl finds them
+// (float projection, as camera.glsl does, so that both pick the same captured pixels).
+std::vector<Correspondence> associate(const PyramidLevel& model, const PyramidLevel& captured,
+                                      const camera::Intrinsics& captured_camera,
+                                      const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
+                                      const PixelRect& captured_rect, const IcpOptions& options) {
   const camera::CameraModel<float> camera(captured_camera);
   const Eigen::Matrix4f T = model_to_captured.matrix().cast<float>();
   const float cos_theta = static_cast<float>(std::cos(options.delta_theta_rad));
   const float delta_d2 = static_cast<float>(options.delta_d_m * options.delta_d_m);
-  std::array<double, 29> sums{};
+  std::vector<Correspondence> out;
   for (int y = rect.y0; y < rect.y1; ++y) {
     for (int x = rect.x0; x < rect.x1; ++x) {
       const std::size_t i = std::size_t(y) * std::size_t(model.width) + std::size_t(x);
@@ -66,22 +60,92 @@ IcpSums associate_and_reduce(const PyramidLevel& model, const PyramidLevel& capt
       if (d.squaredNorm() > delta_d2) continue;
       const Eigen::Vector3f n_moved = T.topLeftCorner<3, 3>() * nm.head<3>();
       if (n_moved.dot(nc.head<3>()) < cos_theta) continue;
-      const double r = d.cast<double>().dot(nc.head<3>().cast<double>());
-      const double w = robust_weight(options, r);
-      Eigen::Matrix<double, 6, 1> J;
-      J << nc.head<3>().cast<double>(), pc.cast<double>().cross(nc.head<3>().cast<double>());
-      int k = 0;
-      for (int a = 0; a < 6; ++a) {
-        for (int b = a; b < 6; ++b) sums[std::size_t(k++)] += w * J(a) * J(b);
-      }
-      for (int a = 0; a < 6; ++a) sums[std::size_t(21 + a)] += w * J(a) * r;
-      sums[27] += r * r;
-      sums[28] += 1.0;
+      out.push_back({pc.cast<double>(), nc.head<3>().cast<double>(), d.cast<double>().dot(nc.head<3>().cast<double>())});
     }
   }
-  IcpSums out;
-  for (std::size_t k = 0; k < out.size(); ++k) out[k] = static_cast<float>(sums[k]);
   return out;
+}
+
+// The scale of the step's weights, as shaders/track/icp_scale.comp computes it.
+double step_scale(const IcpOptions& options, const std::vector<Correspondence>& correspondences) {
+  if (options.robust_scale_m) return *options.robust_scale_m;
+  std::vector<double> abs_r;
+  abs_r.reserve(correspondences.size());
+  for (const Correspondence& c : correspondences) abs_r.push_back(std::abs(c.r));
+  const double sigma_m = ICP_MAD_TO_SIGMA * histogram_quantile(abs_r, 0.5);
+  return std::max({robust_kernel_factor(options.robust) * sigma_m, histogram_quantile(abs_r, options.robust_min_kept),
+                   options.robust_min_scale_m});
+}
+
+}  // namespace
+
+double robust_kernel_factor(RobustKernel kernel) {
+  switch (kernel) {
+    case RobustKernel::none: return 0.0;
+    case RobustKernel::huber: return 1.345;
+    case RobustKernel::tukey: return 4.6851;
+  }
+  return 0.0;
+}
+
+double histogram_quantile(std::span<const double> abs_residuals_m, double share) {
+  if (abs_residuals_m.empty()) return 0.0;
+  const double log_width = std::log(ICP_HISTOGRAM_MAX_M / ICP_HISTOGRAM_MIN_M) / (ICP_HISTOGRAM_BINS - 1);
+  std::array<double, ICP_HISTOGRAM_BINS> counts{};
+  for (double a : abs_residuals_m) {
+    const double b = a < ICP_HISTOGRAM_MIN_M ? 0.0 : std::min(1.0 + std::floor(std::log(a / ICP_HISTOGRAM_MIN_M) / log_width),
+                                                              double(ICP_HISTOGRAM_BINS - 1));
+    counts[std::size_t(b)] += 1.0;
+  }
+  const double rank = share * double(abs_residuals_m.size());
+  double below = 0.0;
+  for (std::size_t b = 0; b < counts.size(); ++b) {
+    if (counts[b] > 0.0 && below + counts[b] >= rank) {
+      const double f = (rank - below) / counts[b];
+      return b == 0 ? f * ICP_HISTOGRAM_MIN_M : ICP_HISTOGRAM_MIN_M * std::exp((double(b - 1) + f) * log_width);
+    }
+    below += counts[b];
+  }
+  return ICP_HISTOGRAM_MAX_M;
+}
+
+NormalEquations to_normal_equations(const IcpSums& sums) {
+  NormalEquations e;
+  int k = 0;
+  for (int a = 0; a < 6; ++a) {
+    for (int b = a; b < 6; ++b) {
+      e.JtJ(a, b) = e.JtJ(b, a) = sums[std::size_t(k++)];
+    }
+  }
+  for (int a = 0; a < 6; ++a) e.Jtr(a) = sums[std::size_t(21 + a)];
+  e.sum_r2 = sums[27];
+  e.count = sums[28];
+  return e;
+}
+
+IcpStep associate_and_reduce(const PyramidLevel& model, const PyramidLevel& captured,
+                             const camera::Intrinsics& captured_camera,
+                             const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
+                             const PixelRect& captured_rect, const IcpOptions& options) {
+  const std::vector<Correspondence> correspondences =
+      associate(model, captured, captured_camera, model_to_captured, rect, captured_rect, options);
+  IcpStep step;
+  step.robust_scale_m = step_scale(options, correspondences);
+  std::array<double, 29> sums{};
+  for (const Correspondence& c : correspondences) {
+    const double w = robust_weight(options.robust, step.robust_scale_m, c.r);
+    Eigen::Matrix<double, 6, 1> J;
+    J << c.normal, c.point.cross(c.normal);
+    int k = 0;
+    for (int a = 0; a < 6; ++a) {
+      for (int b = a; b < 6; ++b) sums[std::size_t(k++)] += w * J(a) * J(b);
+    }
+    for (int a = 0; a < 6; ++a) sums[std::size_t(21 + a)] += w * J(a) * c.r;
+    sums[27] += c.r * c.r;
+    sums[28] += 1.0;
+  }
+  for (std::size_t k = 0; k < step.sums.size(); ++k) step.sums[k] = static_cast<float>(sums[k]);
+  return step;
 }
 
 std::optional<Eigen::Matrix<double, 6, 1>> solve_increment(const NormalEquations& e) {

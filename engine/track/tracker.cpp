@@ -50,6 +50,19 @@ std::vector<Eigen::Vector3d> box_samples(const Eigen::AlignedBox3f& box) {
 // by about 20 px, and a head turning at 60 deg/s adds 9 px.
 constexpr int kCapturedMarginPx = 32;
 
+// The data-driven robust scale (IcpOptions) is bounded below by this many times the
+// motion of the object's rim in the last ICP step: while the pose still moves, a
+// correspondence that is right for the true pose is off by about that much. At
+// convergence the steps vanish and the data alone set the scale.
+constexpr double kScalePerStepMotion = 3.0;
+
+// How far a step xi = (t, w), a left update about the camera, moves the object's points:
+// its centre by t + w x c, and the rim by up to |w| r more.
+double step_motion_m(const Eigen::Matrix<double, 6, 1>& xi, const Eigen::Vector3d& centre_c, double radius_m) {
+  const Eigen::Vector3d w = xi.tail<3>();
+  return (xi.head<3>() + w.cross(centre_c)).norm() + w.norm() * radius_m;
+}
+
 // The pose with its rotation made exactly orthonormal again. Isometry3d inverts by
 // transposing, so a pose fed back into the next frame's prediction must be one: the
 // rounding error of a non-orthonormal rotation doubled with every predicted frame and
@@ -79,8 +92,15 @@ void validate(const TrackerOptions& o) {
     throw Error("the sensor range must satisfy 0 < sensor_min_m < sensor_max_m, got " +
                 std::to_string(o.sensor_min_m) + " and " + std::to_string(o.sensor_max_m));
   }
-  if (o.icp.robust != RobustKernel::none && !(o.icp.robust_scale_m > 0.0)) {
-    throw Error("robust_scale_m must be > 0, got " + std::to_string(o.icp.robust_scale_m));
+  if (o.icp.robust_scale_m && !(*o.icp.robust_scale_m > 0.0 && std::isfinite(*o.icp.robust_scale_m))) {
+    throw Error("robust_scale_m must be > 0 metres (or unset: from the data), got " +
+                std::to_string(*o.icp.robust_scale_m));
+  }
+  if (!(o.icp.robust_min_scale_m > 0.0 && o.icp.robust_min_scale_m < o.icp.delta_d_m)) {
+    throw Error("robust_min_scale_m must be > 0 and < delta_d_m, got " + std::to_string(o.icp.robust_min_scale_m));
+  }
+  if (!(o.icp.robust_min_kept >= 0.0 && o.icp.robust_min_kept < 1.0)) {
+    throw Error("robust_min_kept must be in [0, 1), got " + std::to_string(o.icp.robust_min_kept));
   }
 }
 
@@ -109,6 +129,7 @@ Eigen::Isometry3d with_horizontal_axis(const Eigen::Isometry3d& c_T_o, const Eig
 std::string_view to_string(TrackingState state) {
   switch (state) {
     case TrackingState::uninitialized: return "uninitialized";
+    case TrackingState::initialized: return "initialized";
     case TrackingState::tracking: return "tracking";
     case TrackingState::degraded: return "degraded";
     case TrackingState::lost: return "lost";
@@ -157,10 +178,20 @@ struct Tracker::State {
     PixelRect rect;  // level 0 pixels the model can cover
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // rendered camera into captured
     bool failed = false;
+    // The rim's motion in the last ICP step of this frame (0 before the first).
+    double last_step_m = 0.0;
   };
   std::vector<Object> objects;
 
   int levels() const { return int(options.iterations_coarse_to_fine.size()); }
+  // The ICP options of an object's next step: the data-driven scale's lower bound grows
+  // with the last step's motion (kScalePerStepMotion).
+  IcpOptions step_options(const Object& o) const {
+    IcpOptions step = options.icp;
+    step.robust_min_scale_m = std::max(step.robust_min_scale_m, kScalePerStepMotion * o.last_step_m);
+    return step;
+  }
+  Eigen::Vector3d centre_c(const Object& o) const { return o.T * (o.rendered_c_T_o * o.centre_o); }
   PixelRect model_rect(const Object& o) const;
   // Timestamp regions only when asked for: on lavapipe each costs about 0.1 ms.
   void begin_region(gpu::CommandStream& s, const std::string& name) const {
@@ -265,7 +296,7 @@ void Tracker::State::run_level(int level, int iterations) {
     for (std::size_t i = 0; i < objects.size(); ++i) {
       Object& o = objects[i];
       const camera::Intrinsics& at = cameras.intrinsics(level);
-      o.icp.set_step(level, o.T, level_rect(captured_rect, level, at.width, at.height), options.icp, moving[i]);
+      o.icp.set_step(level, o.T, level_rect(captured_rect, level, at.width, at.height), step_options(o), moving[i]);
       any = any || moving[i];
     }
     if (!any) return;
@@ -273,13 +304,14 @@ void Tracker::State::run_level(int level, int iterations) {
     for (std::size_t i = 0; i < objects.size(); ++i) {
       if (!moving[i]) continue;
       Object& o = objects[i];
-      const auto xi = solve_increment(to_normal_equations(o.icp.sums()));
+      const auto xi = solve_increment(to_normal_equations(o.icp.step().sums));
       ++o.estimate.iterations;
       if (!xi) {
         o.failed = true;
         moving[i] = false;
         continue;
       }
+      o.last_step_m = step_motion_m(*xi, centre_c(o), o.radius_m);
       o.T = se3_exp(*xi) * o.T;
       if (xi->head<3>().norm() < options.stop_translation_m && xi->tail<3>().norm() < options.stop_rotation_rad) {
         moving[i] = false;
@@ -290,19 +322,20 @@ void Tracker::State::run_level(int level, int iterations) {
 
 void Tracker::State::evaluate_and_decide() {
   for (Object& o : objects) {
-    o.icp.set_step(0, o.T, captured_rect, options.icp, o.active && !o.failed);
+    o.icp.set_step(0, o.T, captured_rect, step_options(o), o.active && !o.failed);
   }
   submit_level(0);
   for (Object& o : objects) {
     if (!o.active) continue;
     ObjectEstimate& e = o.estimate;
     e.model_pixels = o.icp.model_pixels();
-    const NormalEquations final_step = to_normal_equations(o.icp.sums());
+    const IcpStep step = o.icp.step();
+    const NormalEquations final_step = to_normal_equations(step.sums);
+    e.robust_scale_m = step.robust_scale_m;
     e.inliers = o.failed ? 0 : int(final_step.count);
     e.inlier_ratio = e.model_pixels > 0 ? double(e.inliers) / double(e.model_pixels) : 0.0;
     e.rms_m = e.inliers > 0 ? std::sqrt(final_step.sum_r2 / final_step.count) : 0.0;
-    const Eigen::Vector3d centre_c = o.T * (o.rendered_c_T_o * o.centre_o);
-    e.constraint = e.inliers > 0 ? constraint_ratio(final_step, centre_c, o.radius_m) : 0.0;
+    e.constraint = e.inliers > 0 ? constraint_ratio(final_step, centre_c(o), o.radius_m) : 0.0;
     const bool enough = !o.failed && e.model_pixels >= options.min_model_pixels;
     if (enough && e.inlier_ratio >= options.tracking_min_inlier_ratio && e.rms_m <= options.tracking_max_rms_m &&
         e.constraint >= options.tracking_min_constraint) {
@@ -373,7 +406,7 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
       s.context, s.intrinsics, s.cameras.rays(0), {.near_m = s.options.sensor_min_m, .far_m = s.options.sensor_max_m});
   renderer.add_mesh(model.positions, model.indices);
   GpuPyramid pyramid = GpuPyramid::create(s.context, s.pyramid_kernels, s.cameras, s.options.pyramid);
-  gpu::Buffer results = gpu::Buffer::create(s.context, ICP_SUMS * sizeof(float), gpu::BufferKind::readback);
+  gpu::Buffer results = gpu::Buffer::create(s.context, ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(s.context, s.icp_kernels, s.cameras, pyramid, s.captured, results, 0);
   s.objects.push_back(State::Object{.name = name,
                                     .render_region = "render " + name,
@@ -406,7 +439,7 @@ void Tracker::initialize(ObjectId object, const Eigen::Isometry3d& c_T_o) {
   ObjectEstimate& e = state_->objects[object].estimate;
   e = ObjectEstimate{};
   e.c_T_o = c_T_o;
-  e.state = TrackingState::tracking;
+  e.state = TrackingState::initialized;
 }
 
 const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double depth_scale) {
@@ -427,6 +460,7 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
   for (State::Object& o : s.objects) {
     o.active = o.estimate.state != TrackingState::uninitialized;
     o.failed = false;
+    o.last_step_m = 0.0;
     o.T = Eigen::Isometry3d::Identity();
     o.estimate.iterations = 0;
     o.estimate.gpu_times = {};

@@ -27,7 +27,11 @@ struct CompactPush {
 struct IcpParams {
   mat4 model_to_captured;  // the current guess: model (rendered) camera into the captured one
   CameraParams camera;     // the captured camera at this level
-  vec4 gates;              // delta_d (m), cos(delta_theta), robust scale (m), robust kernel
+  vec4 gates;              // delta_d (m), cos(delta_theta), fixed robust scale (m), robust kernel
+  // The data-driven scale (icp_scale.comp): the kernel's factor on sigma (Tukey 4.6851,
+  // Huber 1.345), its lower bound (m), 1 if the step uses it (0: gates.z), the share of
+  // the correspondences whose residuals it covers at least
+  vec4 robust;
   ivec4 captured_rect;     // captured pixels computed this frame, at this level
   uvec4 size_active;       // level width, height, 1 if the object still iterates, 0
 };
@@ -40,13 +44,24 @@ struct ReducePush {
 #ifdef __cplusplus
 static_assert(sizeof(PyramidPush) == 64);
 static_assert(sizeof(CompactPush) == 32);
-static_assert(sizeof(IcpParams) == 192);
+static_assert(sizeof(IcpParams) == 208);
 static_assert(sizeof(ReducePush) == 16);
 }  // namespace vkloco::shader_layout
 #endif
 
 // The 29 sums of one point-to-plane step: JtJ upper triangle (21), Jtr (6), sum of r^2, count.
 #define ICP_SUMS 29
+// What a step leaves per object in the results buffer: its sums, then the robust scale
+// (m) its weights used.
+#define ICP_RESULT_FLOATS 30
+// The histogram of a step's absolute point-to-plane residuals, from which icp_scale.comp
+// takes their median: bin 0 holds |r| < ICP_HISTOGRAM_MIN_M, bins 1..BINS-1 are
+// log-spaced up to ICP_HISTOGRAM_MAX_M (9.5 % wide), the last also holds everything above.
+#define ICP_HISTOGRAM_BINS 128
+#define ICP_HISTOGRAM_MIN_M 1e-6
+#define ICP_HISTOGRAM_MAX_M 0.1
+// The median absolute deviation of normal noise is 1 / 1.4826 of its sigma.
+#define ICP_MAD_TO_SIGMA 1.4826
 #define ICP_ROBUST_NONE 0
 #define ICP_ROBUST_HUBER 1
 #define ICP_ROBUST_TUKEY 2

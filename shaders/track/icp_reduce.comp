@@ -1,6 +1,7 @@
 #version 460
 // Second pass of the ICP reduction: one workgroup adds the per-workgroup sums in a fixed
-// order and writes the object's 29 floats, the only data that leaves the GPU.
+// order and writes the object's 29 floats and the step's robust scale, the only data
+// that leave the GPU.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #include "track_layout.h"
@@ -10,7 +11,8 @@
 layout(local_size_x = REDUCTION_WORKGROUP_SIZE) in;
 
 layout(std430, set = 0, binding = 0) readonly buffer Partials { float partials[]; };
-layout(std430, set = 0, binding = 1) writeonly buffer Sums { float sums_out[]; };
+layout(std430, set = 0, binding = 1) writeonly buffer Results { float results[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Scale { vec4 scale; };  // x: metres
 layout(push_constant) uniform Push { ReducePush p; };
 
 void main() {
@@ -20,5 +22,6 @@ void main() {
     [[unroll]] for (int k = 0; k < ICP_SUMS; ++k) sums[k] += partials[g * ICP_SUMS + k];
   }
   float total = workgroup_reduce(sums);
-  if (gl_LocalInvocationIndex < ICP_SUMS) sums_out[p.groups_offset.y + gl_LocalInvocationIndex] = total;
+  if (gl_LocalInvocationIndex < ICP_SUMS) results[p.groups_offset.y + gl_LocalInvocationIndex] = total;
+  if (gl_LocalInvocationIndex == ICP_SUMS) results[p.groups_offset.y + ICP_SUMS] = scale.x;
 }

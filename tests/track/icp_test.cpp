@@ -2,10 +2,14 @@
 // coarse-to-fine loop on distorted renders.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "support/gpu_fixture.hpp"
 #include "support/shapes.hpp"
 #include "support/track_scenes.hpp"
 #include "vkloco/track/gpu_icp.hpp"
+#include "track_layout.h"
 #include "vkloco/track/icp.hpp"
 
 namespace vkloco::track {
@@ -35,7 +39,7 @@ TEST_F(Icp, GpuStepMatchesTheCpuReferenceAtEveryLevel) {
   model.depth(0).upload_span(std::span<const float>(frames.model_depth));
   captured.depth(0).upload_span(std::span<const float>(frames.captured_depth));
   const IcpKernels kernels = IcpKernels::create(context());
-  const gpu::Buffer results = gpu::Buffer::create(context(), 29 * sizeof(float), gpu::BufferKind::readback);
+  const gpu::Buffer results = gpu::Buffer::create(context(), ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(context(), kernels, scene.cameras, model, captured, results, 0);
   // The model's pixels gathered from a rectangle that cuts through the box: the steps must
   // see exactly the pixels inside it.
@@ -66,9 +70,15 @@ TEST_F(Icp, GpuStepMatchesTheCpuReferenceAtEveryLevel) {
     stream.begin();
     icp.record(stream, l);
     stream.submit_and_wait();
-    const IcpSums gpu_sums = icp.sums();
-    const IcpSums cpu_sums = associate_and_reduce(model.download(l), captured.download(l), at, step, rect, all, {});
+    const IcpStep gpu = icp.step();
+    const IcpStep cpu = associate_and_reduce(model.download(l), captured.download(l), at, step, rect, all, {});
+    const IcpSums& gpu_sums = gpu.sums;
+    const IcpSums& cpu_sums = cpu.sums;
     EXPECT_GT(cpu_sums[28], 100.0f);
+    // The data-driven scale: the same histogram's median, up to the float rounding of
+    // a residual that falls on a bin's edge.
+    EXPECT_GT(cpu.robust_scale_m, IcpOptions{}.robust_min_scale_m);
+    EXPECT_NEAR(gpu.robust_scale_m, cpu.robust_scale_m, 1e-3 * cpu.robust_scale_m);
     // Rounding of a projected pixel or a gate may flip a handful of correspondences.
     EXPECT_NEAR(gpu_sums[28], cpu_sums[28], 2e-3 * cpu_sums[28]);
     for (int k = 0; k < 28; ++k) {
@@ -76,6 +86,57 @@ TEST_F(Icp, GpuStepMatchesTheCpuReferenceAtEveryLevel) {
       EXPECT_NEAR(gpu_sums[std::size_t(k)], cpu_sums[std::size_t(k)], 5e-3 * scale) << "sum " << k;
     }
   }
+}
+
+TEST_F(Icp, AFixedRobustScaleIsTheOneTheStepUses) {
+  const test::TrackScene scene = test::TrackScene::create(context());
+  const test::Shape box = test::make_box({0.4f, 0.3f, 0.35f}, 12);
+  const TwoFrames frames = render_pair(scene, box, test::pose(0.1, 0, 1.0, 20, 30, 0), test::pose(0.11, 0, 1.0, 21, 31, 0));
+  const PyramidKernels pyramid_kernels = PyramidKernels::create(context());
+  GpuPyramid model = GpuPyramid::create(context(), pyramid_kernels, scene.cameras);
+  GpuPyramid captured = GpuPyramid::create(context(), pyramid_kernels, scene.cameras);
+  model.depth(0).upload_span(std::span<const float>(frames.model_depth));
+  captured.depth(0).upload_span(std::span<const float>(frames.captured_depth));
+  const IcpKernels kernels = IcpKernels::create(context());
+  const gpu::Buffer results = gpu::Buffer::create(context(), ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback);
+  GpuIcp icp = GpuIcp::create(context(), kernels, scene.cameras, model, captured, results, 0);
+  gpu::CommandStream stream = gpu::CommandStream::create(context());
+  stream.begin();
+  model.record(stream);
+  captured.record(stream);
+  icp.record_model_points(stream, {0, 0, 512, 512});
+  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  icp.record(stream, 0);
+  const IcpOptions fixed{.robust = RobustKernel::huber, .robust_scale_m = 0.004};
+  icp.set_step(0, Eigen::Isometry3d::Identity(), {0, 0, 512, 512}, fixed, true);
+  stream.submit_and_wait();
+  EXPECT_FLOAT_EQ(float(icp.step().robust_scale_m), 0.004f);
+  const IcpStep cpu = associate_and_reduce(model.download(0), captured.download(0), scene.cameras.intrinsics(0),
+                                           Eigen::Isometry3d::Identity(), {0, 0, 512, 512}, {0, 0, 512, 512}, fixed);
+  EXPECT_DOUBLE_EQ(cpu.robust_scale_m, 0.004);
+  EXPECT_NEAR(icp.step().sums[21], cpu.sums[21], 5e-3 * std::abs(cpu.sums[21]) + 1e-3);
+}
+
+TEST(IcpScale, HistogramQuantilesAreWithinABinOfTheTrueOnes) {
+  // Residuals over five decades, as a step far from and one near the minimum give them.
+  std::vector<double> abs_r;
+  for (int i = 1; i <= 999; ++i) abs_r.push_back(2e-6 * std::pow(1.012, i));
+  std::vector<double> sorted = abs_r;
+  std::nth_element(sorted.begin(), sorted.begin() + 499, sorted.end());
+  const double truth = sorted[499];
+  EXPECT_NEAR(histogram_quantile(abs_r, 0.5), truth, 0.1 * truth);
+  std::nth_element(sorted.begin(), sorted.begin() + 799, sorted.end());
+  EXPECT_NEAR(histogram_quantile(abs_r, 0.8), sorted[799], 0.1 * sorted[799]);
+  EXPECT_EQ(histogram_quantile({}, 0.5), 0.0);
+  // Exact zeros (a render compared with itself) fall into the first bin: far below 1 um.
+  const std::vector<double> zeros(100, 0.0);
+  EXPECT_LT(histogram_quantile(zeros, 0.5), 1e-6);
+}
+
+TEST(IcpScale, TukeyAndHuberFactorsAreTheirNinetyFivePercentEfficiencyConstants) {
+  EXPECT_DOUBLE_EQ(robust_kernel_factor(RobustKernel::tukey), 4.6851);
+  EXPECT_DOUBLE_EQ(robust_kernel_factor(RobustKernel::huber), 1.345);
+  EXPECT_DOUBLE_EQ(robust_kernel_factor(RobustKernel::none), 0.0);
 }
 
 TEST_F(Icp, TheSameStepIsBitIdenticalWhenRunAgain) {
@@ -88,7 +149,7 @@ TEST_F(Icp, TheSameStepIsBitIdenticalWhenRunAgain) {
   model.depth(0).upload_span(std::span<const float>(frames.model_depth));
   captured.depth(0).upload_span(std::span<const float>(frames.captured_depth));
   const IcpKernels kernels = IcpKernels::create(context());
-  const gpu::Buffer results = gpu::Buffer::create(context(), 29 * sizeof(float), gpu::BufferKind::readback);
+  const gpu::Buffer results = gpu::Buffer::create(context(), ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(context(), kernels, scene.cameras, model, captured, results, 0);
   icp.set_step(0, Eigen::Isometry3d::Identity(), {0, 0, 512, 512}, {}, true);
   gpu::CommandStream stream = gpu::CommandStream::create(context());
@@ -99,10 +160,10 @@ TEST_F(Icp, TheSameStepIsBitIdenticalWhenRunAgain) {
   stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
   icp.record(stream, 0);
   stream.submit_and_wait();
-  const IcpSums first = icp.sums();
+  const IcpSums first = icp.step().sums;
   for (int run = 0; run < 5; ++run) {
     stream.submit_and_wait();
-    EXPECT_EQ(std::memcmp(icp.sums().data(), first.data(), sizeof first), 0) << run;
+    EXPECT_EQ(std::memcmp(icp.step().sums.data(), first.data(), sizeof first), 0) << run;
   }
 }
 
@@ -112,7 +173,7 @@ TEST_F(Icp, ConstraintRatioIsNearZeroForAPlaneAndClearForABox) {
     const std::vector<PyramidLevel> levels = build_pyramid(scene.render_depth(shape, pose), scene.cameras);
     const PixelRect all{0, 0, levels[0].width, levels[0].height};
     const IcpSums sums = associate_and_reduce(levels[0], levels[0], scene.cameras.intrinsics(0),
-                                              Eigen::Isometry3d::Identity(), all, all, {});
+                                              Eigen::Isometry3d::Identity(), all, all, {}).sums;
     return constraint_ratio(to_normal_equations(sums), pose.translation(), radius_m);
   };
   // A plane leaves two translations and a rotation free; a box pins all six, near or far.

@@ -87,6 +87,24 @@ TEST_F(TrackerTest, FollowsARollingTurningBobbinToAMillimetre) {
   }
 }
 
+TEST_F(TrackerTest, AnInitialPoseIsNotTrackingUntilAFrameConfirmsIt) {
+  const Scene scene(context());
+  const mesh::Mesh bobbin = load("bobbin.glb");
+  Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
+  const ObjectId id = tracker.add_object(bobbin, "bobbin");
+  EXPECT_EQ(tracker.estimate(id).state, TrackingState::uninitialized);
+  const Eigen::Isometry3d truth = bobbin_in_camera(0.0, 0.15, 1.6, 40, 0);
+  tracker.initialize(id, truth);
+  EXPECT_EQ(tracker.estimate(id).state, TrackingState::initialized);
+  tracker.track(scene.capture({{&bobbin, truth}}), 0.001);
+  EXPECT_EQ(tracker.estimate(id).state, TrackingState::tracking);
+  // A pose that the data contradict is never reported as tracking, not even at the start.
+  tracker.initialize(id, bobbin_in_camera(0.0, 0.15, 1.6, 40, 0));
+  std::vector<std::uint16_t> empty(std::size_t(scene.scene().intrinsics.width * scene.scene().intrinsics.height), 0);
+  tracker.track(empty, 0.001);
+  EXPECT_EQ(tracker.estimate(id).state, TrackingState::lost);
+}
+
 TEST_F(TrackerTest, PredictsASteadyMotionForHundredsOfFramesWithoutDrift) {
   // The predicted pose feeds the next prediction: any rounding that grows from frame to
   // frame (a rotation drifting off orthonormal doubled every frame and broke the pose

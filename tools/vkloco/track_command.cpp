@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
+#include <string>
 
 #include "commands.hpp"
 #include "progress.hpp"
@@ -35,8 +37,8 @@ struct TrackOptions {
   bool overlays = false;
   bool overwrite = false;
   std::vector<int> iterations{10, 5, 4};
-  std::string robust = "none";
-  double robust_scale_m = 0.01;
+  std::string robust = "tukey";
+  std::string robust_scale = "auto";
   bool stage_times = false;
   bool no_prediction = false;
   std::vector<double> range_m{0.25, 2.88};
@@ -58,6 +60,22 @@ track::RobustKernel parse_robust(const std::string& name) {
   if (name == "huber") return track::RobustKernel::huber;
   if (name == "tukey") return track::RobustKernel::tukey;
   throw Error("--robust must be none, huber or tukey, got '" + name + "'");
+}
+
+// "auto": from the data at every step; otherwise a fixed scale in metres.
+std::optional<double> parse_robust_scale(const std::string& text) {
+  if (text == "auto") return std::nullopt;
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(value > 0.0) || !std::isfinite(value)) {
+    throw Error("--robust-scale must be auto or a number of metres > 0, got '" + text + "'");
+  }
+  return value;
 }
 
 void check_output_folder(const TrackOptions& o) {
@@ -130,7 +148,8 @@ io::ColorImage overlay(const io::DepthImage& depth, double depth_scale, const re
 }
 
 std::string quality_header(bool stage_times, bool with_truth) {
-  return std::string("frame,timestamp,object,state,model_pixels,inliers,inlier_ratio,rms_mm,constraint,iterations,frame_ms") +
+  return std::string("frame,timestamp,object,state,model_pixels,inliers,inlier_ratio,rms_mm,constraint,iterations,frame_ms,"
+                     "robust_scale_mm") +
          (stage_times ? ",gpu_render_ms,gpu_model_pyramid_ms,gpu_icp_ms" : "") +
          (with_truth ? ",error_t_mm,error_r_deg" : "") + "\n";
 }
@@ -151,7 +170,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
   track::TrackerOptions options;
   options.iterations_coarse_to_fine = o.iterations;
   options.icp.robust = parse_robust(o.robust);
-  options.icp.robust_scale_m = o.robust_scale_m;
+  options.icp.robust_scale_m = parse_robust_scale(o.robust_scale);
   if (o.range_m.size() != 2) throw Error("--range takes two numbers, min and max metres");
   options.sensor_min_m = o.range_m[0];
   options.sensor_max_m = o.range_m[1];
@@ -196,9 +215,10 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
       object.degraded_frames += e.state == track::TrackingState::degraded ? 1 : 0;
       instances.push_back({.mesh = object.id, .c_T_o = e.c_T_o, .object_id = object.id + 1});
       char line[256];
-      std::snprintf(line, sizeof line, "%zu,%.6f,%s,%s,%d,%d,%.4f,%.3f,%.4f,%d,%.3f", f, timestamp,
+      std::snprintf(line, sizeof line, "%zu,%.6f,%s,%s,%d,%d,%.4f,%.3f,%.4f,%d,%.3f,%.4f", f, timestamp,
                     object.name.c_str(), std::string(track::to_string(e.state)).c_str(), e.model_pixels, e.inliers,
-                    e.inlier_ratio, 1000.0 * e.rms_m, e.constraint, e.iterations, timings.total_ms);
+                    e.inlier_ratio, 1000.0 * e.rms_m, e.constraint, e.iterations, timings.total_ms,
+                    1000.0 * e.robust_scale_m);
       quality += line;
       if (o.stage_times) {
         std::snprintf(line, sizeof line, ",%.3f,%.3f,%.3f", e.gpu_times.render_ms, e.gpu_times.model_pyramid_ms,
@@ -279,7 +299,10 @@ void add_track_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   cmd->add_flag("--overwrite", o->overwrite, "write into a non-empty output folder");
   cmd->add_option("--iterations", o->iterations, "ICP iterations per level, coarse to fine")->capture_default_str();
   cmd->add_option("--robust", o->robust, "residual weights: none, huber or tukey")->capture_default_str();
-  cmd->add_option("--robust-scale", o->robust_scale_m, "Huber k or Tukey c, metres")->capture_default_str();
+  cmd->add_option("--robust-scale", o->robust_scale,
+                  "Huber k or Tukey c: auto (from each step's residuals: factor x 1.4826 x their median) "
+                  "or fixed metres")
+      ->capture_default_str();
   cmd->add_flag("--no-prediction", o->no_prediction,
                 "render each object at its last pose, not at the one its last two frames predict");
   cmd->add_flag("--stage-times", o->stage_times,

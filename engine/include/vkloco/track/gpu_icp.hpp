@@ -1,8 +1,9 @@
 #pragma once
 // The GPU side of one object's ICP: per pyramid level the list of the model's pixels
-// (gathered once per frame), a parameter block the host rewrites before each step, the
+// (gathered once per frame), a parameter block the host rewrites before each step, and
+// per step the histogram of the residuals and the robust scale taken from it, the
 // association + first reduction pass, and the final pass that writes the object's 29 sums
-// into a results buffer shared by all objects.
+// and the step's scale into a results buffer shared by all objects.
 
 #include <vector>
 
@@ -21,23 +22,28 @@ class IcpKernels {
   static IcpKernels create(const gpu::Context& context);
   const gpu::Pipeline& compact() const { return compact_; }
   const gpu::Pipeline& count() const { return count_; }
+  const gpu::Pipeline& residuals() const { return residuals_; }
+  const gpu::Pipeline& scale() const { return scale_; }
   const gpu::Pipeline& associate() const { return associate_; }
   const gpu::Pipeline& reduce() const { return reduce_; }
 
  private:
-  IcpKernels(gpu::Pipeline compact, gpu::Pipeline count, gpu::Pipeline associate, gpu::Pipeline reduce)
-      : compact_(std::move(compact)), count_(std::move(count)), associate_(std::move(associate)),
-        reduce_(std::move(reduce)) {}
+  IcpKernels(gpu::Pipeline compact, gpu::Pipeline count, gpu::Pipeline residuals, gpu::Pipeline scale,
+             gpu::Pipeline associate, gpu::Pipeline reduce)
+      : compact_(std::move(compact)), count_(std::move(count)), residuals_(std::move(residuals)),
+        scale_(std::move(scale)), associate_(std::move(associate)), reduce_(std::move(reduce)) {}
   gpu::Pipeline compact_;
   gpu::Pipeline count_;
+  gpu::Pipeline residuals_;
+  gpu::Pipeline scale_;
   gpu::Pipeline associate_;
   gpu::Pipeline reduce_;
 };
 
 class GpuIcp {
  public:
-  // `results` (readback, 29 floats per object) receives this object's sums at float
-  // offset `result_offset`.
+  // `results` (readback, ICP_RESULT_FLOATS per object) receives this object's sums and
+  // robust scale at float offset `result_offset`.
   static GpuIcp create(const gpu::Context& context, const IcpKernels& kernels,
                        const CameraLevels& cameras, const GpuPyramid& model,
                        const GpuPyramid& captured, const gpu::Buffer& results,
@@ -55,11 +61,13 @@ class GpuIcp {
   void set_step(int level, const Eigen::Isometry3d& model_to_captured, const PixelRect& captured_rect,
                 const IcpOptions& options, bool active);
 
-  // Records the step at `level`: association and the final reduction into the results.
+  // Records the step at `level`: the residuals' histogram and the robust scale, the
+  // association and the final reduction into the results.
   void record(gpu::CommandStream& stream, int level) const;
 
-  // This object's sums after the submission of a recorded step has finished.
-  IcpSums sums() const;
+  // This object's sums and robust scale after the submission of a recorded step has
+  // finished.
+  IcpStep step() const;
 
   // The model's pixels with a vertex and a normal at level 0, after the submission of
   // record_model_points() has finished.
@@ -73,16 +81,24 @@ class GpuIcp {
     gpu::Buffer params;          // upload: IcpParams, written by the host per step
     gpu::Buffer partials;        // per-workgroup sums
     gpu::DescriptorSet compact_set;
+    gpu::DescriptorSet residuals_set;
+    gpu::DescriptorSet scale_set;
     gpu::DescriptorSet associate_set;
     gpu::DescriptorSet reduce_set;
     std::uint32_t groups;        // of both the gathering and the steps: they share the columns
     camera::Intrinsics camera;
   };
-  GpuIcp(IcpKernels kernels, std::vector<Level> levels, gpu::Buffer results, std::uint32_t offset,
-         gpu::Buffer model_pixels, gpu::DescriptorSet count_set)
-      : kernels_(std::move(kernels)), levels_(std::move(levels)), results_(std::move(results)),
-        result_offset_(offset), model_pixels_(std::move(model_pixels)), count_set_(std::move(count_set)) {}
+  struct StepBuffers {
+    gpu::Buffer histogram;  // the residuals' counts, cleared by the scale kernel
+    gpu::Buffer scale;      // the step's robust scale (icp_scale.comp)
+  };
+  GpuIcp(IcpKernels kernels, StepBuffers step_buffers, std::vector<Level> levels, gpu::Buffer results,
+         std::uint32_t offset, gpu::Buffer model_pixels, gpu::DescriptorSet count_set)
+      : kernels_(std::move(kernels)), step_buffers_(std::move(step_buffers)), levels_(std::move(levels)),
+        results_(std::move(results)), result_offset_(offset), model_pixels_(std::move(model_pixels)),
+        count_set_(std::move(count_set)) {}
   IcpKernels kernels_;
+  StepBuffers step_buffers_;  // shared by the levels, whose steps never overlap
   std::vector<Level> levels_;
   gpu::Buffer results_;
   std::uint32_t result_offset_;

@@ -19,12 +19,33 @@ enum class RobustKernel { none, huber, tukey };
 struct IcpOptions {
   double delta_d_m = 0.05;                   // largest 3-D distance of a correspondence
   double delta_theta_rad = 45.0 * M_PI / 180.0;  // largest angle between their normals
-  RobustKernel robust = RobustKernel::none;  // weights on the point-to-plane residual
-  double robust_scale_m = 0.01;              // Huber's k or Tukey's c
+  // Weights on the point-to-plane residual. Unweighted least squares takes in every
+  // surface the model lacks or has in excess (a hand on a rim, a box touching the
+  // object, the floor it stands on) and biases its minimum; a robust kernel whose scale
+  // follows the data's own noise does not.
+  RobustKernel robust = RobustKernel::tukey;
+  // Huber's k or Tukey's c, metres. Unset: from the data at every step and level, as
+  // kernel_factor x 1.4826 x the median absolute residual (the noise's sigma from its
+  // median absolute deviation), but at least the residual below which robust_min_kept
+  // of the correspondences lie, and never below robust_min_scale_m.
+  std::optional<double> robust_scale_m;
+  // The median follows the surfaces that already fit: when the pose is off along thin
+  // parts (which only a finer level shows) or slides along a plane, most residuals are
+  // near zero and the ones that would correct the pose lie far out. Covering at least
+  // this share keeps them in: the unwinder started 2 cm off stalled without it. Surfaces
+  // the model lacks that hide more than the rest stay in the cost.
+  double robust_min_kept = 0.8;
+  // The data-driven scale's lower bound: on noise-free frames the residuals' median
+  // tends to zero as the pose converges.
+  double robust_min_scale_m = 1e-4;
 };
 
+// The factor on sigma of the data-driven scale: the kernel's constant for 95 % efficiency
+// on normal noise (Huber 1.345, Tukey 4.6851); 0 for no kernel.
+double robust_kernel_factor(RobustKernel kernel);
+
 // The 29 floats of one step: JtJ's upper triangle (21, row by row), Jtr (6), sum of r^2,
-// and the number of correspondences.
+// and the number of correspondences. JtJ and Jtr are weighted, r^2 and the count are not.
 using IcpSums = std::array<float, 29>;
 
 struct NormalEquations {
@@ -36,14 +57,25 @@ struct NormalEquations {
 
 NormalEquations to_normal_equations(const IcpSums& sums);
 
-// The CPU reference of shaders/track/icp_associate.comp and its reduction: the sums of one
-// step for model pixels in `rect`, the model moved by `model_to_captured` and projected
-// into `captured` with `captured_camera`; captured pixels outside `captured_rect` are not
-// used (they were not computed this frame). Sums in double, returned as floats.
-IcpSums associate_and_reduce(const PyramidLevel& model, const PyramidLevel& captured,
+struct IcpStep {
+  IcpSums sums{};
+  double robust_scale_m = 0.0;  // the scale the weights used (fixed, or from the data)
+};
+
+// The CPU reference of one GPU step (shaders/track/icp_residuals.comp, icp_scale.comp,
+// icp_associate.comp and the reduction): the sums of one step for model pixels in `rect`,
+// the model moved by `model_to_captured` and projected into `captured` with
+// `captured_camera`; captured pixels outside `captured_rect` are not used (they were not
+// computed this frame). Sums in double, returned as floats.
+IcpStep associate_and_reduce(const PyramidLevel& model, const PyramidLevel& captured,
                              const camera::Intrinsics& captured_camera,
                              const Eigen::Isometry3d& model_to_captured, const PixelRect& rect,
                              const PixelRect& captured_rect, const IcpOptions& options);
+
+// The quantile `share` (0.5: the median) of absolute residuals as the GPU takes it from
+// its histogram (log-spaced bins 9.5 % wide from 1 um to 0.1 m, interpolated inside a
+// bin); 0 for none.
+double histogram_quantile(std::span<const double> abs_residuals_m, double share);
 
 // The increment xi = (translation, rotation) minimizing the linearized energy
 // (JtJ xi = -Jtr, LDLT in double); nullopt when there are fewer than 6 correspondences or

@@ -64,7 +64,10 @@ struct TrackerOptions {
   bool gpu_stage_times = false;
 };
 
-enum class TrackingState { uninitialized, tracking, degraded, lost };
+// uninitialized: no pose yet. initialized: a pose was given (Tracker::initialize) that no
+// frame has confirmed yet; never acted on. tracking / degraded / lost: what the last
+// frame's data said of the pose (ObjectEstimate's figures).
+enum class TrackingState { uninitialized, initialized, tracking, degraded, lost };
 
 std::string_view to_string(TrackingState state);
 
@@ -74,7 +77,9 @@ struct ObjectEstimate {
   int model_pixels = 0;  // rendered pixels with a vertex and a normal (level 0)
   int inliers = 0;       // of those, pixels with a correspondence at the final pose
   double inlier_ratio = 0.0;
-  double rms_m = 0.0;    // RMS point-to-plane residual of the inliers
+  double rms_m = 0.0;    // RMS point-to-plane residual of the inliers (unweighted)
+  // The robust kernel's scale at the final pose (IcpOptions: from the data, or fixed).
+  double robust_scale_m = 0.0;
   // How well the inliers pin the pose (constraint_ratio in icp.hpp), in [0, 1]; near 0
   // when a direction is free, e.g. a plane seen alone or a small corner of a machine.
   double constraint = 0.0;
@@ -139,7 +144,9 @@ class Tracker {
   // or zero.
   void set_gravity(const Eigen::Vector3d& gravity_c);
 
-  // Sets (or resets, e.g. from the map after a loss) an object's pose in the camera.
+  // Sets (or resets, e.g. from the map after a loss) an object's pose in the camera. The
+  // object is `initialized` until the next frame's data confirm the pose (tracking) or
+  // not (degraded, lost).
   void initialize(ObjectId object, const Eigen::Isometry3d& c_T_o);
 
   // Tracks every initialized object in one captured depth frame (row-major, the camera's

@@ -1,0 +1,73 @@
+// The projective association of one ICP step (DESIGN.md, tracker step 5; paper eq. 3-4),
+// shared by the kernel that histograms a step's residuals (track/icp_residuals.comp) and
+// the one that sums its rows (track/icp_associate.comp), so that both see exactly the
+// same correspondences. Declares both kernels' workgroup size and bindings 0-5.
+//
+// Every model pixel of the frame's point list (track/compact_model_points.comp) is moved
+// by the current guess, projected with the distorted captured camera, and kept if the
+// captured pixel there has a vertex within delta_d and a normal within delta_theta
+// facing the same way.
+#ifndef VKLOCO_ICP_ASSOCIATION_GLSL
+#define VKLOCO_ICP_ASSOCIATION_GLSL
+
+#extension GL_GOOGLE_include_directive : require
+#include "camera.glsl"
+#include "normal_code.glsl"
+#include "track_layout.h"
+
+// The point list's columns are as many as the gathering kernel's invocations, 256 per
+// workgroup; declared here because gl_WorkGroupSize is (1, 1, 1) in functions defined
+// before the declaration.
+layout(local_size_x = 256) in;
+
+layout(std140, set = 0, binding = 0) uniform Params { IcpParams p; };
+layout(std430, set = 0, binding = 1) readonly buffer ModelPoints { vec4 model_points[]; };
+layout(std430, set = 0, binding = 2) readonly buffer ModelCounts { uint model_counts[]; };
+layout(std430, set = 0, binding = 3) readonly buffer CapturedDepth { float captured_depth_m[]; };
+layout(std430, set = 0, binding = 4) readonly buffer Rays { vec2 rays[]; };
+layout(std430, set = 0, binding = 5) readonly buffer CapturedNormals { uint captured_normals[]; };  // normal_code.glsl
+
+struct Correspondence {
+  vec3 point;   // the model point moved into the captured camera
+  vec3 normal;  // the captured normal, along which the residual is measured
+  float r;      // point-to-plane residual, metres
+};
+
+// Entry e of the point list, if it has a correspondence.
+bool associate(uint e, out Correspondence c) {
+  vec4 vm = model_points[2u * e];
+  vec4 nm = model_points[2u * e + 1u];
+  c.point = (p.model_to_captured * vec4(vm.xyz, 1.0)).xyz;
+  vec2 uv;
+  if (!camera_project(p.camera, c.point, uv)) return false;
+  ivec2 q = ivec2(floor(uv + 0.5));
+  // Only the captured pixels computed this frame (and so inside the image).
+  if (any(lessThan(q, p.captured_rect.xy)) || any(greaterThanEqual(q, p.captured_rect.zw))) return false;
+  uint j = uint(q.y) * p.size_active.x + uint(q.x);
+  // A captured normal is valid only where the pixel has a vertex: depth times its ray.
+  uint code = captured_normals[j];
+  if (code == 0u) return false;
+  c.normal = decode_normal(code).xyz;
+  float depth = captured_depth_m[j];
+  vec3 d = c.point - vec3(rays[j] * depth, depth);
+  if (dot(d, d) > p.gates.x * p.gates.x) return false;
+  vec3 n_moved = mat3(p.model_to_captured) * nm.xyz;
+  if (dot(n_moved, c.normal) < p.gates.y) return false;
+  c.r = dot(d, c.normal);
+  return true;
+}
+
+// Invocation k's entries of the point list (written by the same invocation index of the
+// gathering kernel, dispatched with as many invocations): e = j * stride + k, j < count.
+uint point_list_stride() { return gl_NumWorkGroups.x * gl_WorkGroupSize.x; }
+uint point_list_count() { return p.size_active.z != 0u ? model_counts[gl_GlobalInvocationID.x] : 0u; }
+
+// The histogram bin of an absolute residual (track_layout.h, ICP_HISTOGRAM_*).
+uint residual_bin(float abs_r) {
+  const float log_width = log(float(ICP_HISTOGRAM_MAX_M / ICP_HISTOGRAM_MIN_M)) / float(ICP_HISTOGRAM_BINS - 1);
+  if (abs_r < float(ICP_HISTOGRAM_MIN_M)) return 0u;
+  float b = floor(log(abs_r / float(ICP_HISTOGRAM_MIN_M)) / log_width);
+  return uint(min(1.0 + b, float(ICP_HISTOGRAM_BINS - 1)));
+}
+
+#endif
