@@ -20,4 +20,5 @@ vkloco_add_shaders(vkloco_shaders SOURCES
   track/icp_associate.comp
   track/icp_reduce.comp
   track/compact_model_points.comp
+  track/select_object_depth.comp
 )

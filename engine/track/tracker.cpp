@@ -17,6 +17,8 @@
 namespace vkloco::track {
 namespace {
 
+namespace layout = vkloco::shader_layout;
+
 using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point start) {
@@ -144,6 +146,12 @@ struct Tracker::State {
   TrackerOptions options;
   CameraLevels cameras;
   PyramidKernels pyramid_kernels;
+  // Every object in one render pass, mesh i being object i with id i + 1 (DESIGN.md, step
+  // 3), downloaded into buffers from which each object takes its own visible pixels.
+  render::DepthRenderer renderer;
+  gpu::Buffer rendered_depth;
+  gpu::Buffer rendered_ids;
+  gpu::Pipeline select_object;
   IcpKernels icp_kernels;
   GpuPyramid captured;
   gpu::Buffer captured_upload;  // float metres, written by the host each frame
@@ -158,12 +166,12 @@ struct Tracker::State {
 
   struct Object {
     std::string name;
-    std::string render_region, pyramid_region, icp_region;  // timestamp region names
+    std::string pyramid_region, icp_region;  // timestamp region names
     ObjectOptions options;
     std::vector<Eigen::Vector3d> box_samples;
     Eigen::Vector3d centre_o;  // of the model's bounding box
     double radius_m;           // half its diagonal
-    render::DepthRenderer renderer;
+    gpu::DescriptorSet select_set;  // its pixels of the frame's render
     GpuPyramid model;
     gpu::Buffer results;
     GpuIcp icp;
@@ -234,19 +242,36 @@ void Tracker::State::record_prepare() {
   begin_region(s, "captured pyramid");
   captured.record(s, captured_rect);
   end_region(s);
-  // One region per object and stage, so that each object reports its own GPU times.
-  for (Object& o : objects) {
+  // All objects at once, so that each hides what it hides of the others.
+  std::vector<render::MeshInstance> instances;
+  PixelRect drawn{intrinsics.width, intrinsics.height, 0, 0};
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const Object& o = objects[i];
     if (!o.active || o.rect.area() <= 0) continue;
-    begin_region(s, o.render_region);
-    const std::vector<render::MeshInstance> instance{{.mesh = 0, .c_T_o = o.rendered_c_T_o}};
-    o.renderer.record(s, instance, to_gpu_rect(o.rect));
+    instances.push_back({.mesh = std::uint32_t(i), .c_T_o = o.rendered_c_T_o, .object_id = std::uint32_t(i + 1)});
+    drawn = {std::min(drawn.x0, o.rect.x0), std::min(drawn.y0, o.rect.y0), std::max(drawn.x1, o.rect.x1),
+             std::max(drawn.y1, o.rect.y1)};
+  }
+  if (!instances.empty()) {
+    begin_region(s, "render");
+    renderer.record(s, instances, to_gpu_rect(drawn));
+    s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
+    s.copy(renderer.depth_image(), rendered_depth, to_gpu_rect(drawn));
+    s.copy(renderer.id_image(), rendered_ids, to_gpu_rect(drawn));
     end_region(s);
   }
-  s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
-  for (Object& o : objects) {
+  // One region per object, so that each object reports its own GPU times.
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    Object& o = objects[i];
     if (!o.active) continue;
     begin_region(s, o.pyramid_region);
-    if (o.rect.area() > 0) s.copy(o.renderer.depth_image(), o.model.depth(0), to_gpu_rect(o.rect));
+    if (o.rect.area() > 0) {
+      s.barrier(gpu::Stage::transfer, gpu::Stage::compute);
+      const layout::SelectPush push{
+          .size_id = {std::uint32_t(intrinsics.width), std::uint32_t(intrinsics.height), std::uint32_t(i + 1), 0},
+          .rect = {o.rect.x0, o.rect.y0, o.rect.x1, o.rect.y1}};
+      s.dispatch(select_object, o.select_set, push, context.grid_stride_groups(std::uint32_t(o.rect.area())));
+    }
     o.model.record(s, o.rect);
     o.icp.record_model_points(s, o.rect);
     end_region(s);
@@ -257,7 +282,6 @@ void Tracker::State::read_prepare_times() {
   for (const gpu::RegionTime& r : prepare_stream.region_times()) {
     timings.gpu_regions_ms.emplace_back(r.name, r.ms);
     for (Object& o : objects) {
-      if (r.name == o.render_region) o.estimate.gpu_times.render_ms = r.ms;
       if (r.name == o.pyramid_region) o.estimate.gpu_times.model_pyramid_ms = r.ms;
     }
   }
@@ -375,6 +399,13 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
   PyramidKernels pyramid_kernels = PyramidKernels::create(context);
   GpuPyramid captured = GpuPyramid::create(context, pyramid_kernels, cameras, options.pyramid);
   const std::size_t pixels = std::size_t(depth_camera.width) * std::size_t(depth_camera.height);
+  render::DepthRenderer renderer = render::DepthRenderer::create(
+      context, depth_camera, cameras.rays(0), {.near_m = options.sensor_min_m, .far_m = options.sensor_max_m});
+  using gpu::BindingType;
+  gpu::Pipeline select_object = gpu::Pipeline::create_compute(
+      context, {.shader = "track/select_object_depth.comp",
+                .bindings = {BindingType::storage_buffer, BindingType::storage_buffer, BindingType::storage_buffer},
+                .push_constant_bytes = sizeof(layout::SelectPush)});
   auto state = std::unique_ptr<State>(new State{
       .context = context,
       .intrinsics = depth_camera,
@@ -382,6 +413,10 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
       .options = options,
       .cameras = std::move(cameras),
       .pyramid_kernels = pyramid_kernels,
+      .renderer = std::move(renderer),
+      .rendered_depth = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::device),
+      .rendered_ids = gpu::Buffer::create(context, pixels * sizeof(std::uint32_t), gpu::BufferKind::device),
+      .select_object = std::move(select_object),
       .icp_kernels = IcpKernels::create(context),
       .captured = std::move(captured),
       .captured_upload = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::upload),
@@ -402,27 +437,26 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
   if (options.rolling_axis_o && !(options.rolling_axis_o->allFinite() && options.rolling_axis_o->norm() > 0.0)) {
     throw Error("object '" + name + "': the rolling axis must be a finite, non-zero vector");
   }
-  render::DepthRenderer renderer = render::DepthRenderer::create(
-      s.context, s.intrinsics, s.cameras.rays(0), {.near_m = s.options.sensor_min_m, .far_m = s.options.sensor_max_m});
-  renderer.add_mesh(model.positions, model.indices);
+  s.renderer.add_mesh(model.positions, model.indices);
   GpuPyramid pyramid = GpuPyramid::create(s.context, s.pyramid_kernels, s.cameras, s.options.pyramid);
   gpu::Buffer results = gpu::Buffer::create(s.context, ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(s.context, s.icp_kernels, s.cameras, pyramid, s.captured, results, 0);
+  gpu::DescriptorSet select_set = gpu::DescriptorSet::create(s.context, s.select_object);
+  select_set.bind(0, s.rendered_depth).bind(1, s.rendered_ids).bind(2, pyramid.depth(0));
   s.objects.push_back(State::Object{.name = name,
-                                    .render_region = "render " + name,
                                     .pyramid_region = "model pyramid " + name,
                                     .icp_region = "icp " + name,
                                     .options = options,
                                     .box_samples = box_samples(mesh::bounding_box(model)),
                                     .centre_o = mesh::bounding_box(model).center().cast<double>(),
                                     .radius_m = 0.5 * double(mesh::bounding_box(model).diagonal().norm()),
-                                    .renderer = std::move(renderer),
+                                    .select_set = std::move(select_set),
                                     .model = std::move(pyramid),
                                     .results = std::move(results),
                                     .icp = std::move(icp)});
   s.level_streams_recorded = false;
-  // Timestamp regions: upload, captured pyramid, and two per object.
-  s.prepare_stream = gpu::CommandStream::create(s.context, std::uint32_t(2 + 2 * s.objects.size()));
+  // Timestamp regions: upload, captured pyramid, render, and one per object.
+  s.prepare_stream = gpu::CommandStream::create(s.context, std::uint32_t(3 + s.objects.size()));
   return ObjectId(s.objects.size() - 1);
 }
 

@@ -16,6 +16,12 @@ struct PyramidPush {
   ivec4 source_rect;  // the source pixels computed this frame; others count as no depth
 };
 
+// One object's pixels of the frame's render of all objects (push constants).
+struct SelectPush {
+  uvec4 size_id;  // image width, height, the object's id in the id image, 0
+  ivec4 rect;     // the pixels written: x0, y0, x1, y1 (exclusive)
+};
+
 // Gathering a level's model pixels into the ICP's point list (push constants).
 struct CompactPush {
   uvec4 size;  // level width, height, 0, 0
@@ -44,6 +50,7 @@ struct ReducePush {
 #ifdef __cplusplus
 static_assert(sizeof(PyramidPush) == 64);
 static_assert(sizeof(CompactPush) == 32);
+static_assert(sizeof(SelectPush) == 32);
 static_assert(sizeof(IcpParams) == 208);
 static_assert(sizeof(ReducePush) == 16);
 }  // namespace vkloco::shader_layout

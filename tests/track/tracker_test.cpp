@@ -2,7 +2,10 @@
 // state on a bad start, several objects at once.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "support/gpu_fixture.hpp"
+#include "support/shapes.hpp"
 #include "support/track_scenes.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/mesh/load_model.hpp"
@@ -212,6 +215,44 @@ TEST_F(TrackerTest, TracksTheBobbinAndTheUnwinderTogether) {
   }
 }
 
+TEST_F(TrackerTest, AnObjectHiddenBehindAnotherIsMatchedWithItsVisiblePixelsOnly) {
+  // A box 4 cm in front of a larger one hides part of it: within the association gate, so
+  // the hidden part, matched, would pull the far box onto the near one.
+  const Scene scene(context());
+  const test::Shape near_box = test::make_box({0.2f, 0.2f, 0.1f}, 10), far_box = test::make_box({0.5f, 0.4f, 0.3f}, 16);
+  mesh::Mesh near_mesh, far_mesh;
+  near_mesh.positions = near_box.positions, near_mesh.indices = near_box.indices;
+  far_mesh.positions = far_box.positions, far_mesh.indices = far_box.indices;
+  const Eigen::Isometry3d far_truth = test::pose(0.05, 0.0, 1.2, 0, 15, 0);
+  const Eigen::Isometry3d near_truth = far_truth * test::pose(-0.1, 0.05, -0.15 - 0.05 - 0.04, 0, 0, 0);
+  Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
+  const ObjectId far_id = tracker.add_object(far_mesh, "far");
+  const ObjectId near_id = tracker.add_object(near_mesh, "near");
+  tracker.initialize(far_id, far_truth);
+  tracker.initialize(near_id, near_truth);
+  tracker.track(scene.capture({{&far_mesh, far_truth}, {&near_mesh, near_truth}}), 0.001);
+  // What the far box shows: its render together with the near one, against its own.
+  render::DepthRenderer renderer = render::DepthRenderer::create(context(), scene.scene().intrinsics,
+                                                                 scene.scene().cameras.rays(0), {.near_m = 0.25, .far_m = 2.88});
+  renderer.add_mesh(far_mesh.positions, far_mesh.indices);
+  renderer.add_mesh(near_mesh.positions, near_mesh.indices);
+  const std::vector<render::MeshInstance> both{{.mesh = 0, .c_T_o = far_truth, .object_id = 1},
+                                               {.mesh = 1, .c_T_o = near_truth, .object_id = 2}};
+  const std::vector<render::MeshInstance> alone{{.mesh = 0, .c_T_o = far_truth, .object_id = 1}};
+  const auto pixels_of_far = [&](std::span<const render::MeshInstance> instances) {
+    const std::vector<std::uint32_t> ids = renderer.render(instances).object_id;
+    return double(std::count(ids.begin(), ids.end(), 1u));
+  };
+  const double visible = pixels_of_far(both), silhouette = pixels_of_far(alone);
+  ASSERT_LT(visible, 0.9 * silhouette) << "the near box must hide a good part of the far one";
+  const ObjectEstimate& far = tracker.estimate(far_id);
+  // Pixels with a normal: a few fewer than those shown, along the outlines (93 %).
+  EXPECT_LE(far.model_pixels, visible);
+  EXPECT_GT(far.model_pixels, 0.9 * visible);
+  EXPECT_LT(error_between(far.c_T_o, far_truth).translation_m, 0.5e-3);
+  EXPECT_LT(error_between(tracker.estimate(near_id).c_T_o, near_truth).translation_m, 0.5e-3);
+}
+
 TEST_F(TrackerTest, KeepsTheBobbinsAxleHorizontalGivenGravity) {
   const Scene scene(context());
   const mesh::Mesh bobbin = load("bobbin.glb");
@@ -261,17 +302,16 @@ TEST_F(TrackerTest, ReportsEachObjectsGpuStageTimesOnlyWhenAsked) {
     for (const ObjectId id : {b, u}) {
       const ObjectEstimate::GpuTimes& t = tracker.estimate(id).gpu_times;
       if (stage_times) {
-        EXPECT_GT(t.render_ms, 0.0);
         EXPECT_GT(t.model_pyramid_ms, 0.0);
         EXPECT_GT(t.icp_ms, 0.0);
       } else {
-        EXPECT_EQ(t.render_ms + t.model_pyramid_ms + t.icp_ms, 0.0);
+        EXPECT_EQ(t.model_pyramid_ms + t.icp_ms, 0.0);
       }
     }
     std::vector<std::string> names;
     for (const auto& [name, ms] : timings.gpu_regions_ms) names.push_back(name);
-    const std::vector<std::string> expected{"upload", "captured pyramid", "render bobbin", "render unwinder",
-                                            "model pyramid bobbin", "model pyramid unwinder"};
+    const std::vector<std::string> expected{"upload", "captured pyramid", "render", "model pyramid bobbin",
+                                            "model pyramid unwinder"};
     EXPECT_EQ(names, stage_times ? expected : std::vector<std::string>{});
   }
 }

@@ -147,6 +147,14 @@ io::ColorImage overlay(const io::DepthImage& depth, double depth_scale, const re
   return out;
 }
 
+// The GPU time of the frame's render, one pass for all objects (with --stage-times).
+double frame_render_ms(const track::FrameTimings& timings) {
+  for (const auto& [name, ms] : timings.gpu_regions_ms) {
+    if (name == "render") return ms;
+  }
+  return 0.0;
+}
+
 std::string quality_header(bool stage_times, bool with_truth) {
   return std::string("frame,timestamp,object,state,model_pixels,inliers,inlier_ratio,rms_mm,constraint,iterations,frame_ms,"
                      "robust_scale_mm") +
@@ -221,7 +229,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
                     1000.0 * e.robust_scale_m);
       quality += line;
       if (o.stage_times) {
-        std::snprintf(line, sizeof line, ",%.3f,%.3f,%.3f", e.gpu_times.render_ms, e.gpu_times.model_pyramid_ms,
+        std::snprintf(line, sizeof line, ",%.3f,%.3f,%.3f", frame_render_ms(timings), e.gpu_times.model_pyramid_ms,
                       e.gpu_times.icp_ms);
         quality += line;
       }

@@ -87,9 +87,9 @@ struct ObjectEstimate {
   // This object's GPU time in the last frame, from timestamps, with
   // TrackerOptions::gpu_stage_times only (zero otherwise; on lavapipe they are CPU times
   // and can be wrong: reference/lavapipe.md, pitfall 6).
+  // (The render is one pass for all objects: FrameTimings::gpu_regions_ms, "render".)
   struct GpuTimes {
-    double render_ms = 0.0;
-    double model_pyramid_ms = 0.0;  // the copy of its render, its pyramid, its point lists
+    double model_pyramid_ms = 0.0;  // its pixels of the render, its pyramid, its point lists
     double icp_ms = 0.0;            // every ICP step and the final evaluation
   } gpu_times;
 };
@@ -100,9 +100,9 @@ struct FrameTimings {
   double total_ms = 0.0;
   int submissions = 0;
   // With TrackerOptions::gpu_stage_times, GPU timestamps of the preparing submission's
-  // regions: upload, captured pyramid, and per object "render <name>" and "model pyramid
-  // <name>" (on lavapipe they are CPU times and can be wrong: reference/lavapipe.md,
-  // pitfall 6).
+  // regions: upload, captured pyramid, render (all objects in one pass, with the
+  // download of its depth and ids), and per object "model pyramid <name>" (on lavapipe
+  // they are CPU times and can be wrong: reference/lavapipe.md, pitfall 6).
   std::vector<std::pair<std::string, double>> gpu_regions_ms;
 };
 
