@@ -337,7 +337,9 @@ void Tracker::State::run_level(int level, int iterations) {
       }
       o.last_step_m = step_motion_m(*xi, centre_c(o), o.radius_m);
       o.T = se3_exp(*xi) * o.T;
-      if (xi->head<3>().norm() < options.stop_translation_m && xi->tail<3>().norm() < options.stop_rotation_rad) {
+      const double level_scale = std::ldexp(1.0, level);
+      if (xi->head<3>().norm() < level_scale * options.stop_translation_m &&
+          xi->tail<3>().norm() < level_scale * options.stop_rotation_rad) {
         moving[i] = false;
       }
     }

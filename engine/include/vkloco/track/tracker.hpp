@@ -29,9 +29,12 @@ struct TrackerOptions {
   std::vector<int> iterations_coarse_to_fine{10, 5, 4};
   IcpOptions icp;
   PyramidOptions pyramid;
-  // A level stops early once a step moves less than both of these. 0.1 mm and 0.006 deg
-  // lie well below what the noisy frames allow (0.3-0.7 mm RMSE on 300 synthetic frames,
-  // unchanged against 1e-5), and stopping there ran 20 % fewer steps.
+  // A level stops early once a step moves less than both of these, times 2^level (1 at
+  // the finest level): a coarser level only has to bring the pose within the next one's
+  // reach. 0.1 mm and 0.006 deg lie well below what the noisy frames allow (0.3-0.7 mm
+  // RMSE on 300 synthetic frames, unchanged against 1e-5), and stopping there ran 20 %
+  // fewer steps; scaled by level, the data-driven robust scale's steps fell from 11.3 to
+  // 8.7 per frame on 12 noisy frames of the bobbin at the same accuracy.
   double stop_translation_m = 1e-4;
   double stop_rotation_rad = 1e-4;
   // Render each object at the pose its last two frames predict (constant velocity in the
