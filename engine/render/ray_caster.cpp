@@ -4,6 +4,7 @@
 #include <array>
 #include <limits>
 #include <numeric>
+#include <thread>
 
 #include "vkloco/error.hpp"
 
@@ -156,17 +157,10 @@ std::vector<Triangle> posed_triangles(std::span<const TriangleMesh> meshes,
   return triangles;
 }
 
-}  // namespace
-
-DepthFrame ray_cast(const camera::RayTable& rays, std::span<const TriangleMesh> meshes,
-                    std::span<const MeshInstance> instances, const DepthRenderOptions& options) {
-  const Bvh bvh(posed_triangles(meshes, instances));
-  DepthFrame frame;
-  frame.width = rays.width();
-  frame.height = rays.height();
-  frame.depth_m.assign(std::size_t(frame.width) * std::size_t(frame.height), 0.0f);
-  frame.object_id.assign(frame.depth_m.size(), 0u);
-  for (int v = 0; v < frame.height; ++v) {
+// Casts rows [first_row, end_row) of `frame` (sized by the caller).
+void cast_rows(const Bvh& bvh, const camera::RayTable& rays, const DepthRenderOptions& options, int first_row,
+               int end_row, DepthFrame& frame) {
+  for (int v = first_row; v < end_row; ++v) {
     for (int u = 0; u < frame.width; ++u) {
       const auto ray = rays.ray(u, v);
       if (!ray) continue;
@@ -176,6 +170,26 @@ DepthFrame ray_cast(const camera::RayTable& rays, std::span<const TriangleMesh> 
       frame.object_id[i] = id;
     }
   }
+}
+
+}  // namespace
+
+DepthFrame ray_cast(const camera::RayTable& rays, std::span<const TriangleMesh> meshes,
+                    std::span<const MeshInstance> instances, const DepthRenderOptions& options, unsigned threads) {
+  if (threads < 1) throw Error("the ray-caster needs at least one thread, got 0");
+  const Bvh bvh(posed_triangles(meshes, instances));
+  DepthFrame frame;
+  frame.width = rays.width();
+  frame.height = rays.height();
+  frame.depth_m.assign(std::size_t(frame.width) * std::size_t(frame.height), 0.0f);
+  frame.object_id.assign(frame.depth_m.size(), 0u);
+  const auto band_start = [&](unsigned band) { return int(std::int64_t(frame.height) * band / threads); };
+  std::vector<std::jthread> workers;
+  for (unsigned band = 1; band < threads; ++band) {
+    workers.emplace_back([&, band] { cast_rows(bvh, rays, options, band_start(band), band_start(band + 1), frame); });
+  }
+  cast_rows(bvh, rays, options, 0, band_start(1), frame);
+  workers.clear();  // joins them: the frame is complete before it is returned
   return frame;
 }
 

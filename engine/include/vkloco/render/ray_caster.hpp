@@ -17,8 +17,11 @@ struct TriangleMesh {
 };
 
 // Depth (metres along z) and object id per pixel, as DepthRenderer would render
-// `instances`, whose `mesh` index `meshes`. Throws vkloco::Error for a bad mesh index.
+// `instances`, whose `mesh` index `meshes`. The rows are cast in `threads` (>= 1) bands of
+// consecutive rows; each pixel depends on its own ray only, so the image is bit-identical
+// for any thread count. Throws vkloco::Error for a bad mesh index or no thread.
 DepthFrame ray_cast(const camera::RayTable& rays, std::span<const TriangleMesh> meshes,
-                    std::span<const MeshInstance> instances, const DepthRenderOptions& options = {});
+                    std::span<const MeshInstance> instances, const DepthRenderOptions& options = {},
+                    unsigned threads = 1);
 
 }  // namespace vkloco::render
