@@ -77,6 +77,17 @@ TEST(Assets, FuselageIsAnOpenEndedShellTallEnoughToWalkInto) {
   }
 }
 
+TEST(Assets, BlocksAreFiveBoxesOnA30By24cmPlate) {
+  const Model blocks = load_model(asset("blocks.glb"));
+  expect_box(bounding_box(mesh_named(blocks, "plate")), {-0.15f, -0.12f, 0.0f}, {0.15f, 0.12f, 0.02f}, 1e-6f);
+  expect_box(bounding_box(blocks), {-0.15f, -0.12f, 0.0f}, {0.15f, 0.12f, 0.16f}, 1e-6f);
+  EXPECT_EQ(triangle_count(mesh_named(blocks, "blocks")), 5u * 12u) << "five boxes of two triangles per face";
+  // Piecewise planar and axis-aligned: every face normal is a coordinate axis.
+  for (const Mesh& mesh : blocks.meshes) {
+    for (const Eigen::Vector3f& n : mesh.normals) EXPECT_NEAR(n.cwiseAbs().maxCoeff(), 1.0f, 1e-6f) << mesh.name;
+  }
+}
+
 TEST(Assets, LabSceneIsTexturedThroughout) {
   const Model lab = load_model(asset("lab.glb"));
   expect_box(bounding_box(mesh_named(lab, "floor")), {-6, -5, -0.05f}, {6, 5, 0}, kMillimetre);
@@ -91,9 +102,10 @@ TEST(Assets, LabSceneIsTexturedThroughout) {
 }
 
 TEST(Assets, EveryModelIsASmallGlb) {
-  for (const char* name : {"bobbin.glb", "bobbin_draco.glb", "unwinder.glb", "wheelbarrow.glb", "fuselage.glb", "lab.glb"}) {
+  for (const char* name :
+       {"bobbin.glb", "bobbin_draco.glb", "unwinder.glb", "wheelbarrow.glb", "fuselage.glb", "lab.glb", "blocks.glb"}) {
     EXPECT_LT(std::filesystem::file_size(asset(name)), 2u << 20) << name;
-    EXPECT_GT(triangle_count(load_model(asset(name))), 100u) << name;
+    EXPECT_GT(triangle_count(load_model(asset(name))), 60u) << name;
   }
 }
 

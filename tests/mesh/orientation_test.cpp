@@ -49,7 +49,7 @@ TEST(Closure, ASheetIsOpen) {
 }
 
 TEST(Closure, TheTrackedAssetsAreClosedOutward) {
-  for (const char* name : {"bobbin", "unwinder", "wheelbarrow", "fuselage"}) {
+  for (const char* name : {"bobbin", "unwinder", "wheelbarrow", "fuselage", "blocks"}) {
     SCOPED_TRACE(name);
     const Model model = load_model(std::string(VKLOCO_ASSETS_DIR) + "/models/" + name + ".glb");
     EXPECT_EQ(closure_of(merge_meshes(model)), Closure::closed_outward);

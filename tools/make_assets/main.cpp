@@ -30,6 +30,7 @@ int make_assets(const std::filesystem::path& out, const vkloco::assets::BobbinOp
   write_asset(out, "unwinder.glb", vkloco::assets::make_unwinder());
   write_asset(out, "wheelbarrow.glb", vkloco::assets::make_wheelbarrow());
   write_asset(out, "fuselage.glb", vkloco::assets::make_fuselage());
+  write_asset(out, "blocks.glb", vkloco::assets::make_blocks());
   write_asset(out, "lab.glb", vkloco::assets::make_lab_scene());
   return 0;
 }

@@ -26,6 +26,11 @@ mesh::Model make_wheelbarrow();
 // of the open end, x into the shell, z up.
 mesh::Model make_fuselage();
 
+// A piecewise-planar test object, 30 x 24 x 16 cm: five boxes of four sizes on a base
+// plate. Frame: origin at the centre of the plate's bottom face, x along its 30 cm side,
+// z up.
+mesh::Model make_blocks();
+
 // A 12 x 10 m laboratory with textured floor, walls, posters, pillars and shelves. Frame:
 // origin at the centre of the floor, x along the long walls, z up.
 mesh::Model make_lab_scene();
