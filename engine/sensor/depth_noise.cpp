@@ -57,6 +57,15 @@ std::uint16_t quantize(double depth_m, double depth_scale) {
 
 }  // namespace
 
+DepthNoiseOptions noise_free(const DepthNoiseOptions& range) {
+  DepthNoiseOptions options = range;
+  options.sigma_at_1m_m = 0.0;
+  options.dropout_probability = 0.0;
+  options.mixed_pixel_probability = 0.0;
+  options.edge_dropout_probability = 0.0;
+  return options;
+}
+
 void validate(const DepthNoiseOptions& o) {
   require(o.min_depth_m >= 0.0 && std::isfinite(o.min_depth_m), "min_depth_m", o.min_depth_m, ">= 0");
   require(o.max_depth_m > o.min_depth_m && std::isfinite(o.max_depth_m), "max_depth_m", o.max_depth_m,

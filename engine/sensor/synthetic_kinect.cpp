@@ -1,17 +1,30 @@
 #include "vkloco/sensor/synthetic_kinect.hpp"
 
+#include <algorithm>
+#include <thread>
+
 #include "vkloco/camera/ray_table.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/gpu/buffer.hpp"
 #include "vkloco/gpu/command_stream.hpp"
 #include "vkloco/render/depth_renderer.hpp"
+#include "vkloco/render/ray_caster.hpp"
 
 namespace vkloco::sensor {
 namespace {
 
-// The depth renderer draws one mesh per instance; a model's meshes share its pose.
-struct DepthModel {
-  std::vector<std::uint32_t> meshes;
+// What one model handle holds: the depth renderer's meshes (one per mesh of the model,
+// sharing its pose) for the gpu_render source, its colour model, and its exact surface
+// as one mesh for the ray_cast source.
+struct SensorModel {
+  std::vector<std::uint32_t> depth_meshes;
+  std::uint32_t color_model = 0;
+  mesh::Mesh exact;
+};
+
+struct GpuDepth {
+  render::DepthRenderer renderer;
+  gpu::Buffer readback;
 };
 
 struct ColorCamera {
@@ -21,6 +34,16 @@ struct ColorCamera {
 };
 
 std::size_t pixel_count(const camera::Intrinsics& in) { return std::size_t(in.width) * std::size_t(in.height); }
+
+std::optional<GpuDepth> make_gpu_depth(const gpu::Context& context, const camera::Calibration& calibration,
+                                       const camera::RayTable& rays, const SensorOptions& options,
+                                       const render::DepthRenderOptions& depth_range) {
+  if (options.depth_source != DepthSource::gpu_render) return std::nullopt;
+  return GpuDepth{
+      .renderer = render::DepthRenderer::create(context, calibration.depth, rays, depth_range),
+      .readback = gpu::Buffer::create(context, pixel_count(calibration.depth) * sizeof(float),
+                                      gpu::BufferKind::readback)};
+}
 
 std::optional<ColorCamera> make_color_camera(const gpu::Context& context, const camera::Calibration& calibration,
                                              const SensorOptions& options) {
@@ -35,18 +58,51 @@ std::optional<ColorCamera> make_color_camera(const gpu::Context& context, const 
       .readback = gpu::Buffer::create(context, pixel_count(*calibration.color) * 4, gpu::BufferKind::readback)};
 }
 
+unsigned ray_cast_threads(const SensorOptions& options) {
+  if (options.ray_cast_threads > 0) return options.ray_cast_threads;
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+// A placement in the depth camera.
+struct PosedModel {
+  std::uint32_t handle = 0;
+  Eigen::Isometry3d c_T_o;
+};
+
+// The placements in the depth camera; their object ids count from 1 in scene order.
+std::vector<PosedModel> posed_models(std::span<const Placement> scene, std::size_t model_count,
+                                     const Eigen::Isometry3d& c_T_w) {
+  std::vector<PosedModel> posed;
+  for (const Placement& placement : scene) {
+    if (placement.model >= model_count) {
+      throw Error("model handle " + std::to_string(placement.model) + " was not added to the sensor");
+    }
+    posed.push_back({placement.model, c_T_w * placement.w_T_o});
+  }
+  return posed;
+}
+
+bool has_triangles(const mesh::Model& model) {
+  return std::any_of(model.meshes.begin(), model.meshes.end(), [](const mesh::Mesh& m) { return !m.indices.empty(); });
+}
+
 }  // namespace
 
 struct SyntheticKinect::State {
   camera::Calibration calibration;
   SensorOptions options;
   camera::RayTable rays;
-  render::DepthRenderer depth;
-  gpu::Buffer depth_readback;
+  render::DepthRenderOptions depth_range;
+  std::optional<GpuDepth> gpu_depth;
   std::optional<ColorCamera> color;
   gpu::CommandStream stream;
-  std::vector<DepthModel> models;
-  std::vector<std::uint32_t> color_models;
+  std::vector<SensorModel> models;
+
+  // Records the depth render (gpu_render source) and the colour render of one frame,
+  // with their copies to the readback buffers.
+  void record_gpu_frame(std::span<const PosedModel> posed, const Eigen::Isometry3d& c_T_w);
+  // The exact depth of the ray_cast source.
+  std::vector<float> ray_cast_depth(std::span<const PosedModel> posed) const;
 };
 
 SyntheticKinect::SyntheticKinect(std::unique_ptr<State> state) : state_(std::move(state)) {}
@@ -63,64 +119,69 @@ SyntheticKinect SyntheticKinect::create(const gpu::Context& context, const camer
   // as it does in the real sensor.
   const render::DepthRenderOptions depth_range{.near_m = std::max(0.01, 0.5 * options.noise.min_depth_m),
                                                .far_m = 1.5 * options.noise.max_depth_m + 0.5};
-  render::DepthRenderer depth = render::DepthRenderer::create(context, calibration.depth, rays, depth_range);
+  std::optional<GpuDepth> gpu_depth = make_gpu_depth(context, calibration, rays, options, depth_range);
   auto state = std::make_unique<State>(State{
       .calibration = calibration,
       .options = options,
       .rays = std::move(rays),
-      .depth = std::move(depth),
-      .depth_readback = gpu::Buffer::create(context, pixel_count(calibration.depth) * sizeof(float),
-                                            gpu::BufferKind::readback),
+      .depth_range = depth_range,
+      .gpu_depth = std::move(gpu_depth),
       .color = make_color_camera(context, calibration, options),
       .stream = gpu::CommandStream::create(context, 0)});
   return SyntheticKinect(std::move(state));
 }
 
-std::uint32_t SyntheticKinect::add_model(const mesh::Model& model) {
+std::uint32_t SyntheticKinect::add_model(const mesh::Model& model) { return add_model(model, model); }
+
+std::uint32_t SyntheticKinect::add_model(const mesh::Model& rendered, const mesh::Model& exact) {
   State& s = *state_;
-  DepthModel depth_model;
-  for (const mesh::Mesh& m : model.meshes) {
-    if (m.indices.empty()) continue;
-    depth_model.meshes.push_back(s.depth.add_mesh(m.positions, m.indices));
+  if (!has_triangles(rendered) || !has_triangles(exact)) {
+    throw Error("a sensor scene model needs at least one mesh with triangles");
   }
-  if (depth_model.meshes.empty()) throw Error("a sensor scene model needs at least one mesh with triangles");
-  s.models.push_back(std::move(depth_model));
-  if (s.color) s.color_models.push_back(s.color->renderer.add_model(model));
+  SensorModel model;
+  if (s.gpu_depth) {
+    for (const mesh::Mesh& m : rendered.meshes) {
+      if (!m.indices.empty()) model.depth_meshes.push_back(s.gpu_depth->renderer.add_mesh(m.positions, m.indices));
+    }
+  }
+  if (s.options.depth_source == DepthSource::ray_cast) {
+    model.exact = mesh::merge_meshes(exact);
+    mesh::check_mesh(model.exact, "the exact surface of a sensor scene model");
+  }
+  if (s.color) model.color_model = s.color->renderer.add_model(rendered);
+  s.models.push_back(std::move(model));
   return static_cast<std::uint32_t>(s.models.size() - 1);
+}
+
+std::vector<float> SyntheticKinect::State::ray_cast_depth(std::span<const PosedModel> posed) const {
+  std::vector<render::TriangleMesh> meshes;
+  for (const SensorModel& model : models) meshes.push_back({model.exact.positions, model.exact.indices});
+  std::vector<render::MeshInstance> instances;
+  for (std::size_t p = 0; p < posed.size(); ++p) {
+    instances.push_back({.mesh = posed[p].handle, .c_T_o = posed[p].c_T_o, .object_id = std::uint32_t(p + 1)});
+  }
+  return render::ray_cast(rays, meshes, instances, depth_range, ray_cast_threads(options)).depth_m;
 }
 
 SensorFrame SyntheticKinect::capture(std::uint64_t index, const Eigen::Isometry3d& w_T_c,
                                      std::span<const Placement> scene) {
   State& s = *state_;
   const Eigen::Isometry3d c_T_w = w_T_c.inverse();
+  const auto posed = posed_models(scene, s.models.size(), c_T_w);
   SensorFrame frame{.index = index, .w_T_c = w_T_c};
-  std::vector<render::MeshInstance> depth_instances;
-  std::vector<ColorInstance> color_instances;
   for (std::size_t p = 0; p < scene.size(); ++p) {
-    const Placement& placement = scene[p];
-    if (placement.model >= s.models.size()) {
-      throw Error("model handle " + std::to_string(placement.model) + " was not added to the sensor");
-    }
-    const Eigen::Isometry3d c_T_o = c_T_w * placement.w_T_o;
-    for (std::uint32_t mesh : s.models[placement.model].meshes) {
-      depth_instances.push_back({.mesh = mesh, .c_T_o = c_T_o, .object_id = std::uint32_t(p + 1)});
-    }
-    if (s.color) color_instances.push_back({s.color_models[placement.model], s.color->color_T_depth * c_T_o});
-    if (!placement.name.empty()) frame.objects.push_back({placement.name, c_T_o});
+    if (!scene[p].name.empty()) frame.objects.push_back({scene[p].name, posed[p].c_T_o});
   }
-  s.stream.begin();
-  s.depth.record(s.stream, depth_instances);
-  if (s.color) {
-    const Eigen::Vector3d light_c = (s.color->color_T_depth.linear() * c_T_w.linear() * s.options.light_w).normalized();
-    s.color->renderer.record(s.stream, color_instances, light_c);
+  if (s.gpu_depth || s.color) {
+    s.record_gpu_frame(posed, c_T_w);
+    s.stream.submit_and_wait();
   }
-  s.stream.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
-  s.stream.copy(s.depth.depth_image(), s.depth_readback);
-  if (s.color) s.stream.copy(s.color->renderer.image(), s.color->readback);
-  s.stream.submit_and_wait();
-
-  frame.exact_depth_m.resize(pixel_count(s.calibration.depth));
-  s.depth_readback.download_span(std::span(frame.exact_depth_m));
+  if (s.gpu_depth) {
+    frame.exact_depth_m.resize(pixel_count(s.calibration.depth));
+    s.gpu_depth->readback.download_span(std::span(frame.exact_depth_m));
+  } else {
+    frame.exact_depth_m = s.ray_cast_depth(posed);
+  }
   frame.depth = {.width = s.calibration.depth.width, .height = s.calibration.depth.height,
                  .pixels = measure_depth({.exact_depth_m = frame.exact_depth_m, .seed = s.options.seed, .frame = index},
                                          s.rays, s.options.noise, s.calibration.depth_scale)};
@@ -131,6 +192,27 @@ SensorFrame SyntheticKinect::capture(std::uint64_t index, const Eigen::Isometry3
     frame.rgb = ColorRenderer::to_rgb(rgba, in.width, in.height);
   }
   return frame;
+}
+
+void SyntheticKinect::State::record_gpu_frame(std::span<const PosedModel> posed, const Eigen::Isometry3d& c_T_w) {
+  std::vector<render::MeshInstance> depth_instances;
+  std::vector<ColorInstance> color_instances;
+  for (std::size_t p = 0; p < posed.size(); ++p) {
+    const SensorModel& model = models[posed[p].handle];
+    for (std::uint32_t mesh : model.depth_meshes) {
+      depth_instances.push_back({.mesh = mesh, .c_T_o = posed[p].c_T_o, .object_id = std::uint32_t(p + 1)});
+    }
+    if (color) color_instances.push_back({model.color_model, color->color_T_depth * posed[p].c_T_o});
+  }
+  stream.begin();
+  if (gpu_depth) gpu_depth->renderer.record(stream, depth_instances);
+  if (color) {
+    const Eigen::Vector3d light_c = (color->color_T_depth.linear() * c_T_w.linear() * options.light_w).normalized();
+    color->renderer.record(stream, color_instances, light_c);
+  }
+  stream.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
+  if (gpu_depth) stream.copy(gpu_depth->renderer.depth_image(), gpu_depth->readback);
+  if (color) stream.copy(color->renderer.image(), color->readback);
 }
 
 const camera::Calibration& SyntheticKinect::calibration() const { return state_->calibration; }

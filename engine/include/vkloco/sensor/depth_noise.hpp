@@ -33,6 +33,11 @@ struct DepthNoiseOptions {
   double edge_dropout_probability = 0.5;
 };
 
+// The exact depth within the working range of `range` (its min_depth_m and max_depth_m):
+// no random error, no dropouts, no mixed or dropped edge pixels. Only the uint16
+// quantization to depth_scale remains.
+DepthNoiseOptions noise_free(const DepthNoiseOptions& range = {});
+
 // Throws vkloco::Error naming the option when a value is out of its range (negative
 // sigma, probabilities outside [0, 1], min_depth_m >= max_depth_m, ...).
 void validate(const DepthNoiseOptions& options);

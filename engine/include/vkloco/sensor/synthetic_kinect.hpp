@@ -4,6 +4,13 @@
 // through its colour camera (own intrinsics, distortion, extrinsic color_T_depth). Every
 // frame carries its ground truth: the camera in the world and each named object in the
 // depth camera. Frames are a pure function of (seed, frame index, poses).
+//
+// Depth comes from one of two sources. The GPU render is the tracker's own renderer
+// (per-vertex distortion, so models must be subdivided for the lens): fast, but a bias
+// shared by the renderer and the tracker cancels in any accuracy measured on it. The CPU
+// ray-cast intersects every pixel's exact ray (camera::RayTable, the unprojection of the
+// calibration's model) with the models as they are, unsubdivided: slower, and independent
+// of the tracker's rendering.
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -22,10 +29,20 @@
 
 namespace vkloco::sensor {
 
+enum class DepthSource {
+  gpu_render,  // render::DepthRenderer of the models given for rendering
+  ray_cast,    // render::ray_cast of the exact models, on the CPU
+};
+
 struct SensorOptions {
   DepthNoiseOptions noise;
   std::uint64_t seed = 0;
-  // Render the colour camera; needs the calibration's color and color_T_depth.
+  DepthSource depth_source = DepthSource::gpu_render;
+  // CPU threads of the ray-cast source, 0: one per hardware thread. Any count gives the
+  // same bytes.
+  unsigned ray_cast_threads = 0;
+  // Render the colour camera; needs the calibration's color and color_T_depth. Colour is
+  // always the GPU render of the models given for rendering, whatever the depth source.
   bool color = true;
   ColorRenderOptions color_render;
   // Direction towards the scene's distant light in the world (z up: from above).
@@ -49,7 +66,7 @@ struct SensorFrame {
   std::uint64_t index = 0;
   io::DepthImage depth;               // measured, units of the calibration's depth_scale
   std::optional<io::ColorImage> rgb;  // RGB8 of the colour camera
-  std::vector<float> exact_depth_m;   // the noiseless render, metres along z, 0 = nothing
+  std::vector<float> exact_depth_m;   // the noiseless depth source, metres along z, 0 = nothing
   Eigen::Isometry3d w_T_c;            // depth camera in world
   std::vector<ObjectTruth> objects;
 };
@@ -61,12 +78,16 @@ class SyntheticKinect {
   static SyntheticKinect create(const gpu::Context& context, const camera::Calibration& calibration,
                                 const SensorOptions& options = {});
 
-  // Uploads a model (all its meshes, for depth and colour) and returns its handle;
-  // vkloco::Error for an invalid model.
+  // Adds a model (all its meshes, for depth and colour) and returns its handle;
+  // vkloco::Error for an invalid model. Both depth sources use `model` as it is.
   std::uint32_t add_model(const mesh::Model& model);
+  // The same, with two forms of one surface: `rendered` (subdivided for the lens) is what
+  // the GPU draws, the depth of the gpu_render source and the colour; `exact` (e.g. as
+  // loaded from its file) is what the ray_cast source's rays hit.
+  std::uint32_t add_model(const mesh::Model& rendered, const mesh::Model& exact);
 
-  // Renders frame `index` with the depth camera at w_T_c; the same index, poses and seed
-  // always give the same bytes.
+  // Renders (or ray-casts) frame `index` with the depth camera at w_T_c; the same index,
+  // poses and seed always give the same bytes.
   SensorFrame capture(std::uint64_t index, const Eigen::Isometry3d& w_T_c,
                       std::span<const Placement> scene);
 
