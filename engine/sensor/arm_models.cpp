@@ -1,25 +1,11 @@
 #include "arm_models.hpp"
 
-#include <array>
-
 #include <Eigen/Geometry>
+
+#include "box_mesh.hpp"
 
 namespace vkloco::sensor {
 namespace {
-
-// A box centred at `centre` with its axes the columns of `axes` scaled by `half`.
-void add_box(mesh::Mesh& m, const Eigen::Vector3d& centre, const Eigen::Matrix3d& axes,
-             const Eigen::Vector3d& half) {
-  const auto base = static_cast<std::uint32_t>(m.positions.size());
-  for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d s((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1);
-    m.positions.push_back((centre + axes * s.cwiseProduct(half)).cast<float>());
-  }
-  // Counter-clockwise from outside for a right-handed `axes`.
-  constexpr std::array<std::uint32_t, 36> faces{0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
-                                                2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
-  for (std::uint32_t f : faces) m.indices.push_back(base + f);
-}
 
 // A square bar from a to b.
 void add_bar(mesh::Mesh& m, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double thickness) {

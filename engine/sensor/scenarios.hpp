@@ -18,14 +18,17 @@ namespace vkloco::sensor {
 inline constexpr double kSceneMaxEdgeM = 0.4;
 inline constexpr double kObjectMaxEdgeM = 0.06;
 
-// A model file of the models folder, subdivided to max_edge_m.
-mesh::Model load_scene_model(const std::filesystem::path& models_folder, const std::string& file,
-                             double max_edge_m);
+// A model file of the models folder, as loaded (original) and subdivided to max_edge_m.
+ScenarioModel load_scene_model(const std::filesystem::path& models_folder, const std::string& name,
+                               double max_edge_m, bool ground_truth = false);
+// A model made in code (arms, boxes), subdivided to max_edge_m; 0 keeps it as it is.
+ScenarioModel procedural_scene_model(const std::string& name, const mesh::Model& model, double max_edge_m);
 
 Scenario make_lab_walk(const std::filesystem::path& models_folder);
 Scenario make_unwinder_orbit(const std::filesystem::path& models_folder);
 Scenario make_fuselage_walkin(const std::filesystem::path& models_folder);
 Scenario make_bobbin_handheld(const std::filesystem::path& models_folder);
 Scenario make_bobbin_robot(const std::filesystem::path& models_folder);
+Scenario make_blocks_approach(const std::filesystem::path& models_folder);
 
 }  // namespace vkloco::sensor

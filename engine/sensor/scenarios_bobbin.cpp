@@ -31,9 +31,9 @@ Eigen::Isometry3d head_camera(const Eigen::Isometry3d& w_T_heading, const Head& 
 
 std::vector<ScenarioModel> bobbin_scene(const std::filesystem::path& models_folder, const ArmOptions& arms) {
   std::vector<ScenarioModel> models;
-  models.push_back({"lab", load_scene_model(models_folder, "lab.glb", kSceneMaxEdgeM)});
-  models.push_back({"bobbin", load_scene_model(models_folder, "bobbin.glb", kObjectMaxEdgeM), true});
-  models.push_back({"arms", make_arms(arms)});
+  models.push_back(load_scene_model(models_folder, "lab", kSceneMaxEdgeM));
+  models.push_back(load_scene_model(models_folder, "bobbin", kObjectMaxEdgeM, true));
+  models.push_back(procedural_scene_model("arms", make_arms(arms), 0.0));
   return models;
 }
 

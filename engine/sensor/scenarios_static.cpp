@@ -21,8 +21,8 @@ Eigen::Isometry3d lab_T_unwinder() { return yawed({4.6, 0.0, 0.0}, kPi); }
 
 Scenario make_lab_walk(const std::filesystem::path& models_folder) {
   Scenario s{.name = "lab-walk"};
-  s.models.push_back({"lab", load_scene_model(models_folder, "lab.glb", kSceneMaxEdgeM)});
-  s.models.push_back({"unwinder", load_scene_model(models_folder, "unwinder.glb", kObjectMaxEdgeM), true});
+  s.models.push_back(load_scene_model(models_folder, "lab", kSceneMaxEdgeM));
+  s.models.push_back(load_scene_model(models_folder, "unwinder", kObjectMaxEdgeM, true));
   // An ellipse of 3 x 2 m between the pillars at about 0.5 m/s (1.7 cm per frame), the
   // camera at head height looking ahead and outwards, at the walls, shelves and machine.
   s.poses_at = [](double t) {
@@ -38,8 +38,8 @@ Scenario make_lab_walk(const std::filesystem::path& models_folder) {
 
 Scenario make_unwinder_orbit(const std::filesystem::path& models_folder) {
   Scenario s{.name = "unwinder-orbit"};
-  s.models.push_back({"lab", load_scene_model(models_folder, "lab.glb", kSceneMaxEdgeM)});
-  s.models.push_back({"unwinder", load_scene_model(models_folder, "unwinder.glb", kObjectMaxEdgeM), true});
+  s.models.push_back(load_scene_model(models_folder, "lab", kSceneMaxEdgeM));
+  s.models.push_back(load_scene_model(models_folder, "unwinder", kObjectMaxEdgeM, true));
   // 1.8 m around the slot's centre (x = -0.25 m) at 0.4 m/s, height swinging 1.1-1.5 m,
   // always looking at the slot.
   s.poses_at = [](double t) {
@@ -55,8 +55,8 @@ Scenario make_unwinder_orbit(const std::filesystem::path& models_folder) {
 
 Scenario make_fuselage_walkin(const std::filesystem::path& models_folder) {
   Scenario s{.name = "fuselage-walkin"};
-  s.models.push_back({"lab", load_scene_model(models_folder, "lab.glb", kSceneMaxEdgeM)});
-  s.models.push_back({"fuselage", load_scene_model(models_folder, "fuselage.glb", kObjectMaxEdgeM), true});
+  s.models.push_back(load_scene_model(models_folder, "lab", kSceneMaxEdgeM));
+  s.models.push_back(load_scene_model(models_folder, "fuselage", kObjectMaxEdgeM, true));
   // The fuselage's open end at x = -3.5 m of the lab, between the pillars (|y| >= 2.3 m).
   const Eigen::Isometry3d lab_T_fuselage = yawed({-3.5, 0.0, 0.0}, 0.0);
   // From 2 m before the entrance 6 m in and back out (x = -5.5 .. 2.5 m, at most

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "vkloco/error.hpp"
+#include "vkloco/mesh/load_model.hpp"
 #include "vkloco/sensor/scenario.hpp"
 
 namespace vkloco::sensor {
@@ -51,6 +52,35 @@ INSTANTIATE_TEST_SUITE_P(Scenario, EveryScenario, ::testing::ValuesIn(scenario_n
                            std::replace(name.begin(), name.end(), '-', '_');
                            return name;
                          });
+
+TEST(Scenario, BlocksApproachFrom60To40cmInFrontOfTheCamera) {
+  const Scenario s = make_scenario("blocks-approach", kModels);
+  ASSERT_EQ(s.models.size(), 3u);
+  ASSERT_EQ(s.models[1].name, "blocks");
+  EXPECT_TRUE(s.models[1].ground_truth);
+  const auto distance_m = [&](double t) {
+    const ScenarioPoses poses = s.poses_at(t);
+    const Eigen::Vector3d centre_c = poses.w_T_c.inverse() * poses.w_T_o[1] * Eigen::Vector3d(0, 0, 0.06);
+    EXPECT_GT(centre_c.z(), 0.3) << "t " << t;
+    EXPECT_LT(std::hypot(centre_c.x(), centre_c.y()), 0.05 * centre_c.z()) << "near the image centre at t " << t;
+    return centre_c.norm();
+  };
+  EXPECT_NEAR(distance_m(0.0), 0.6, 1e-9);
+  EXPECT_NEAR(distance_m(4.0), 0.4, 1e-9);  // frame 120
+  for (int frame = 0; frame < 1800; frame += 7) {
+    EXPECT_GE(distance_m(frame / 30.0), 0.4 - 1e-9);
+    EXPECT_LE(distance_m(frame / 30.0), 0.6 + 1e-9);
+  }
+}
+
+TEST(Scenario, KeepsEachModelAsLoadedBesideTheSubdividedOne) {
+  const Scenario s = make_scenario("blocks-approach", kModels);
+  const mesh::Model file = mesh::load_model(kModels / "blocks.glb");
+  const ScenarioModel& blocks = s.models[1];
+  EXPECT_EQ(mesh::triangle_count(blocks.original), mesh::triangle_count(file));
+  EXPECT_EQ(blocks.original.meshes[0].positions, file.meshes[0].positions);
+  EXPECT_GT(mesh::triangle_count(blocks.model), mesh::triangle_count(file)) << "split for the lens";
+}
 
 TEST(Scenario, UnknownNameListsTheKnownOnes) {
   try {

@@ -1,7 +1,8 @@
 #pragma once
 // Scripted scenes for the synthetic Azure Kinect (`vkloco synth`): the models of a scene
 // and a smooth camera and object motion, as a function of time. Paths move at most about
-// 2 cm and 2 deg per frame at 30 Hz, and keep the bobbin 0.6-2 m from the camera.
+// 2 cm and 2 deg per frame at 30 Hz, and keep the bobbin 0.6-2 m from the camera (the
+// blocks 0.4-0.6 m).
 
 #include <Eigen/Geometry>
 #include <filesystem>
@@ -16,8 +17,12 @@ namespace vkloco::sensor {
 
 struct ScenarioModel {
   std::string name;  // objects.txt name when ground_truth is set
-  mesh::Model model;  // subdivided for the depth camera's distortion
+  mesh::Model model;  // subdivided for the depth camera's distortion: what the GPU draws
   bool ground_truth = false;
+  // The same surface as its file (or its maker) gives it, unsubdivided: what the CPU
+  // ray-cast depth source hits (SensorOptions::depth_source), and what a tracker measured
+  // on those frames should load.
+  mesh::Model original;
 };
 
 // Where everything is at one instant.
@@ -32,12 +37,14 @@ struct Scenario {
   std::function<ScenarioPoses(double t_s)> poses_at;
 };
 
-// "lab-walk", "bobbin-handheld", "unwinder-orbit", "fuselage-walkin", "bobbin-robot".
+// "lab-walk", "bobbin-handheld", "unwinder-orbit", "fuselage-walkin", "bobbin-robot",
+// "blocks-approach".
 const std::vector<std::string>& scenario_names();
 
 // Loads the scenario's models from `models_folder` (assets/models: lab.glb, unwinder.glb,
-// bobbin.glb, fuselage.glb) and subdivides them. Throws vkloco::Error listing the names
-// for an unknown scenario, or naming the model file that cannot be loaded.
+// bobbin.glb, fuselage.glb, blocks.glb) and subdivides them, keeping the originals.
+// Throws vkloco::Error listing the names for an unknown scenario, or naming the model
+// file that cannot be loaded.
 Scenario make_scenario(std::string_view name, const std::filesystem::path& models_folder);
 
 }  // namespace vkloco::sensor
