@@ -81,6 +81,28 @@ vkloco_cli_test(SynthUnwritableOutput ARGS synth --scenario lab-walk --frames 1 
 vkloco_cli_test(SynthRefusesANonEmptyFolder
                 ARGS synth --scenario lab-walk --frames 1 --out ${PROJECT_SOURCE_DIR}/tests/data
                 EXPECT_RC 1 EXPECT_OUTPUT "tests/data: the output folder is not empty; choose another --out or pass --overwrite")
+# The CPU ray-cast depth source, the noise-free sensor and the pinhole calibration.
+set(pinhole ${PROJECT_SOURCE_DIR}/assets/calibrations/pinhole_640x480.json)
+vkloco_cli_test(SynthRayCastBlocksThroughThePinhole
+                ARGS synth --calibration ${pinhole} --scenario blocks-approach --depth-source raycast --frames 2
+                     --out ${synth_out}/blocks_raycast --overwrite
+                EXPECT_RC 0 EXPECT_OUTPUT "synth blocks-approach: 2 frames .*depth by CPU ray-cast, noisy")
+vkloco_cli_test(SynthNoiseFreeRayCastJson
+                ARGS --json synth --scenario bobbin-handheld --depth-source raycast --noise-free --depth-scale 0.0001
+                     --depth-only --frames 1 --out ${synth_out}/bobbin_noise_free --overwrite
+                EXPECT_RC 0 EXPECT_OUTPUT "\"depth_scale\": 0.0001,.*\"depth_source\": \"raycast\".*\"noise_free\": true")
+vkloco_cli_test(SynthUnknownDepthSource
+                ARGS synth --scenario lab-walk --frames 1 --depth-source gpu --out ${synth_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "error: --depth-source must be render .* or raycast .*, got 'gpu'")
+vkloco_cli_test(SynthNoiseFreeExcludesANoiseLevel
+                ARGS synth --scenario lab-walk --frames 1 --noise-free --noise-at-1m-mm 2 --out ${synth_out}/never
+                EXPECT_RC nonzero EXPECT_OUTPUT "--noise-at-1m-mm excludes --noise-free")
+vkloco_cli_test(SynthBadDepthScale
+                ARGS synth --scenario lab-walk --frames 1 --depth-scale -0.001 --out ${synth_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "error: --depth-scale must be > 0 metres per unit, got -0.001")
+add_test(NAME cli.SynthNoiseFreeFramesIgnoreTheSeed
+         COMMAND sh -c "for seed in 1 2; do $<TARGET_FILE:vkloco> synth --scenario blocks-approach --frames 1 --depth-only --depth-source raycast --noise-free --seed $seed --out ${synth_out}/noise_free_$seed --overwrite || exit 1; done; diff -r ${synth_out}/noise_free_1/depth ${synth_out}/noise_free_2/depth")
+set_tests_properties(cli.SynthNoiseFreeFramesIgnoreTheSeed PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
 add_test(NAME cli.SynthSameSeedSameFiles
          COMMAND sh -c "for run in a b; do $<TARGET_FILE:vkloco> synth --scenario bobbin-handheld --frames 2 --seed 5 --out ${synth_out}/seed_$run --overwrite || exit 1; done; diff -r ${synth_out}/seed_a ${synth_out}/seed_b")
 set_tests_properties(cli.SynthSameSeedSameFiles PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")

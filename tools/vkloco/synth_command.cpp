@@ -3,10 +3,12 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <future>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "progress.hpp"
@@ -31,9 +33,40 @@ struct SynthOptions {
   // assets/models, beside the default calibration's assets/calibrations.
   std::string models = (std::filesystem::path(VKLOCO_DEFAULT_CALIBRATION).parent_path().parent_path() / "models").string();
   double noise_at_1m_mm = 1.5;
+  bool noise_free = false;
+  std::string depth_source = "render";
+  std::optional<double> depth_scale;
   bool depth_only = false;
   bool overwrite = false;
 };
+
+sensor::DepthSource parse_depth_source(const std::string& name) {
+  if (name == "render") return sensor::DepthSource::gpu_render;
+  if (name == "raycast") return sensor::DepthSource::ray_cast;
+  throw Error("--depth-source must be render (the GPU depth renderer) or raycast (CPU rays on the unsubdivided "
+              "models), got '" + name + "'");
+}
+
+camera::Calibration read_synth_calibration(const SynthOptions& o) {
+  camera::Calibration calibration = camera::read_calibration(o.calibration);
+  if (o.depth_scale) {
+    if (!(std::isfinite(*o.depth_scale) && *o.depth_scale > 0.0)) {
+      char got[32];
+      std::snprintf(got, sizeof got, "%g", *o.depth_scale);
+      throw Error(std::string("--depth-scale must be > 0 metres per unit, got ") + got);
+    }
+    calibration.depth_scale = *o.depth_scale;
+  }
+  return calibration;
+}
+
+sensor::SensorOptions sensor_options(const SynthOptions& o) {
+  const sensor::DepthNoiseOptions noisy{.sigma_at_1m_m = o.noise_at_1m_mm / 1000.0};
+  return {.noise = o.noise_free ? sensor::noise_free() : noisy,
+          .seed = o.seed,
+          .depth_source = parse_depth_source(o.depth_source),
+          .color = !o.depth_only};
+}
 
 void check_output_folder(const SynthOptions& o) {
   std::error_code error;
@@ -60,29 +93,34 @@ std::vector<sensor::Placement> placements(const sensor::Scenario& scenario, cons
   return scene;
 }
 
-void print_summary(const SynthOptions& o, const GlobalOptions& global, double seconds, std::uintmax_t bytes) {
+void print_summary(const SynthOptions& o, const GlobalOptions& global, double depth_scale, double seconds,
+                   std::uintmax_t bytes) {
   const double fps = o.frames / seconds;
   if (global.json) {
-    const nlohmann::json summary{{"scenario", o.scenario}, {"frames", o.frames}, {"out", o.out},
-                                 {"seed", o.seed}, {"seconds", seconds}, {"fps", fps}, {"bytes", bytes}};
+    const nlohmann::json summary{{"scenario", o.scenario}, {"frames", o.frames},       {"out", o.out},
+                                 {"seed", o.seed},         {"seconds", seconds},       {"fps", fps},
+                                 {"bytes", bytes},         {"depth_source", o.depth_source},
+                                 {"noise_free", o.noise_free}, {"depth_scale", depth_scale}};
     std::printf("%s\n", summary.dump(2).c_str());
   } else {
-    std::printf("synth %s: %d frames in %.2f s (%.1f frames/s), %.1f MB in %s\n", o.scenario.c_str(), o.frames,
-                seconds, fps, double(bytes) / 1e6, o.out.c_str());
+    std::printf("synth %s: %d frames in %.2f s (%.1f frames/s), %.1f MB in %s; depth by %s, %s\n", o.scenario.c_str(),
+                o.frames, seconds, fps, double(bytes) / 1e6, o.out.c_str(),
+                o.depth_source == "raycast" ? "CPU ray-cast" : "GPU render", o.noise_free ? "noise-free" : "noisy");
   }
 }
 
 int run_synth(const SynthOptions& o, const GlobalOptions& global) {
   if (o.frames < 1) throw Error("--frames must be at least 1, got " + std::to_string(o.frames));
+  const sensor::SensorOptions options = sensor_options(o);
   const sensor::Scenario scenario = sensor::make_scenario(o.scenario, o.models);
-  const camera::Calibration calibration = camera::read_calibration(o.calibration);
+  const camera::Calibration calibration = read_synth_calibration(o);
   check_output_folder(o);
   const gpu::Context context = gpu::Context::create({.device_selector = global.device});
-  sensor::SyntheticKinect kinect = sensor::SyntheticKinect::create(
-      context, calibration,
-      {.noise = {.sigma_at_1m_m = o.noise_at_1m_mm / 1000.0}, .seed = o.seed, .color = !o.depth_only});
+  sensor::SyntheticKinect kinect = sensor::SyntheticKinect::create(context, calibration, options);
   std::vector<std::uint32_t> handles;
-  for (const sensor::ScenarioModel& model : scenario.models) handles.push_back(kinect.add_model(model.model));
+  for (const sensor::ScenarioModel& model : scenario.models) {
+    handles.push_back(kinect.add_model(model.model, model.original));
+  }
   io::SequenceWriter writer = io::SequenceWriter::create(o.out, calibration, {.overwrite = o.overwrite});
 
   const Progress progress("synth", o.frames);
@@ -105,7 +143,7 @@ int run_synth(const SynthOptions& o, const GlobalOptions& global) {
   writing.get();
   progress.frame_done(o.frames, elapsed_s());
   writer.finish();
-  print_summary(o, global, elapsed_s(), writer.bytes_written());
+  print_summary(o, global, calibration.depth_scale, elapsed_s(), writer.bytes_written());
   return 0;
 }
 
@@ -124,8 +162,22 @@ void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   cmd->add_option("--calibration", o->calibration, "calibration.json of the depth (and colour) camera")
       ->capture_default_str();
   cmd->add_option("--models", o->models, "folder of the scenarios' models")->capture_default_str();
-  cmd->add_option("--noise-at-1m-mm", o->noise_at_1m_mm,
-                  "depth noise std at 1 m in mm; it grows with depth squared")->capture_default_str();
+  CLI::Option* noise = cmd->add_option("--noise-at-1m-mm", o->noise_at_1m_mm,
+                                       "depth noise std at 1 m in mm; it grows with depth squared (0 removes only "
+                                       "this noise: dropouts and mixed edge pixels stay)")
+                           ->capture_default_str();
+  cmd->add_flag("--noise-free", o->noise_free,
+                "the exact depth in the sensor's range: no noise, dropouts or mixed edge pixels (only the "
+                "quantization to depth_scale remains)")
+      ->excludes(noise);
+  cmd->add_option("--depth-source", o->depth_source,
+                  "render: the GPU depth renderer on the models subdivided for the lens (fast); raycast: CPU rays "
+                  "through the exact camera model on the models as in their files, independent of the tracker's "
+                  "renderer (colour stays a GPU render)")
+      ->capture_default_str();
+  cmd->add_option("--depth-scale", o->depth_scale,
+                  "metres per depth unit in the written PNGs and calibration.json (default: the calibration's; "
+                  "e.g. 0.0001 for 0.1 mm units up to 6.5 m)");
   cmd->add_flag("--depth-only", o->depth_only, "render no colour images (no rgb.txt)");
   cmd->add_flag("--overwrite", o->overwrite, "replace the sequence in a non-empty output folder");
   cmd->callback([&global, &run, o] { run = [&global, o] { return run_synth(*o, global); }; });
