@@ -1,5 +1,5 @@
 // A piecewise-planar object in contact with surfaces the tracker does not model: the
-// blocks (assets/models/blocks.glb) on the lab floor, pushed against a wall, with two
+// blocks (assets/models/blocks.glb) on the lab floor, pushed against a wall, with three
 // unmodelled boxes touching them, and a camera that approaches them from 0.6 to 0.4 m.
 #include <cmath>
 #include <numbers>
@@ -17,14 +17,19 @@ constexpr double kPi = std::numbers::pi;
 // 0.9 m up: the blocks' +y side (their plate's back edge and the tall block) against it.
 Eigen::Isometry3d lab_T_blocks() { return yawed({6.0 - 0.12, 0.5, 0.0}, -0.5 * kPi); }
 
-// Two boxes on the floor, in the blocks' frame: a cardboard box against the plate's -x
-// edge, the tall block's side and the wall; a tin against the plate's +x edge.
+// Unmodelled boxes that touch the blocks, in the blocks' frame: a cardboard box on the
+// floor against the plate's -x edge, the tall block's side and the wall; a tin in front,
+// against the plate's front edge, which hides that edge and, from above, a strip of the
+// plate and of the bar; and a box standing on the plate against the tall block, which
+// hides parts of the plate and the step behind it. Together they hide a few percent of
+// the model's pixels from every viewpoint, as a hand on a rim does.
 mesh::Model make_touching_boxes() {
   mesh::Mesh m;
   m.name = "touching_boxes";
   m.material.base_color = {0.62f, 0.45f, 0.28f, 1.0f};
   add_box_between(m, {-0.33, -0.04, 0.0}, {-0.15, 0.12, 0.12});
-  add_box_between(m, {0.15, -0.12, 0.0}, {0.25, -0.03, 0.09});
+  add_box_between(m, {-0.02, -0.20, 0.0}, {0.10, -0.12, 0.05});
+  add_box_between(m, {-0.05, 0.0, 0.02}, {0.01, 0.10, 0.12});
   mesh::compute_normals(m);
   return {{m}};
 }
