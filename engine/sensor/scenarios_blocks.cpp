@@ -21,8 +21,8 @@ Eigen::Isometry3d lab_T_blocks() { return yawed({6.0 - 0.12, 0.5, 0.0}, -0.5 * k
 // floor against the plate's -x edge, the tall block's side and the wall; a tin in front,
 // against the plate's front edge, which hides that edge and, from above, a strip of the
 // plate and of the bar; and a box standing on the plate against the tall block, which
-// hides parts of the plate and the step behind it. Together they hide a few percent of
-// the model's pixels from every viewpoint, as a hand on a rim does.
+// hides parts of the plate and the step behind it. As a hand on a rim does, they leave
+// 12-14 % of the model's pixels without a match at the true pose (noise-free, pinhole).
 mesh::Model make_touching_boxes() {
   mesh::Mesh m;
   m.name = "touching_boxes";
