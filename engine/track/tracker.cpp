@@ -53,9 +53,12 @@ std::vector<Eigen::Vector3d> box_samples(const Eigen::AlignedBox3f& box) {
 constexpr int kCapturedMarginPx = 32;
 
 // The data-driven robust scale (IcpOptions) is bounded below by this many times the
-// motion of the object's rim in the last ICP step: while the pose still moves, a
-// correspondence that is right for the true pose is off by about that much. At
-// convergence the steps vanish and the data alone set the scale.
+// motion of the object's rim in the last ICP step (before a frame's first step: the
+// correction its prediction needed in the last frame): while the pose is still that far
+// off, a correspondence that is right for the true pose is off by about that much. On
+// noise-free frames the residuals' median is near zero, and without the bound a
+// prediction 0.4 mm wrong along one face of the blocks was rejected with that face, frame
+// after frame: 11 mm of drift. At convergence the steps vanish and the data alone set it.
 constexpr double kScalePerStepMotion = 3.0;
 
 // How far a step xi = (t, w), a left update about the camera, moves the object's points:
@@ -63,6 +66,11 @@ constexpr double kScalePerStepMotion = 3.0;
 double step_motion_m(const Eigen::Matrix<double, 6, 1>& xi, const Eigen::Vector3d& centre_c, double radius_m) {
   const Eigen::Vector3d w = xi.tail<3>();
   return (xi.head<3>() + w.cross(centre_c)).norm() + w.norm() * radius_m;
+}
+
+// The same for a whole motion T of the object whose centre is at centre_c.
+double rim_motion_m(const Eigen::Isometry3d& T, const Eigen::Vector3d& centre_c, double radius_m) {
+  return (T * centre_c - centre_c).norm() + Eigen::AngleAxisd(T.linear()).angle() * radius_m;
 }
 
 // The pose with its rotation made exactly orthonormal again. Isometry3d inverts by
@@ -186,8 +194,14 @@ struct Tracker::State {
     PixelRect rect;  // level 0 pixels the model can cover
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // rendered camera into captured
     bool failed = false;
-    // The rim's motion in the last ICP step of this frame (0 before the first).
+    // The rim's motion in the last ICP step of this frame.
     double last_step_m = 0.0;
+    // How far the last frame's data moved the object's rim from its predicted pose; 0
+    // before a first frame and after a loss, where the pose is either right or so far off
+    // that most residuals, and so their median, are large. (A first step at delta_d, as
+    // unweighted least squares, pulled the blocks 2.9 mm / 1.9 deg away from a true
+    // initial pose into a minimum the weights then kept.)
+    double last_correction_m = 0.0;
   };
   std::vector<Object> objects;
 
@@ -376,8 +390,10 @@ void Tracker::State::evaluate_and_decide() {
     if (e.state == TrackingState::lost) {
       o.motion.reset();
       o.pose_from_last_frame = false;
+      o.last_correction_m = 0.0;
       continue;
     }
+    o.last_correction_m = rim_motion_m(o.T, o.rendered_c_T_o * o.centre_o, o.radius_m);
     Eigen::Isometry3d c_T_o = orthonormalized(o.T * o.rendered_c_T_o);
     if (o.options.rolling_axis_o && gravity_c) c_T_o = with_horizontal_axis(c_T_o, *o.options.rolling_axis_o, *gravity_c);
     // Without a pose from the last frame, motion was reset with it (initialize, lost).
@@ -472,6 +488,7 @@ void Tracker::initialize(ObjectId object, const Eigen::Isometry3d& c_T_o) {
   if (!c_T_o.matrix().allFinite()) throw Error("initial pose of '" + state_->objects[object].name + "' is not finite");
   state_->objects[object].motion.reset();
   state_->objects[object].pose_from_last_frame = false;
+  state_->objects[object].last_correction_m = 0.0;
   ObjectEstimate& e = state_->objects[object].estimate;
   e = ObjectEstimate{};
   e.c_T_o = c_T_o;
@@ -496,7 +513,7 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
   for (State::Object& o : s.objects) {
     o.active = o.estimate.state != TrackingState::uninitialized;
     o.failed = false;
-    o.last_step_m = 0.0;
+    o.last_step_m = o.last_correction_m;
     o.T = Eigen::Isometry3d::Identity();
     o.estimate.iterations = 0;
     o.estimate.gpu_times = {};

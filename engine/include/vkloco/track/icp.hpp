@@ -35,9 +35,13 @@ struct IcpOptions {
   // this share keeps them in: the unwinder started 2 cm off stalled without it. Surfaces
   // the model lacks that hide more than the rest stay in the cost.
   double robust_min_kept = 0.8;
-  // The data-driven scale's lower bound: on noise-free frames the residuals' median
-  // tends to zero as the pose converges.
-  double robust_min_scale_m = 1e-4;
+  // The data-driven scale's lower bound. On noise-free frames the residuals' median
+  // tends to zero as the pose converges, and a scale far below the prediction's error
+  // rejects the few correspondences that would correct it: ray-cast noise-free frames of
+  // the blocks through the WFOV lens, a prediction 0.4 mm wrong along one face, drifted
+  // 11 mm with 0.1 mm and stay within 0.22 mm with 1 mm. Surfaces the model lacks at
+  // more than a few millimetres from it (a 6 mm board on it) are still rejected.
+  double robust_min_scale_m = 1e-3;
 };
 
 // The factor on sigma of the data-driven scale: the kernel's constant for 95 % efficiency
