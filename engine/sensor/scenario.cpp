@@ -9,7 +9,7 @@ namespace vkloco::sensor {
 
 const std::vector<std::string>& scenario_names() {
   static const std::vector<std::string> names{"lab-walk",     "bobbin-handheld", "unwinder-orbit", "fuselage-walkin",
-                                              "bobbin-robot", "blocks-approach"};
+                                              "bobbin-robot", "blocks-approach", "bobbin-insertion"};
   return names;
 }
 
@@ -35,6 +35,7 @@ Scenario make_scenario(std::string_view name, const std::filesystem::path& model
   if (name == "fuselage-walkin") return make_fuselage_walkin(models_folder);
   if (name == "bobbin-robot") return make_bobbin_robot(models_folder);
   if (name == "blocks-approach") return make_blocks_approach(models_folder);
+  if (name == "bobbin-insertion") return make_bobbin_insertion(models_folder);
   std::string known;
   for (const std::string& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
   throw Error("unknown scenario \"" + std::string(name) + "\", expected one of: " + known);

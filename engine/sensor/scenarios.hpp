@@ -24,11 +24,15 @@ ScenarioModel load_scene_model(const std::filesystem::path& models_folder, const
 // A model made in code (arms, boxes), subdivided to max_edge_m; 0 keeps it as it is.
 ScenarioModel procedural_scene_model(const std::string& name, const mesh::Model& model, double max_edge_m);
 
+// The unwinder in the lab, at the +x wall with its open end towards the room.
+Eigen::Isometry3d lab_T_unwinder();
+
 Scenario make_lab_walk(const std::filesystem::path& models_folder);
 Scenario make_unwinder_orbit(const std::filesystem::path& models_folder);
 Scenario make_fuselage_walkin(const std::filesystem::path& models_folder);
 Scenario make_bobbin_handheld(const std::filesystem::path& models_folder);
 Scenario make_bobbin_robot(const std::filesystem::path& models_folder);
 Scenario make_blocks_approach(const std::filesystem::path& models_folder);
+Scenario make_bobbin_insertion(const std::filesystem::path& models_folder);
 
 }  // namespace vkloco::sensor

@@ -85,4 +85,37 @@ Scenario make_bobbin_robot(const std::filesystem::path& models_folder) {
   return s;
 }
 
+Scenario make_bobbin_insertion(const std::filesystem::path& models_folder) {
+  // The last 1.7 m of the mission: a person rolls the bobbin straight into the unwinder's
+  // slot (assets/models/README.md: in from the open end, +x of the unwinder, until the
+  // axle is over the unwinder's origin), easing in and out over 8 s (at most 0.32 m/s,
+  // 1.1 cm per frame), then holds it there against the chock. Both are tracked: the
+  // bobbin in front of the unwinder's back portal, then between its side frames, which
+  // hide its lower half. The head follows 1 m behind the axle and sways as it walks.
+  constexpr double kRollM = 1.7, kRollS = 8.0;
+  const Eigen::Isometry3d w_T_unwinder = lab_T_unwinder();
+  // The unwinder's +x points into the room (-x of the lab): the bobbin heads along the
+  // lab's +x, from 1.7 m before its inserted pose.
+  const Eigen::Vector3d inserted_w = w_T_unwinder.translation();
+  const RollingPath path{
+      .speed_mps = [](double t) {
+        const double u = t / kRollS;
+        return u < 1.0 ? kRollM * 6.0 * u * (1.0 - u) / kRollS : 0.0;
+      },
+      .turn_rate_radps = [](double) { return 0.0; },
+      .start_w = {inserted_w.x() - kRollM, inserted_w.y()}};
+  Scenario s{.name = "bobbin-insertion", .models = bobbin_scene(models_folder, {})};
+  s.models.push_back(load_scene_model(models_folder, "unwinder", kObjectMaxEdgeM, true));
+  s.poses_at = [path, w_T_unwinder](double t) {
+    const RolledPose bobbin = rolled_pose(path, t);
+    const double walking = t < kRollS ? 1.0 : 0.3;
+    const Eigen::Vector3d sway(0.0, walking * 0.02 * std::sin(2.0 * kPi * 0.9 * t),
+                               walking * 0.01 * std::sin(2.0 * kPi * 1.8 * t));
+    const double yaw = 0.06 * std::sin(2.0 * kPi * t / 6.0);
+    return ScenarioPoses{.w_T_c = head_camera(bobbin.w_T_heading, {}, sway, yaw),
+                         .w_T_o = {Eigen::Isometry3d::Identity(), bobbin.w_T_o, bobbin.w_T_heading, w_T_unwinder}};
+  };
+  return s;
+}
+
 }  // namespace vkloco::sensor

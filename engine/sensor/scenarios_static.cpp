@@ -14,10 +14,9 @@ constexpr double kStepHz = 1.8;
 
 double gait_bob_m(double t) { return 0.01 * std::sin(2.0 * kPi * kStepHz * t); }
 
-// The unwinder in the lab, at the +x wall with its open end towards the room.
-Eigen::Isometry3d lab_T_unwinder() { return yawed({4.6, 0.0, 0.0}, kPi); }
-
 }  // namespace
+
+Eigen::Isometry3d lab_T_unwinder() { return yawed({4.6, 0.0, 0.0}, kPi); }
 
 Scenario make_lab_walk(const std::filesystem::path& models_folder) {
   Scenario s{.name = "lab-walk"};

@@ -66,6 +66,9 @@ vkloco_cli_test(SynthWritesASequenceFolder
 vkloco_cli_test(SynthJsonSummary
                 ARGS --json synth --scenario bobbin-robot --frames 2 --out ${synth_out}/robot --overwrite --depth-only
                 EXPECT_RC 0 EXPECT_OUTPUT "\"fps\": [0-9.]+.*\"frames\": 2")
+# Both objects of the insertion have ground truth: the bobbin and the unwinder it rolls into.
+add_test(NAME cli.SynthInsertionHasBothObjects
+         COMMAND sh -c "VKLOCO_VALIDATION=1 LP_NUM_THREADS=2 $<TARGET_FILE:vkloco> synth --scenario bobbin-insertion --frames 2 --depth-only --out ${synth_out}/insertion --overwrite && grep -q ' bobbin ' ${synth_out}/insertion/objects.txt && grep -q ' unwinder ' ${synth_out}/insertion/objects.txt")
 vkloco_cli_test(SynthUnknownScenario ARGS synth --scenario moon-walk --frames 2 --out ${synth_out}/never
                 EXPECT_RC 1 EXPECT_OUTPUT "error: unknown scenario \"moon-walk\", expected one of: lab-walk, bobbin-handheld")
 vkloco_cli_test(SynthBadFrameCount ARGS synth --scenario lab-walk --frames 0 --out ${synth_out}/never

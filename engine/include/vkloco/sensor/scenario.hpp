@@ -38,7 +38,7 @@ struct Scenario {
 };
 
 // "lab-walk", "bobbin-handheld", "unwinder-orbit", "fuselage-walkin", "bobbin-robot",
-// "blocks-approach".
+// "blocks-approach", "bobbin-insertion" (the bobbin rolled into the unwinder, both tracked).
 const std::vector<std::string>& scenario_names();
 
 // Loads the scenario's models from `models_folder` (assets/models: lab.glb, unwinder.glb,
