@@ -88,33 +88,49 @@ TEST_F(Icp, GpuStepMatchesTheCpuReferenceAtEveryLevel) {
   }
 }
 
+// One full-frame step at level 0 between two renders of a box 1 cm and 1 deg apart,
+// recorded with the pyramids and the gathering of the model's pixels.
+struct FullFrameStep {
+  explicit FullFrameStep(const gpu::Context& context)
+      : scene(test::TrackScene::create(context)),
+        pyramid_kernels(PyramidKernels::create(context)),
+        model(GpuPyramid::create(context, pyramid_kernels, scene.cameras)),
+        captured(GpuPyramid::create(context, pyramid_kernels, scene.cameras)),
+        kernels(IcpKernels::create(context)),
+        results(gpu::Buffer::create(context, ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback)),
+        icp(GpuIcp::create(context, kernels, scene.cameras, model, captured, results, 0)),
+        stream(gpu::CommandStream::create(context)) {
+    const test::Shape box = test::make_box({0.4f, 0.3f, 0.35f}, 12);
+    const TwoFrames frames = render_pair(scene, box, test::pose(0.1, 0, 1.0, 20, 30, 0), test::pose(0.11, 0, 1.0, 21, 31, 0));
+    model.depth(0).upload_span(std::span<const float>(frames.model_depth));
+    captured.depth(0).upload_span(std::span<const float>(frames.captured_depth));
+    stream.begin();
+    model.record(stream);
+    captured.record(stream);
+    icp.record_model_points(stream, kAll);
+    stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
+    icp.record(stream, 0);
+  }
+  static constexpr PixelRect kAll{0, 0, 512, 512};
+  test::TrackScene scene;
+  PyramidKernels pyramid_kernels;
+  GpuPyramid model, captured;
+  IcpKernels kernels;
+  gpu::Buffer results;
+  GpuIcp icp;
+  gpu::CommandStream stream;
+};
+
 TEST_F(Icp, AFixedRobustScaleIsTheOneTheStepUses) {
-  const test::TrackScene scene = test::TrackScene::create(context());
-  const test::Shape box = test::make_box({0.4f, 0.3f, 0.35f}, 12);
-  const TwoFrames frames = render_pair(scene, box, test::pose(0.1, 0, 1.0, 20, 30, 0), test::pose(0.11, 0, 1.0, 21, 31, 0));
-  const PyramidKernels pyramid_kernels = PyramidKernels::create(context());
-  GpuPyramid model = GpuPyramid::create(context(), pyramid_kernels, scene.cameras);
-  GpuPyramid captured = GpuPyramid::create(context(), pyramid_kernels, scene.cameras);
-  model.depth(0).upload_span(std::span<const float>(frames.model_depth));
-  captured.depth(0).upload_span(std::span<const float>(frames.captured_depth));
-  const IcpKernels kernels = IcpKernels::create(context());
-  const gpu::Buffer results = gpu::Buffer::create(context(), ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback);
-  GpuIcp icp = GpuIcp::create(context(), kernels, scene.cameras, model, captured, results, 0);
-  gpu::CommandStream stream = gpu::CommandStream::create(context());
-  stream.begin();
-  model.record(stream);
-  captured.record(stream);
-  icp.record_model_points(stream, {0, 0, 512, 512});
-  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
-  icp.record(stream, 0);
+  FullFrameStep f(context());
   const IcpOptions fixed{.robust = RobustKernel::huber, .robust_scale_m = 0.004};
-  icp.set_step(0, Eigen::Isometry3d::Identity(), {0, 0, 512, 512}, fixed, true);
-  stream.submit_and_wait();
-  EXPECT_FLOAT_EQ(float(icp.step().robust_scale_m), 0.004f);
-  const IcpStep cpu = associate_and_reduce(model.download(0), captured.download(0), scene.cameras.intrinsics(0),
-                                           Eigen::Isometry3d::Identity(), {0, 0, 512, 512}, {0, 0, 512, 512}, fixed);
+  f.icp.set_step(0, Eigen::Isometry3d::Identity(), FullFrameStep::kAll, fixed, true);
+  f.stream.submit_and_wait();
+  EXPECT_FLOAT_EQ(float(f.icp.step().robust_scale_m), 0.004f);
+  const IcpStep cpu = associate_and_reduce(f.model.download(0), f.captured.download(0), f.scene.cameras.intrinsics(0),
+                                           Eigen::Isometry3d::Identity(), FullFrameStep::kAll, FullFrameStep::kAll, fixed);
   EXPECT_DOUBLE_EQ(cpu.robust_scale_m, 0.004);
-  EXPECT_NEAR(icp.step().sums[21], cpu.sums[21], 5e-3 * std::abs(cpu.sums[21]) + 1e-3);
+  EXPECT_NEAR(f.icp.step().sums[21], cpu.sums[21], 5e-3 * std::abs(cpu.sums[21]) + 1e-3);
 }
 
 TEST(IcpScale, HistogramQuantilesAreWithinABinOfTheTrueOnes) {
@@ -140,30 +156,13 @@ TEST(IcpScale, TukeyAndHuberFactorsAreTheirNinetyFivePercentEfficiencyConstants)
 }
 
 TEST_F(Icp, TheSameStepIsBitIdenticalWhenRunAgain) {
-  const test::TrackScene scene = test::TrackScene::create(context());
-  const test::Shape box = test::make_box({0.4f, 0.3f, 0.35f}, 12);
-  const TwoFrames frames = render_pair(scene, box, test::pose(0.1, 0, 1.0, 20, 30, 0), test::pose(0.11, 0, 1.0, 21, 31, 0));
-  const PyramidKernels pyramid_kernels = PyramidKernels::create(context());
-  GpuPyramid model = GpuPyramid::create(context(), pyramid_kernels, scene.cameras);
-  GpuPyramid captured = GpuPyramid::create(context(), pyramid_kernels, scene.cameras);
-  model.depth(0).upload_span(std::span<const float>(frames.model_depth));
-  captured.depth(0).upload_span(std::span<const float>(frames.captured_depth));
-  const IcpKernels kernels = IcpKernels::create(context());
-  const gpu::Buffer results = gpu::Buffer::create(context(), ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback);
-  GpuIcp icp = GpuIcp::create(context(), kernels, scene.cameras, model, captured, results, 0);
-  icp.set_step(0, Eigen::Isometry3d::Identity(), {0, 0, 512, 512}, {}, true);
-  gpu::CommandStream stream = gpu::CommandStream::create(context());
-  stream.begin();
-  model.record(stream);
-  captured.record(stream);
-  icp.record_model_points(stream, {0, 0, 512, 512});
-  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
-  icp.record(stream, 0);
-  stream.submit_and_wait();
-  const IcpSums first = icp.step().sums;
+  FullFrameStep f(context());
+  f.icp.set_step(0, Eigen::Isometry3d::Identity(), FullFrameStep::kAll, {}, true);
+  f.stream.submit_and_wait();
+  const IcpSums first = f.icp.step().sums;
   for (int run = 0; run < 5; ++run) {
-    stream.submit_and_wait();
-    EXPECT_EQ(std::memcmp(icp.step().sums.data(), first.data(), sizeof first), 0) << run;
+    f.stream.submit_and_wait();
+    EXPECT_EQ(std::memcmp(f.icp.step().sums.data(), first.data(), sizeof first), 0) << run;
   }
 }
 

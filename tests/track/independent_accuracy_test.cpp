@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "support/gpu_fixture.hpp"
+#include "support/pose_error.hpp"
 #include "support/shapes.hpp"
 #include "support/track_scenes.hpp"
 #include "vkloco/camera/calibration.hpp"
@@ -140,15 +141,8 @@ std::vector<std::uint16_t> ray_cast_frame(const camera::Intrinsics& camera, cons
   return depth;
 }
 
-struct PoseError {
-  double translation_m;
-  double rotation_deg;
-};
-
-PoseError error_between(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  const Eigen::Isometry3d d = a.inverse() * b;
-  return {d.translation().norm(), Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI};
-}
+using test::error_between;
+using test::PoseError;
 
 // Tracks the frame from the ground truth (twice: a converged pose must stay) and returns
 // the error of the result.

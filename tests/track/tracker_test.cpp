@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "support/gpu_fixture.hpp"
+#include "support/pose_error.hpp"
 #include "support/shapes.hpp"
 #include "support/track_scenes.hpp"
 #include "vkloco/error.hpp"
@@ -39,15 +40,8 @@ std::vector<std::uint16_t> to_millimetres(const std::vector<float>& depth_m) {
   return out;
 }
 
-struct PoseError {
-  double translation_m;
-  double rotation_deg;
-};
-
-PoseError error_between(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  const Eigen::Isometry3d d = a.inverse() * b;
-  return {d.translation().norm(), Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI};
-}
+using test::error_between;
+using test::PoseError;
 
 class Scene {
  public:
