@@ -17,6 +17,8 @@
 namespace vkloco::track {
 namespace {
 
+namespace layout = vkloco::shader_layout;
+
 using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point start) {
@@ -50,6 +52,27 @@ std::vector<Eigen::Vector3d> box_samples(const Eigen::AlignedBox3f& box) {
 // by about 20 px, and a head turning at 60 deg/s adds 9 px.
 constexpr int kCapturedMarginPx = 32;
 
+// The data-driven robust scale (IcpOptions) is bounded below by this many times the
+// motion of the object's rim in the last ICP step (before a frame's first step: the
+// correction its prediction needed in the last frame): while the pose is still that far
+// off, a correspondence that is right for the true pose is off by about that much. On
+// noise-free frames the residuals' median is near zero, and without the bound a
+// prediction 0.4 mm wrong along one face of the blocks was rejected with that face, frame
+// after frame: 11 mm of drift. At convergence the steps vanish and the data alone set it.
+constexpr double kScalePerStepMotion = 3.0;
+
+// How far a step xi = (t, w), a left update about the camera, moves the object's points:
+// its centre by t + w x c, and the rim by up to |w| r more.
+double step_motion_m(const Eigen::Matrix<double, 6, 1>& xi, const Eigen::Vector3d& centre_c, double radius_m) {
+  const Eigen::Vector3d w = xi.tail<3>();
+  return (xi.head<3>() + w.cross(centre_c)).norm() + w.norm() * radius_m;
+}
+
+// The same for a whole motion T of the object whose centre is at centre_c.
+double rim_motion_m(const Eigen::Isometry3d& T, const Eigen::Vector3d& centre_c, double radius_m) {
+  return (T * centre_c - centre_c).norm() + Eigen::AngleAxisd(T.linear()).angle() * radius_m;
+}
+
 // The pose with its rotation made exactly orthonormal again. Isometry3d inverts by
 // transposing, so a pose fed back into the next frame's prediction must be one: the
 // rounding error of a non-orthonormal rotation doubled with every predicted frame and
@@ -79,8 +102,15 @@ void validate(const TrackerOptions& o) {
     throw Error("the sensor range must satisfy 0 < sensor_min_m < sensor_max_m, got " +
                 std::to_string(o.sensor_min_m) + " and " + std::to_string(o.sensor_max_m));
   }
-  if (o.icp.robust != RobustKernel::none && !(o.icp.robust_scale_m > 0.0)) {
-    throw Error("robust_scale_m must be > 0, got " + std::to_string(o.icp.robust_scale_m));
+  if (o.icp.robust_scale_m && !(*o.icp.robust_scale_m > 0.0 && std::isfinite(*o.icp.robust_scale_m))) {
+    throw Error("robust_scale_m must be > 0 metres (or unset: from the data), got " +
+                std::to_string(*o.icp.robust_scale_m));
+  }
+  if (!(o.icp.robust_min_scale_m > 0.0 && o.icp.robust_min_scale_m < o.icp.delta_d_m)) {
+    throw Error("robust_min_scale_m must be > 0 and < delta_d_m, got " + std::to_string(o.icp.robust_min_scale_m));
+  }
+  if (!(o.icp.robust_min_kept >= 0.0 && o.icp.robust_min_kept < 1.0)) {
+    throw Error("robust_min_kept must be in [0, 1), got " + std::to_string(o.icp.robust_min_kept));
   }
 }
 
@@ -109,6 +139,7 @@ Eigen::Isometry3d with_horizontal_axis(const Eigen::Isometry3d& c_T_o, const Eig
 std::string_view to_string(TrackingState state) {
   switch (state) {
     case TrackingState::uninitialized: return "uninitialized";
+    case TrackingState::initialized: return "initialized";
     case TrackingState::tracking: return "tracking";
     case TrackingState::degraded: return "degraded";
     case TrackingState::lost: return "lost";
@@ -123,6 +154,12 @@ struct Tracker::State {
   TrackerOptions options;
   CameraLevels cameras;
   PyramidKernels pyramid_kernels;
+  // Every object in one render pass, mesh i being object i with id i + 1 (DESIGN.md, step
+  // 3), downloaded into buffers from which each object takes its own visible pixels.
+  render::DepthRenderer renderer;
+  gpu::Buffer rendered_depth;
+  gpu::Buffer rendered_ids;
+  gpu::Pipeline select_object;
   IcpKernels icp_kernels;
   GpuPyramid captured;
   gpu::Buffer captured_upload;  // float metres, written by the host each frame
@@ -137,12 +174,12 @@ struct Tracker::State {
 
   struct Object {
     std::string name;
-    std::string render_region, pyramid_region, icp_region;  // timestamp region names
+    std::string pyramid_region, icp_region;  // timestamp region names
     ObjectOptions options;
     std::vector<Eigen::Vector3d> box_samples;
     Eigen::Vector3d centre_o;  // of the model's bounding box
     double radius_m;           // half its diagonal
-    render::DepthRenderer renderer;
+    gpu::DescriptorSet select_set;  // its pixels of the frame's render
     GpuPyramid model;
     gpu::Buffer results;
     GpuIcp icp;
@@ -157,10 +194,26 @@ struct Tracker::State {
     PixelRect rect;  // level 0 pixels the model can cover
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // rendered camera into captured
     bool failed = false;
+    // The rim's motion in the last ICP step of this frame.
+    double last_step_m = 0.0;
+    // How far the last frame's data moved the object's rim from its predicted pose; 0
+    // before a first frame and after a loss, where the pose is either right or so far off
+    // that most residuals, and so their median, are large. (A first step at delta_d, as
+    // unweighted least squares, pulled the blocks 2.9 mm / 1.9 deg away from a true
+    // initial pose into a minimum the weights then kept.)
+    double last_correction_m = 0.0;
   };
   std::vector<Object> objects;
 
   int levels() const { return int(options.iterations_coarse_to_fine.size()); }
+  // The ICP options of an object's next step: the data-driven scale's lower bound grows
+  // with the last step's motion (kScalePerStepMotion).
+  IcpOptions step_options(const Object& o) const {
+    IcpOptions step = options.icp;
+    step.robust_min_scale_m = std::max(step.robust_min_scale_m, kScalePerStepMotion * o.last_step_m);
+    return step;
+  }
+  Eigen::Vector3d centre_c(const Object& o) const { return o.T * (o.rendered_c_T_o * o.centre_o); }
   PixelRect model_rect(const Object& o) const;
   // Timestamp regions only when asked for: on lavapipe each costs about 0.1 ms.
   void begin_region(gpu::CommandStream& s, const std::string& name) const {
@@ -203,19 +256,36 @@ void Tracker::State::record_prepare() {
   begin_region(s, "captured pyramid");
   captured.record(s, captured_rect);
   end_region(s);
-  // One region per object and stage, so that each object reports its own GPU times.
-  for (Object& o : objects) {
+  // All objects at once, so that each hides what it hides of the others.
+  std::vector<render::MeshInstance> instances;
+  PixelRect drawn{intrinsics.width, intrinsics.height, 0, 0};
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const Object& o = objects[i];
     if (!o.active || o.rect.area() <= 0) continue;
-    begin_region(s, o.render_region);
-    const std::vector<render::MeshInstance> instance{{.mesh = 0, .c_T_o = o.rendered_c_T_o}};
-    o.renderer.record(s, instance, to_gpu_rect(o.rect));
+    instances.push_back({.mesh = std::uint32_t(i), .c_T_o = o.rendered_c_T_o, .object_id = std::uint32_t(i + 1)});
+    drawn = {std::min(drawn.x0, o.rect.x0), std::min(drawn.y0, o.rect.y0), std::max(drawn.x1, o.rect.x1),
+             std::max(drawn.y1, o.rect.y1)};
+  }
+  if (!instances.empty()) {
+    begin_region(s, "render");
+    renderer.record(s, instances, to_gpu_rect(drawn));
+    s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
+    s.copy(renderer.depth_image(), rendered_depth, to_gpu_rect(drawn));
+    s.copy(renderer.id_image(), rendered_ids, to_gpu_rect(drawn));
     end_region(s);
   }
-  s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
-  for (Object& o : objects) {
+  // One region per object, so that each object reports its own GPU times.
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    Object& o = objects[i];
     if (!o.active) continue;
     begin_region(s, o.pyramid_region);
-    if (o.rect.area() > 0) s.copy(o.renderer.depth_image(), o.model.depth(0), to_gpu_rect(o.rect));
+    if (o.rect.area() > 0) {
+      s.barrier(gpu::Stage::transfer, gpu::Stage::compute);
+      const layout::SelectPush push{
+          .size_id = {std::uint32_t(intrinsics.width), std::uint32_t(intrinsics.height), std::uint32_t(i + 1), 0},
+          .rect = {o.rect.x0, o.rect.y0, o.rect.x1, o.rect.y1}};
+      s.dispatch(select_object, o.select_set, push, context.grid_stride_groups(std::uint32_t(o.rect.area())));
+    }
     o.model.record(s, o.rect);
     o.icp.record_model_points(s, o.rect);
     end_region(s);
@@ -226,7 +296,6 @@ void Tracker::State::read_prepare_times() {
   for (const gpu::RegionTime& r : prepare_stream.region_times()) {
     timings.gpu_regions_ms.emplace_back(r.name, r.ms);
     for (Object& o : objects) {
-      if (r.name == o.render_region) o.estimate.gpu_times.render_ms = r.ms;
       if (r.name == o.pyramid_region) o.estimate.gpu_times.model_pyramid_ms = r.ms;
     }
   }
@@ -265,7 +334,7 @@ void Tracker::State::run_level(int level, int iterations) {
     for (std::size_t i = 0; i < objects.size(); ++i) {
       Object& o = objects[i];
       const camera::Intrinsics& at = cameras.intrinsics(level);
-      o.icp.set_step(level, o.T, level_rect(captured_rect, level, at.width, at.height), options.icp, moving[i]);
+      o.icp.set_step(level, o.T, level_rect(captured_rect, level, at.width, at.height), step_options(o), moving[i]);
       any = any || moving[i];
     }
     if (!any) return;
@@ -273,15 +342,18 @@ void Tracker::State::run_level(int level, int iterations) {
     for (std::size_t i = 0; i < objects.size(); ++i) {
       if (!moving[i]) continue;
       Object& o = objects[i];
-      const auto xi = solve_increment(to_normal_equations(o.icp.sums()));
+      const auto xi = solve_increment(to_normal_equations(o.icp.step().sums));
       ++o.estimate.iterations;
       if (!xi) {
         o.failed = true;
         moving[i] = false;
         continue;
       }
+      o.last_step_m = step_motion_m(*xi, centre_c(o), o.radius_m);
       o.T = se3_exp(*xi) * o.T;
-      if (xi->head<3>().norm() < options.stop_translation_m && xi->tail<3>().norm() < options.stop_rotation_rad) {
+      const double level_scale = std::ldexp(1.0, level);
+      if (xi->head<3>().norm() < level_scale * options.stop_translation_m &&
+          xi->tail<3>().norm() < level_scale * options.stop_rotation_rad) {
         moving[i] = false;
       }
     }
@@ -290,19 +362,20 @@ void Tracker::State::run_level(int level, int iterations) {
 
 void Tracker::State::evaluate_and_decide() {
   for (Object& o : objects) {
-    o.icp.set_step(0, o.T, captured_rect, options.icp, o.active && !o.failed);
+    o.icp.set_step(0, o.T, captured_rect, step_options(o), o.active && !o.failed);
   }
   submit_level(0);
   for (Object& o : objects) {
     if (!o.active) continue;
     ObjectEstimate& e = o.estimate;
     e.model_pixels = o.icp.model_pixels();
-    const NormalEquations final_step = to_normal_equations(o.icp.sums());
+    const IcpStep step = o.icp.step();
+    const NormalEquations final_step = to_normal_equations(step.sums);
+    e.robust_scale_m = step.robust_scale_m;
     e.inliers = o.failed ? 0 : int(final_step.count);
     e.inlier_ratio = e.model_pixels > 0 ? double(e.inliers) / double(e.model_pixels) : 0.0;
     e.rms_m = e.inliers > 0 ? std::sqrt(final_step.sum_r2 / final_step.count) : 0.0;
-    const Eigen::Vector3d centre_c = o.T * (o.rendered_c_T_o * o.centre_o);
-    e.constraint = e.inliers > 0 ? constraint_ratio(final_step, centre_c, o.radius_m) : 0.0;
+    e.constraint = e.inliers > 0 ? constraint_ratio(final_step, centre_c(o), o.radius_m) : 0.0;
     const bool enough = !o.failed && e.model_pixels >= options.min_model_pixels;
     if (enough && e.inlier_ratio >= options.tracking_min_inlier_ratio && e.rms_m <= options.tracking_max_rms_m &&
         e.constraint >= options.tracking_min_constraint) {
@@ -317,8 +390,10 @@ void Tracker::State::evaluate_and_decide() {
     if (e.state == TrackingState::lost) {
       o.motion.reset();
       o.pose_from_last_frame = false;
+      o.last_correction_m = 0.0;
       continue;
     }
+    o.last_correction_m = rim_motion_m(o.T, o.rendered_c_T_o * o.centre_o, o.radius_m);
     Eigen::Isometry3d c_T_o = orthonormalized(o.T * o.rendered_c_T_o);
     if (o.options.rolling_axis_o && gravity_c) c_T_o = with_horizontal_axis(c_T_o, *o.options.rolling_axis_o, *gravity_c);
     // Without a pose from the last frame, motion was reset with it (initialize, lost).
@@ -342,6 +417,13 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
   PyramidKernels pyramid_kernels = PyramidKernels::create(context);
   GpuPyramid captured = GpuPyramid::create(context, pyramid_kernels, cameras, options.pyramid);
   const std::size_t pixels = std::size_t(depth_camera.width) * std::size_t(depth_camera.height);
+  render::DepthRenderer renderer = render::DepthRenderer::create(
+      context, depth_camera, cameras.rays(0), {.near_m = options.sensor_min_m, .far_m = options.sensor_max_m});
+  using gpu::BindingType;
+  gpu::Pipeline select_object = gpu::Pipeline::create_compute(
+      context, {.shader = "track/select_object_depth.comp",
+                .bindings = {BindingType::storage_buffer, BindingType::storage_buffer, BindingType::storage_buffer},
+                .push_constant_bytes = sizeof(layout::SelectPush)});
   auto state = std::unique_ptr<State>(new State{
       .context = context,
       .intrinsics = depth_camera,
@@ -349,6 +431,10 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
       .options = options,
       .cameras = std::move(cameras),
       .pyramid_kernels = pyramid_kernels,
+      .renderer = std::move(renderer),
+      .rendered_depth = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::device),
+      .rendered_ids = gpu::Buffer::create(context, pixels * sizeof(std::uint32_t), gpu::BufferKind::device),
+      .select_object = std::move(select_object),
       .icp_kernels = IcpKernels::create(context),
       .captured = std::move(captured),
       .captured_upload = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::upload),
@@ -369,27 +455,26 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
   if (options.rolling_axis_o && !(options.rolling_axis_o->allFinite() && options.rolling_axis_o->norm() > 0.0)) {
     throw Error("object '" + name + "': the rolling axis must be a finite, non-zero vector");
   }
-  render::DepthRenderer renderer = render::DepthRenderer::create(
-      s.context, s.intrinsics, s.cameras.rays(0), {.near_m = s.options.sensor_min_m, .far_m = s.options.sensor_max_m});
-  renderer.add_mesh(model.positions, model.indices);
+  s.renderer.add_mesh(model.positions, model.indices);
   GpuPyramid pyramid = GpuPyramid::create(s.context, s.pyramid_kernels, s.cameras, s.options.pyramid);
-  gpu::Buffer results = gpu::Buffer::create(s.context, ICP_SUMS * sizeof(float), gpu::BufferKind::readback);
+  gpu::Buffer results = gpu::Buffer::create(s.context, ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(s.context, s.icp_kernels, s.cameras, pyramid, s.captured, results, 0);
+  gpu::DescriptorSet select_set = gpu::DescriptorSet::create(s.context, s.select_object);
+  select_set.bind(0, s.rendered_depth).bind(1, s.rendered_ids).bind(2, pyramid.depth(0));
   s.objects.push_back(State::Object{.name = name,
-                                    .render_region = "render " + name,
                                     .pyramid_region = "model pyramid " + name,
                                     .icp_region = "icp " + name,
                                     .options = options,
                                     .box_samples = box_samples(mesh::bounding_box(model)),
                                     .centre_o = mesh::bounding_box(model).center().cast<double>(),
                                     .radius_m = 0.5 * double(mesh::bounding_box(model).diagonal().norm()),
-                                    .renderer = std::move(renderer),
+                                    .select_set = std::move(select_set),
                                     .model = std::move(pyramid),
                                     .results = std::move(results),
                                     .icp = std::move(icp)});
   s.level_streams_recorded = false;
-  // Timestamp regions: upload, captured pyramid, and two per object.
-  s.prepare_stream = gpu::CommandStream::create(s.context, std::uint32_t(2 + 2 * s.objects.size()));
+  // Timestamp regions: upload, captured pyramid, render, and one per object.
+  s.prepare_stream = gpu::CommandStream::create(s.context, std::uint32_t(3 + s.objects.size()));
   return ObjectId(s.objects.size() - 1);
 }
 
@@ -403,10 +488,11 @@ void Tracker::initialize(ObjectId object, const Eigen::Isometry3d& c_T_o) {
   if (!c_T_o.matrix().allFinite()) throw Error("initial pose of '" + state_->objects[object].name + "' is not finite");
   state_->objects[object].motion.reset();
   state_->objects[object].pose_from_last_frame = false;
+  state_->objects[object].last_correction_m = 0.0;
   ObjectEstimate& e = state_->objects[object].estimate;
   e = ObjectEstimate{};
   e.c_T_o = c_T_o;
-  e.state = TrackingState::tracking;
+  e.state = TrackingState::initialized;
 }
 
 const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double depth_scale) {
@@ -427,6 +513,7 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
   for (State::Object& o : s.objects) {
     o.active = o.estimate.state != TrackingState::uninitialized;
     o.failed = false;
+    o.last_step_m = o.last_correction_m;
     o.T = Eigen::Isometry3d::Identity();
     o.estimate.iterations = 0;
     o.estimate.gpu_times = {};

@@ -29,9 +29,12 @@ struct TrackerOptions {
   std::vector<int> iterations_coarse_to_fine{10, 5, 4};
   IcpOptions icp;
   PyramidOptions pyramid;
-  // A level stops early once a step moves less than both of these. 0.1 mm and 0.006 deg
-  // lie well below what the noisy frames allow (0.3-0.7 mm RMSE on 300 synthetic frames,
-  // unchanged against 1e-5), and stopping there ran 20 % fewer steps.
+  // A level stops early once a step moves less than both of these, times 2^level (1 at
+  // the finest level): a coarser level only has to bring the pose within the next one's
+  // reach. 0.1 mm and 0.006 deg lie well below what the noisy frames allow (0.3-0.7 mm
+  // RMSE on 300 synthetic frames, unchanged against 1e-5), and stopping there ran 20 %
+  // fewer steps; scaled by level, the data-driven robust scale's steps fell from 11.3 to
+  // 8.7 per frame on 12 noisy frames of the bobbin at the same accuracy.
   double stop_translation_m = 1e-4;
   double stop_rotation_rad = 1e-4;
   // Render each object at the pose its last two frames predict (constant velocity in the
@@ -64,7 +67,10 @@ struct TrackerOptions {
   bool gpu_stage_times = false;
 };
 
-enum class TrackingState { uninitialized, tracking, degraded, lost };
+// uninitialized: no pose yet. initialized: a pose was given (Tracker::initialize) that no
+// frame has confirmed yet; never acted on. tracking / degraded / lost: what the last
+// frame's data said of the pose (ObjectEstimate's figures).
+enum class TrackingState { uninitialized, initialized, tracking, degraded, lost };
 
 std::string_view to_string(TrackingState state);
 
@@ -74,7 +80,9 @@ struct ObjectEstimate {
   int model_pixels = 0;  // rendered pixels with a vertex and a normal (level 0)
   int inliers = 0;       // of those, pixels with a correspondence at the final pose
   double inlier_ratio = 0.0;
-  double rms_m = 0.0;    // RMS point-to-plane residual of the inliers
+  double rms_m = 0.0;    // RMS point-to-plane residual of the inliers (unweighted)
+  // The robust kernel's scale at the final pose (IcpOptions: from the data, or fixed).
+  double robust_scale_m = 0.0;
   // How well the inliers pin the pose (constraint_ratio in icp.hpp), in [0, 1]; near 0
   // when a direction is free, e.g. a plane seen alone or a small corner of a machine.
   double constraint = 0.0;
@@ -82,9 +90,9 @@ struct ObjectEstimate {
   // This object's GPU time in the last frame, from timestamps, with
   // TrackerOptions::gpu_stage_times only (zero otherwise; on lavapipe they are CPU times
   // and can be wrong: reference/lavapipe.md, pitfall 6).
+  // (The render is one pass for all objects: FrameTimings::gpu_regions_ms, "render".)
   struct GpuTimes {
-    double render_ms = 0.0;
-    double model_pyramid_ms = 0.0;  // the copy of its render, its pyramid, its point lists
+    double model_pyramid_ms = 0.0;  // its pixels of the render, its pyramid, its point lists
     double icp_ms = 0.0;            // every ICP step and the final evaluation
   } gpu_times;
 };
@@ -95,9 +103,9 @@ struct FrameTimings {
   double total_ms = 0.0;
   int submissions = 0;
   // With TrackerOptions::gpu_stage_times, GPU timestamps of the preparing submission's
-  // regions: upload, captured pyramid, and per object "render <name>" and "model pyramid
-  // <name>" (on lavapipe they are CPU times and can be wrong: reference/lavapipe.md,
-  // pitfall 6).
+  // regions: upload, captured pyramid, render (all objects in one pass, with the
+  // download of its depth and ids), and per object "model pyramid <name>" (on lavapipe
+  // they are CPU times and can be wrong: reference/lavapipe.md, pitfall 6).
   std::vector<std::pair<std::string, double>> gpu_regions_ms;
 };
 
@@ -139,7 +147,9 @@ class Tracker {
   // or zero.
   void set_gravity(const Eigen::Vector3d& gravity_c);
 
-  // Sets (or resets, e.g. from the map after a loss) an object's pose in the camera.
+  // Sets (or resets, e.g. from the map after a loss) an object's pose in the camera. The
+  // object is `initialized` until the next frame's data confirm the pose (tracking) or
+  // not (degraded, lost).
   void initialize(ObjectId object, const Eigen::Isometry3d& c_T_o);
 
   // Tracks every initialized object in one captured depth frame (row-major, the camera's
