@@ -187,9 +187,11 @@ Eigen::Isometry3d pinhole_w_T_c() {
 }
 
 // The synthetic Kinect behind the accuracy frames, with its default depth noise. The one
-// place that chooses the sensor's depth source: today its GPU render of the models it is
-// given, here the unsubdivided assets.
-sensor::SensorOptions accuracy_sensor_options() { return {.seed = 7, .color = false}; }
+// place that chooses the sensor's depth source: its GPU render of the models it is given
+// (here the unsubdivided assets), or DepthSource::ray_cast of the same models on the CPU.
+sensor::SensorOptions accuracy_sensor_options() {
+  return {.seed = 7, .depth_source = sensor::DepthSource::gpu_render, .color = false};
+}
 
 struct PinholeFrames {
   camera::Calibration calibration;
