@@ -196,6 +196,24 @@ vkloco_cli_test(TrackBadPoseFile
                 ARGS track --sequence ${track_seq} --model ${bobbin} --init ${track_seq}/depth.txt
                      --out ${track_out}/badpose --overwrite
                 EXPECT_RC 1 EXPECT_OUTPUT "depth.txt")
+vkloco_cli_test(TrackRobustScaleMustBeAutoOrPositive
+                ARGS track --sequence ${track_seq} --model ${bobbin} --init-from-groundtruth
+                     --out ${track_out}/badscale --overwrite --robust-scale -0.001
+                EXPECT_RC 1 EXPECT_OUTPUT "--robust-scale must be auto or a number of metres > 0, got '-0.001'")
+vkloco_cli_test(TrackRobustScaleNotANumber
+                ARGS track --sequence ${track_seq} --model ${bobbin} --init-from-groundtruth
+                     --out ${track_out}/badscale --overwrite --robust-scale 1mm
+                EXPECT_RC 1 EXPECT_OUTPUT "--robust-scale must be auto or a number of metres > 0, got '1mm'")
+vkloco_cli_test(TrackUnknownRobustKernel
+                ARGS track --sequence ${track_seq} --model ${bobbin} --init-from-groundtruth
+                     --out ${track_out}/badkernel --overwrite --robust cauchy
+                EXPECT_RC 1 EXPECT_OUTPUT "--robust must be none, huber or tukey, got 'cauchy'")
+# The fixed scale is the one every frame's final step used: robust_scale_mm (column 12).
+add_test(NAME cli.TrackFixedRobustScaleIsReported
+         COMMAND sh -c "VKLOCO_VALIDATION=1 LP_NUM_THREADS=2 $<TARGET_FILE:vkloco> track --sequence ${track_seq} --model ${bobbin} --init-from-groundtruth --out ${track_out}/fixedscale --overwrite --robust huber --robust-scale 0.004 && awk -F, 'NR > 1 && $12 != \"4.0000\" { bad = 1 } END { exit bad || NR != 13 }' ${track_out}/fixedscale/quality.csv")
+set_tests_properties(cli.TrackRobustScaleMustBeAutoOrPositive cli.TrackRobustScaleNotANumber
+                     cli.TrackUnknownRobustKernel cli.TrackFixedRobustScaleIsReported
+                     PROPERTIES FIXTURES_REQUIRED track_sequence)
 set_tests_properties(cli.TrackFromGroundTruthWritesTrajectoryAndSummary cli.TrackNeedsAnInitialPose
                      cli.TrackInitCountMustMatchModels cli.TrackModelNotInGroundTruth cli.TrackBadPoseFile
                      cli.TrackMissingModel
