@@ -61,14 +61,8 @@ constexpr int kCapturedMarginPx = 32;
 // after frame: 11 mm of drift. At convergence the steps vanish and the data alone set it.
 constexpr double kScalePerStepMotion = 3.0;
 
-// How far a step xi = (t, w), a left update about the camera, moves the object's points:
-// its centre by t + w x c, and the rim by up to |w| r more.
-double step_motion_m(const Eigen::Matrix<double, 6, 1>& xi, const Eigen::Vector3d& centre_c, double radius_m) {
-  const Eigen::Vector3d w = xi.tail<3>();
-  return (xi.head<3>() + w.cross(centre_c)).norm() + w.norm() * radius_m;
-}
-
-// The same for a whole motion T of the object whose centre is at centre_c.
+// How far a motion T (in the camera) moves the points of an object whose centre is at
+// centre_c: the centre itself, and the rim by up to its rotation angle times the radius.
 double rim_motion_m(const Eigen::Isometry3d& T, const Eigen::Vector3d& centre_c, double radius_m) {
   return (T * centre_c - centre_c).norm() + Eigen::AngleAxisd(T.linear()).angle() * radius_m;
 }
@@ -81,6 +75,15 @@ Eigen::Isometry3d orthonormalized(const Eigen::Isometry3d& T) {
   Eigen::Isometry3d out = T;
   out.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();
   return out;
+}
+
+// The smallest rectangle holding both (an empty `a`, x0 > x1, holds nothing).
+PixelRect united(const PixelRect& a, const PixelRect& b) {
+  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+}
+
+PixelRect grown(const PixelRect& r, int margin_px) {
+  return {r.x0 - margin_px, r.y0 - margin_px, r.x1 + margin_px, r.y1 + margin_px};
 }
 
 gpu::Rect to_gpu_rect(const PixelRect& r) {
@@ -263,8 +266,7 @@ void Tracker::State::record_prepare() {
     const Object& o = objects[i];
     if (!o.active || o.rect.area() <= 0) continue;
     instances.push_back({.mesh = std::uint32_t(i), .c_T_o = o.rendered_c_T_o, .object_id = std::uint32_t(i + 1)});
-    drawn = {std::min(drawn.x0, o.rect.x0), std::min(drawn.y0, o.rect.y0), std::max(drawn.x1, o.rect.x1),
-             std::max(drawn.y1, o.rect.y1)};
+    drawn = united(drawn, o.rect);
   }
   if (!instances.empty()) {
     begin_region(s, "render");
@@ -272,6 +274,7 @@ void Tracker::State::record_prepare() {
     s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
     s.copy(renderer.depth_image(), rendered_depth, to_gpu_rect(drawn));
     s.copy(renderer.id_image(), rendered_ids, to_gpu_rect(drawn));
+    s.barrier(gpu::Stage::transfer, gpu::Stage::compute);
     end_region(s);
   }
   // One region per object, so that each object reports its own GPU times.
@@ -280,7 +283,6 @@ void Tracker::State::record_prepare() {
     if (!o.active) continue;
     begin_region(s, o.pyramid_region);
     if (o.rect.area() > 0) {
-      s.barrier(gpu::Stage::transfer, gpu::Stage::compute);
       const layout::SelectPush push{
           .size_id = {std::uint32_t(intrinsics.width), std::uint32_t(intrinsics.height), std::uint32_t(i + 1), 0},
           .rect = {o.rect.x0, o.rect.y0, o.rect.x1, o.rect.y1}};
@@ -349,8 +351,9 @@ void Tracker::State::run_level(int level, int iterations) {
         moving[i] = false;
         continue;
       }
-      o.last_step_m = step_motion_m(*xi, centre_c(o), o.radius_m);
-      o.T = se3_exp(*xi) * o.T;
+      const Eigen::Isometry3d step = se3_exp(*xi);
+      o.last_step_m = rim_motion_m(step, centre_c(o), o.radius_m);
+      o.T = step * o.T;
       const double level_scale = std::ldexp(1.0, level);
       if (xi->head<3>().norm() < level_scale * options.stop_translation_m &&
           xi->tail<3>().norm() < level_scale * options.stop_rotation_rad) {
@@ -524,10 +527,7 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
   s.captured_rect = {s.intrinsics.width, s.intrinsics.height, 0, 0};
   for (const State::Object& o : s.objects) {
     if (!o.active || o.rect.area() <= 0) continue;
-    s.captured_rect = {std::min(s.captured_rect.x0, o.rect.x0 - kCapturedMarginPx),
-                       std::min(s.captured_rect.y0, o.rect.y0 - kCapturedMarginPx),
-                       std::max(s.captured_rect.x1, o.rect.x1 + kCapturedMarginPx),
-                       std::max(s.captured_rect.y1, o.rect.y1 + kCapturedMarginPx)};
+    s.captured_rect = united(s.captured_rect, grown(o.rect, kCapturedMarginPx));
   }
   s.captured_rect = level_rect(s.captured_rect, 0, s.intrinsics.width, s.intrinsics.height);
   s.record_prepare();
