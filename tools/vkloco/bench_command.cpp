@@ -83,6 +83,8 @@ mesh::Mesh floor_mesh() {
       floor.indices.insert(floor.indices.end(), {a, a + kCells + 1, a + 1, a + 1, a + kCells + 1, a + kCells + 2});
     }
   }
+  // Normals too: the ray-cast depth source checks for a complete mesh.
+  mesh::compute_normals(floor);
   return floor;
 }
 
@@ -186,11 +188,11 @@ Eigen::Isometry3d pinhole_w_T_c() {
   return w_T_c;
 }
 
-// The synthetic Kinect behind the accuracy frames, with its default depth noise. The one
-// place that chooses the sensor's depth source: its GPU render of the models it is given
-// (here the unsubdivided assets), or DepthSource::ray_cast of the same models on the CPU.
+// The synthetic Kinect behind the accuracy frames, with its default depth noise: the
+// unsubdivided assets ray-cast on the CPU, so that neither tracker is scored on frames
+// drawn by vkloco's own renderer.
 sensor::SensorOptions accuracy_sensor_options() {
-  return {.seed = 7, .depth_source = sensor::DepthSource::gpu_render, .color = false};
+  return {.seed = 7, .depth_source = sensor::DepthSource::ray_cast, .color = false};
 }
 
 struct PinholeFrames {
@@ -389,7 +391,7 @@ void print_visp(const VispFigures& v) {
 }
 
 void print_same_problem(const SameProblemFigures& s) {
-  std::printf("  same problem on noisy pinhole frames (%dx%d, fx = fy = %.0f, synthetic Kinect noise), bobbin\n"
+  std::printf("  same problem on noisy pinhole frames (%dx%d, fx = fy = %.0f, ray-cast, synthetic Kinect noise), bobbin\n"
               "  model %zu triangles, both started at the first frame's ground truth, %zu tracked frames:\n",
               s.pinhole.width, s.pinhole.height, s.pinhole.fx, s.triangles, s.frames);
   print_errors("vkloco", s.frame_ms, s.errors, s.lost_frames);
@@ -403,6 +405,15 @@ void print_same_problem(const SameProblemFigures& s) {
               "    each matching points to faces once; the point cloud from the depth %.2f ms more a frame;\n"
               "    loading its model took %.1f s)\n",
               s.visp_faces, s.visp_sampling_step_px, s.visp->point_cloud_ms, 0.001 * s.visp_setup_ms);
+}
+
+// The errors' JSON fields, each name after `prefix` (e.g. "visp_rmse_t_m").
+void add_errors(nlohmann::json& j, const std::string& prefix, const PoseErrors& e, int lost_frames) {
+  j[prefix + "rmse_t_m"] = e.rmse_t_m;
+  j[prefix + "rmse_r_deg"] = e.rmse_r_deg;
+  j[prefix + "max_t_m"] = e.max_t_m;
+  j[prefix + "max_r_deg"] = e.max_r_deg;
+  j[prefix + "lost_frames"] = lost_frames;
 }
 
 nlohmann::json summary_json(const WideAngleFigures& w, const SameProblemFigures& s) {
@@ -422,12 +433,8 @@ nlohmann::json summary_json(const WideAngleFigures& w, const SameProblemFigures&
                    {"pinhole_fx", s.pinhole.fx},
                    {"accuracy_frames", s.frames},
                    {"pinhole_frame_ms_median", s.frame_ms},
-                   {"rmse_t_m", s.errors.rmse_t_m},
-                   {"rmse_r_deg", s.errors.rmse_r_deg},
-                   {"max_t_m", s.errors.max_t_m},
-                   {"max_r_deg", s.errors.max_r_deg},
-                   {"lost_frames", s.lost_frames},
                    {"visp_built_in", s.visp.has_value()}};
+  add_errors(j, "", s.errors, s.lost_frames);
   if (!s.visp) return j;
   const VispFigures& v = *s.visp;
   const VispFigures& one = *s.visp_one_pass;
@@ -438,17 +445,9 @@ nlohmann::json summary_json(const WideAngleFigures& w, const SameProblemFigures&
             {"visp_ms_median", v.ms},
             {"visp_point_cloud_ms_median", v.point_cloud_ms},
             {"visp_setup_ms", s.visp_setup_ms},
-            {"visp_rmse_t_m", v.errors.rmse_t_m},
-            {"visp_rmse_r_deg", v.errors.rmse_r_deg},
-            {"visp_max_t_m", v.errors.max_t_m},
-            {"visp_max_r_deg", v.errors.max_r_deg},
-            {"visp_lost_frames", v.run.lost_frames},
-            {"visp_one_pass_ms_median", one.ms},
-            {"visp_one_pass_rmse_t_m", one.errors.rmse_t_m},
-            {"visp_one_pass_rmse_r_deg", one.errors.rmse_r_deg},
-            {"visp_one_pass_max_t_m", one.errors.max_t_m},
-            {"visp_one_pass_max_r_deg", one.errors.max_r_deg},
-            {"visp_one_pass_lost_frames", one.run.lost_frames}});
+            {"visp_one_pass_ms_median", one.ms}});
+  add_errors(j, "visp_", v.errors, v.run.lost_frames);
+  add_errors(j, "visp_one_pass_", one.errors, one.run.lost_frames);
   return j;
 }
 
@@ -477,8 +476,9 @@ void add_bench_command(CLI::App& app, const GlobalOptions& global, Run& run) {
       "cv::rgbd::ICPOdometry on the same frame pairs. ICPOdometry is whole-frame odometry (the camera's\n"
       "motion between two frames, no model), given a pinhole K on distorted frames: a time reference,\n"
       "not a tracker of the same problem.\n"
-      "Part 2, accuracy and time: the same scene through a 640x480 pinhole (fx = fy = 420) from the\n"
-      "synthetic Kinect with its depth noise; vkloco and ViSP's dense depth model-based tracker\n"
+      "Part 2, accuracy and time: the same scene through a 640x480 pinhole (fx = fy = 420), ray-cast\n"
+      "on the CPU from the unsubdivided models with the synthetic Kinect's depth noise (frames that\n"
+      "vkloco's renderer did not draw); vkloco and ViSP's dense depth model-based tracker\n"
       "(vpMbGenericTracker, DEPTH_DENSE_TRACKER; ViSP models no lens distortion) track the bobbin from\n"
       "the first frame's ground truth, with the same model, intrinsics and frames. ViSP matches points\n"
       "to faces once per track() call, at the pose the call starts from: it runs with --visp-passes\n"
