@@ -1,5 +1,6 @@
 // The bobbin scenarios: a bobbin rolled and turned on the lab floor, seen from the head of
 // whoever rolls it (paper Sec. V), with their arms in view in front of the rims.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -86,16 +87,19 @@ Scenario make_bobbin_robot(const std::filesystem::path& models_folder) {
 }
 
 Scenario make_bobbin_insertion(const std::filesystem::path& models_folder) {
-  // The last 1.7 m of the mission: a person rolls the bobbin straight into the unwinder's
+  // The last 1.2 m of the mission: a person rolls the bobbin straight into the unwinder's
   // slot (assets/models/README.md: in from the open end, +x of the unwinder, until the
-  // axle is over the unwinder's origin), easing in and out over 8 s (at most 0.32 m/s,
-  // 1.1 cm per frame), then holds it there against the chock. Both are tracked: the
-  // bobbin in front of the unwinder's back portal, then between its side frames, which
-  // hide its lower half. The head follows 1 m behind the axle and sways as it walks.
-  constexpr double kRollM = 1.7, kRollS = 8.0;
+  // axle is over the unwinder's origin), easing in and out over 6 s (at most 0.3 m/s,
+  // 1 cm per frame), then holds it there against the chock. Both are tracked: the bobbin
+  // in front of the unwinder's back portal, then between its side frames, which hide its
+  // lower half. The head follows 1 m behind the axle and sways as it walks, less once the
+  // bobbin is in. 1.2 m, not more: from farther the unwinder's back portal is beyond the
+  // sensor's 2.88 m (DepthNoiseOptions), and what is left in range, the cabinet's front
+  // and the side frames' ends, does not pin the machine's pose.
+  constexpr double kRollM = 1.2, kRollS = 6.0;
   const Eigen::Isometry3d w_T_unwinder = lab_T_unwinder();
   // The unwinder's +x points into the room (-x of the lab): the bobbin heads along the
-  // lab's +x, from 1.7 m before its inserted pose.
+  // lab's +x, from 1.2 m before its inserted pose.
   const Eigen::Vector3d inserted_w = w_T_unwinder.translation();
   const RollingPath path{
       .speed_mps = [](double t) {
@@ -108,7 +112,10 @@ Scenario make_bobbin_insertion(const std::filesystem::path& models_folder) {
   s.models.push_back(load_scene_model(models_folder, "unwinder", kObjectMaxEdgeM, true));
   s.poses_at = [path, w_T_unwinder](double t) {
     const RolledPose bobbin = rolled_pose(path, t);
-    const double walking = t < kRollS ? 1.0 : 0.3;
+    // The sway fades from walking to standing over the roll's last second: a head does
+    // not jump.
+    const double fade = std::clamp(t - (kRollS - 1.0), 0.0, 1.0);
+    const double walking = 1.0 - 0.7 * 0.5 * (1.0 - std::cos(kPi * fade));
     const Eigen::Vector3d sway(0.0, walking * 0.02 * std::sin(2.0 * kPi * 0.9 * t),
                                walking * 0.01 * std::sin(2.0 * kPi * 1.8 * t));
     const double yaw = 0.06 * std::sin(2.0 * kPi * t / 6.0);

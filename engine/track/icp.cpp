@@ -26,8 +26,9 @@ double robust_weight(RobustKernel kernel, double scale_m, double r) {
 
 struct Correspondence {
   Eigen::Vector3d point;   // the model point moved into the captured camera
-  Eigen::Vector3d normal;  // the captured normal
+  Eigen::Vector3d normal;  // the model's normal, moved with it
   double r = 0.0;          // point-to-plane residual
+  double depth_m = 0.0;    // of the captured pixel
 };
 
 // The correspondences of one step, as shaders/include/icp_association.glsl finds them
@@ -60,7 +61,8 @@ std::vector<Correspondence> associate(const PyramidLevel& model, const PyramidLe
       if (d.squaredNorm() > delta_d2) continue;
       const Eigen::Vector3f n_moved = T.topLeftCorner<3, 3>() * nm.head<3>();
       if (n_moved.dot(nc.head<3>()) < cos_theta) continue;
-      out.push_back({pc.cast<double>(), nc.head<3>().cast<double>(), d.cast<double>().dot(nc.head<3>().cast<double>())});
+      const Eigen::Vector3f n = n_moved.normalized();
+      out.push_back({pc.cast<double>(), n.cast<double>(), double(d.dot(n)), double(vc.z())});
     }
   }
   return out;
@@ -78,6 +80,10 @@ double step_scale(const IcpOptions& options, const std::vector<Correspondence>& 
 }
 
 }  // namespace
+
+double noise_floor_factor(const IcpOptions& options) {
+  return options.robust_scale_m ? 0.0 : robust_kernel_factor(options.robust) * options.depth_sigma_at_1m_m;
+}
 
 double robust_kernel_factor(RobustKernel kernel) {
   switch (kernel) {
@@ -132,8 +138,10 @@ IcpStep associate_and_reduce(const PyramidLevel& model, const PyramidLevel& capt
   IcpStep step;
   step.robust_scale_m = step_scale(options, correspondences);
   std::array<double, 29> sums{};
+  const double noise_factor = noise_floor_factor(options);
   for (const Correspondence& c : correspondences) {
-    const double w = robust_weight(options.robust, step.robust_scale_m, c.r);
+    const double scale_m = std::max(step.robust_scale_m, noise_factor * std::pow(c.depth_m, options.depth_sigma_exponent));
+    const double w = robust_weight(options.robust, scale_m, c.r);
     Eigen::Matrix<double, 6, 1> J;
     J << c.normal, c.point.cross(c.normal);
     int k = 0;

@@ -115,6 +115,12 @@ void validate(const TrackerOptions& o) {
   if (!(o.icp.robust_min_kept >= 0.0 && o.icp.robust_min_kept < 1.0)) {
     throw Error("robust_min_kept must be in [0, 1), got " + std::to_string(o.icp.robust_min_kept));
   }
+  if (!(o.icp.depth_sigma_at_1m_m >= 0.0 && o.icp.depth_sigma_at_1m_m < o.icp.delta_d_m)) {
+    throw Error("depth_sigma_at_1m_m must be >= 0 and < delta_d_m, got " + std::to_string(o.icp.depth_sigma_at_1m_m));
+  }
+  if (!(o.icp.depth_sigma_exponent >= 0.0 && o.icp.depth_sigma_exponent <= 4.0)) {
+    throw Error("depth_sigma_exponent must be in [0, 4], got " + std::to_string(o.icp.depth_sigma_exponent));
+  }
 }
 
 }  // namespace

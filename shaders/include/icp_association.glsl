@@ -6,7 +6,8 @@
 // Every model pixel of the frame's point list (track/compact_model_points.comp) is moved
 // by the current guess, projected with the distorted captured camera, and kept if the
 // captured pixel there has a vertex within delta_d and a normal within delta_theta
-// facing the same way.
+// facing the same way. The residual is the distance to the captured vertex along the
+// moved model normal.
 #ifndef VKLOCO_ICP_ASSOCIATION_GLSL
 #define VKLOCO_ICP_ASSOCIATION_GLSL
 
@@ -29,8 +30,9 @@ layout(std430, set = 0, binding = 5) readonly buffer CapturedNormals { uint capt
 
 struct Correspondence {
   vec3 point;   // the model point moved into the captured camera
-  vec3 normal;  // the captured normal, along which the residual is measured
+  vec3 normal;  // the moved model normal, along which the residual is measured
   float r;      // point-to-plane residual, metres
+  float depth_m;  // of the captured pixel
 };
 
 // Entry e of the point list, if it has a correspondence.
@@ -53,7 +55,13 @@ bool associate(uint e, out Correspondence c) {
   if (dot(d, d) > p.gates.x * p.gates.x) return false;
   vec3 n_moved = mat3(p.model_to_captured) * nm.xyz;
   if (dot(n_moved, c.normal) < p.gates.y) return false;
+  // The residual along the model's normal, not the captured one: computed from noisy
+  // neighbours (6-12 mm at 2-3 m against 9 mm between pixels), a captured normal tilts
+  // with the very noise it then measures, and on thin or grazing surfaces it pins
+  // nothing. The model's is exact, up to its finite differences across creases.
+  c.normal = normalize(n_moved);
   c.r = dot(d, c.normal);
+  c.depth_m = depth;
   return true;
 }
 

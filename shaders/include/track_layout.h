@@ -38,6 +38,9 @@ struct IcpParams {
   // Huber 1.345), its lower bound (m), 1 if the step uses it (0: gates.z), the share of
   // the correspondences whose residuals it covers at least
   vec4 robust;
+  // The depth noise's floor under the data-driven scale: kernel factor x sigma at 1 m
+  // (0 with a fixed scale or no kernel), sigma's exponent on depth (IcpOptions), 0, 0
+  vec4 noise;
   ivec4 captured_rect;     // captured pixels computed this frame, at this level
   uvec4 size_active;       // level width, height, 1 if the object still iterates, 0
 };
@@ -51,7 +54,7 @@ struct ReducePush {
 static_assert(sizeof(PyramidPush) == 64);
 static_assert(sizeof(CompactPush) == 32);
 static_assert(sizeof(SelectPush) == 32);
-static_assert(sizeof(IcpParams) == 208);
+static_assert(sizeof(IcpParams) == 224);
 static_assert(sizeof(ReducePush) == 16);
 }  // namespace vkloco::shader_layout
 #endif

@@ -26,7 +26,7 @@ float robust_weight(float r, float scale_m) {
 }
 
 void add_row(Correspondence c, float w, inout float sums[ICP_SUMS]) {
-  // The row J = [n, p x n] with n the captured normal; JtJ's upper triangle row by row,
+  // The row J = [n, p x n] with n the moved model normal (held fixed within the step); JtJ's upper triangle row by row,
   // written out so that every index is a constant.
   vec3 n = c.normal;
   vec3 x = cross(c.point, n);
@@ -71,7 +71,9 @@ void main() {
   uint stride = point_list_stride(), k = gl_GlobalInvocationID.x, n = point_list_count();
   for (uint j = 0u; j < n; ++j) {
     Correspondence c;
-    if (associate(j * stride + k, c)) add_row(c, robust_weight(c.r, scale_m), sums);
+    if (associate(j * stride + k, c)) {
+      add_row(c, robust_weight(c.r, max(scale_m, p.noise.x * pow(c.depth_m, p.noise.y))), sums);
+    }
   }
   float total = workgroup_reduce(sums);
   if (gl_LocalInvocationIndex < ICP_SUMS) {

@@ -208,11 +208,15 @@ vkloco_cli_test(TrackUnknownRobustKernel
                 ARGS track --sequence ${track_seq} --model ${bobbin} --init-from-groundtruth
                      --out ${track_out}/badkernel --overwrite --robust cauchy
                 EXPECT_RC 1 EXPECT_OUTPUT "--robust must be none, huber or tukey, got 'cauchy'")
+vkloco_cli_test(TrackNegativeSensorNoise
+                ARGS track --sequence ${track_seq} --model ${bobbin} --init-from-groundtruth
+                     --out ${track_out}/badnoise --overwrite --noise-at-1m-mm -1
+                EXPECT_RC nonzero EXPECT_OUTPUT "--noise-at-1m-mm: Value -1 not in range")
 # The fixed scale is the one every frame's final step used: robust_scale_mm (column 12).
 add_test(NAME cli.TrackFixedRobustScaleIsReported
          COMMAND sh -c "VKLOCO_VALIDATION=1 LP_NUM_THREADS=2 $<TARGET_FILE:vkloco> track --sequence ${track_seq} --model ${bobbin} --init-from-groundtruth --out ${track_out}/fixedscale --overwrite --robust huber --robust-scale 0.004 && awk -F, 'NR > 1 && $12 != \"4.0000\" { bad = 1 } END { exit bad || NR != 13 }' ${track_out}/fixedscale/quality.csv")
 set_tests_properties(cli.TrackRobustScaleMustBeAutoOrPositive cli.TrackRobustScaleNotANumber
-                     cli.TrackUnknownRobustKernel cli.TrackFixedRobustScaleIsReported
+                     cli.TrackUnknownRobustKernel cli.TrackFixedRobustScaleIsReported cli.TrackNegativeSensorNoise
                      PROPERTIES FIXTURES_REQUIRED track_sequence)
 set_tests_properties(cli.TrackFromGroundTruthWritesTrajectoryAndSummary cli.TrackNeedsAnInitialPose
                      cli.TrackInitCountMustMatchModels cli.TrackModelNotInGroundTruth cli.TrackBadPoseFile

@@ -16,6 +16,7 @@
 #include "vkloco/camera/ray_table.hpp"
 #include "vkloco/mesh/load_model.hpp"
 #include "vkloco/render/ray_caster.hpp"
+#include "vkloco/sensor/depth_noise.hpp"
 #include "vkloco/track/tracker.hpp"
 
 namespace vkloco::track {
@@ -141,6 +142,25 @@ std::vector<std::uint16_t> ray_cast_frame(const camera::Intrinsics& camera, cons
   return depth;
 }
 
+// The unwinder on the floor (assets/models/README.md: z up, origin on the floor).
+Scene unwinder_on_the_floor() {
+  Scene s{.model = mesh::load_model(VKLOCO_ASSETS_DIR "/models/unwinder.glb"), .w_T_o = Eigen::Isometry3d::Identity(),
+          .others = {}};
+  s.others.push_back(fixed_box({8.0f, 8.0f, 0.02f}, {0, 0, -0.01f}));
+  return s;
+}
+
+// The frame's depth as the Azure Kinect measures it (noise, dropouts, mixed pixels; the
+// default DepthNoiseOptions) in millimetres, from the same exact ray-cast depth.
+std::vector<std::uint16_t> noisy_frame(const camera::Intrinsics& camera, const Scene& scene,
+                                       const Eigen::Isometry3d& w_T_c, std::uint64_t frame) {
+  const std::vector<std::uint16_t> exact = ray_cast_frame(camera, scene, w_T_c);
+  std::vector<float> depth_m(exact.size());
+  for (std::size_t i = 0; i < exact.size(); ++i) depth_m[i] = float(double(exact[i]) * kDepthScale);
+  return sensor::measure_depth({.exact_depth_m = depth_m, .seed = 7, .frame = frame}, camera::RayTable(camera),
+                               sensor::DepthNoiseOptions{}, 0.001);
+}
+
 using test::error_between;
 using test::PoseError;
 
@@ -184,6 +204,50 @@ TEST_F(IndependentAccuracy, ABobbinOnTheFloorWithAHandOnItsRimStaysAtTheTruth) {
                                                      looking_at({0, 0, 0.5}, 1.6, 30, 25));
   EXPECT_LT(e.translation_m, 0.05e-3);
   EXPECT_LT(e.rotation_deg, 0.01);
+}
+
+TEST_F(IndependentAccuracy, TheUnwinderSeenFromAfarComesBackToItsHeightThroughNoise) {
+  // From 2.4 m its height is pinned only by the top rails' and plates' thin, grazing
+  // faces, where the noise (9 mm here) is as large as the spacing of the pixels. Measured
+  // along those pixels' captured normals, computed from the same noise, the residuals
+  // brought a pose started 15 mm high down to 12.7 mm in one frame; along the model's
+  // normals it comes back to 0.6 mm.
+  const Scene scene = unwinder_on_the_floor();
+  const camera::Intrinsics camera = wfov_camera();
+  const Eigen::Isometry3d w_T_c = looking_at({0.2, 0, 0.5}, 2.4, 80, 22);
+  Tracker tracker = Tracker::create(context(), camera);
+  const ObjectId id = tracker.add_object(tracked_mesh(scene.model, camera), "unwinder");
+  const Eigen::Isometry3d truth = w_T_c.inverse() * scene.w_T_o;
+  tracker.initialize(id, truth * Eigen::Translation3d(0, 0, 0.015));
+  tracker.track(noisy_frame(camera, scene, w_T_c, 0), 0.001);
+  EXPECT_EQ(tracker.estimate(id).state, TrackingState::tracking);
+  const PoseError e = error_between(tracker.estimate(id).c_T_o, truth);
+  EXPECT_LT(e.translation_m, 2e-3);
+  EXPECT_LT(e.rotation_deg, 0.1);
+}
+
+TEST_F(IndependentAccuracy, OnNoiseFreeFramesTheSensorsNoiseKeepsTheFacesThatPinTheUnwindersHeight) {
+  // Noise-free, the residuals of the faces that fit tend to zero and so does the
+  // data-driven scale: the few thin faces that pin the height of a pose started 15 mm
+  // high lie beyond it and drop out. The sensor's noise at their depth is the floor that
+  // keeps them; without it (depth_sigma_at_1m_m = 0) the pose stays high. If the second
+  // half fails, the scene no longer tests the floor.
+  const Scene scene = unwinder_on_the_floor();
+  const camera::Intrinsics camera = wfov_camera();
+  const Eigen::Isometry3d w_T_c = looking_at({0.2, 0, 0.5}, 2.4, 80, 22);
+  const std::vector<std::uint16_t> depth = ray_cast_frame(camera, scene, w_T_c);
+  const Eigen::Isometry3d truth = w_T_c.inverse() * scene.w_T_o;
+  const auto error_after_one_frame = [&](double sigma_at_1m_m) {
+    TrackerOptions options;
+    options.icp.depth_sigma_at_1m_m = sigma_at_1m_m;
+    Tracker tracker = Tracker::create(context(), camera, options);
+    const ObjectId id = tracker.add_object(tracked_mesh(scene.model, camera), "unwinder");
+    tracker.initialize(id, truth * Eigen::Translation3d(0, 0, 0.015));
+    tracker.track(depth, kDepthScale);
+    return error_between(tracker.estimate(id).c_T_o, truth).translation_m;
+  };
+  EXPECT_LT(error_after_one_frame(IcpOptions{}.depth_sigma_at_1m_m), 0.5e-3);
+  EXPECT_GT(error_after_one_frame(0.0), 5e-3);
 }
 
 TEST_F(IndependentAccuracy, UnweightedLeastSquaresIsBiasedByTheSurfacesTheModelLacks) {

@@ -211,13 +211,15 @@ TEST_F(TrackerTest, TracksTheBobbinAndTheUnwinderTogether) {
 
 TEST_F(TrackerTest, AnObjectHiddenBehindAnotherIsMatchedWithItsVisiblePixelsOnly) {
   // A box 4 cm in front of a larger one hides part of it: within the association gate, so
-  // the hidden part, matched, would pull the far box onto the near one.
+  // the hidden part, matched, would pull the far box onto the near one. Both are pitched
+  // by 20 deg so that their top faces show: seen square-on, nothing pins a box's height
+  // (only the outline's depth jump did, through normals taken across it).
   const Scene scene(context());
   const test::Shape near_box = test::make_box({0.2f, 0.2f, 0.1f}, 10), far_box = test::make_box({0.5f, 0.4f, 0.3f}, 16);
   mesh::Mesh near_mesh, far_mesh;
   near_mesh.positions = near_box.positions, near_mesh.indices = near_box.indices;
   far_mesh.positions = far_box.positions, far_mesh.indices = far_box.indices;
-  const Eigen::Isometry3d far_truth = test::pose(0.05, 0.0, 1.2, 0, 15, 0);
+  const Eigen::Isometry3d far_truth = test::pose(0.05, 0.0, 1.2, -20, 15, 0);
   const Eigen::Isometry3d near_truth = far_truth * test::pose(-0.1, 0.05, -0.15 - 0.05 - 0.04, 0, 0, 0);
   Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
   const ObjectId far_id = tracker.add_object(far_mesh, "far");

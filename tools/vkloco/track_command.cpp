@@ -39,6 +39,7 @@ struct TrackOptions {
   std::vector<int> iterations{10, 5, 4};
   std::string robust = "tukey";
   std::string robust_scale = "auto";
+  double noise_at_1m_mm = 1.5;
   bool stage_times = false;
   bool no_prediction = false;
   std::vector<double> range_m{0.25, 2.88};
@@ -179,6 +180,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
   options.iterations_coarse_to_fine = o.iterations;
   options.icp.robust = parse_robust(o.robust);
   options.icp.robust_scale_m = parse_robust_scale(o.robust_scale);
+  options.icp.depth_sigma_at_1m_m = o.noise_at_1m_mm * 1e-3;
   if (o.range_m.size() != 2) throw Error("--range takes two numbers, min and max metres");
   options.sensor_min_m = o.range_m[0];
   options.sensor_max_m = o.range_m[1];
@@ -310,6 +312,11 @@ void add_track_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   cmd->add_option("--robust-scale", o->robust_scale,
                   "Huber k or Tukey c: auto (from each step's residuals: factor x 1.4826 x their median) "
                   "or fixed metres")
+      ->capture_default_str();
+  cmd->add_option("--noise-at-1m-mm", o->noise_at_1m_mm,
+                  "the depth sensor's noise (sigma, mm) at 1 m, growing with z^2: the auto scale never rejects "
+                  "what that noise explains at a pixel's depth; 0: the residuals' scale alone")
+      ->check(CLI::Range(0.0, 40.0))
       ->capture_default_str();
   cmd->add_flag("--no-prediction", o->no_prediction,
                 "render each object at its last pose, not at the one its last two frames predict");

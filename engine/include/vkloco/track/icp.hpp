@@ -42,11 +42,26 @@ struct IcpOptions {
   // 11 mm with 0.1 mm and stay within 0.22 mm with 1 mm. Surfaces the model lacks at
   // more than a few millimetres from it (a 6 mm board on it) are still rejected.
   double robust_min_scale_m = 1e-3;
+  // The depth sensor's random error, sigma(z) = depth_sigma_at_1m_m x (z / 1 m)^
+  // depth_sigma_exponent (the Azure Kinect's law of sensor::DepthNoiseOptions, and its
+  // default). A correspondence is weighted with the data-driven scale or kernel_factor x
+  // sigma at its captured depth, whichever is larger: what the sensor's noise can explain
+  // is no outlier. Where the step's residuals are smaller than the noise (noise-free or
+  // smoothed frames), the few surfaces that alone pin a direction would otherwise fall
+  // out of the cost: on noise-free ray-cast frames the unwinder, 2.4 m away, whose height
+  // only its thin top faces pin, sank 38 cm. 0: the data-driven scale alone. A fixed
+  // robust_scale_m is used as given.
+  double depth_sigma_at_1m_m = 0.0015;
+  double depth_sigma_exponent = 2.0;
 };
 
 // The factor on sigma of the data-driven scale: the kernel's constant for 95 % efficiency
 // on normal noise (Huber 1.345, Tukey 4.6851); 0 for no kernel.
 double robust_kernel_factor(RobustKernel kernel);
+
+// The factor on (z / 1 m)^depth_sigma_exponent of the depth noise's floor under a step's
+// scale: kernel factor x depth_sigma_at_1m_m, 0 for a fixed scale or no kernel.
+double noise_floor_factor(const IcpOptions& options);
 
 // The 29 floats of one step: JtJ's upper triangle (21, row by row), Jtr (6), sum of r^2,
 // and the number of correspondences. JtJ and Jtr are weighted, r^2 and the count are not.
