@@ -147,7 +147,8 @@ void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, con
                 float(options.robust_scale_m.value_or(0.0)), robust_code(options.robust)},
       .robust = {float(robust_kernel_factor(options.robust)), float(options.robust_min_scale_m),
                  options.robust_scale_m ? 0.0f : 1.0f, float(options.robust_min_kept)},
-      .noise = {float(noise_floor_factor(options)), float(options.depth_sigma_exponent), 0.0f, 0.0f},
+      .noise = {float(noise_floor_factor(options)), float(options.depth_sigma_exponent),
+                float(options.depth_sigma_at_1m_m / std::sqrt(2.0)), 0.0f},
       .captured_rect = {captured_rect.x0, captured_rect.y0, captured_rect.x1, captured_rect.y1},
       .size_active = {std::uint32_t(l.camera.width), std::uint32_t(l.camera.height),
                       active ? 1u : 0u, 0u}};

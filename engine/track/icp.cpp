@@ -40,6 +40,14 @@ std::vector<Correspondence> associate(const PyramidLevel& model, const PyramidLe
   const camera::CameraModel<float> camera(captured_camera);
   const Eigen::Matrix4f T = model_to_captured.matrix().cast<float>();
   const float cos_theta = static_cast<float>(std::cos(options.delta_theta_rad));
+  // As icp_association.glsl's angle_gate_cos: delta_theta, or 3x the captured normal's
+  // angular noise at that depth where larger.
+  const float noise_tan = float(options.depth_sigma_at_1m_m / std::sqrt(2.0)) * float(captured_camera.fx);
+  const float exponent = float(options.depth_sigma_exponent);
+  const auto angle_gate_cos = [&](float depth_m) {
+    const float tan_sigma = noise_tan * std::pow(depth_m, exponent - 1.0f);
+    return std::min(cos_theta, 1.0f / std::sqrt(1.0f + 9.0f * tan_sigma * tan_sigma));
+  };
   const float delta_d2 = static_cast<float>(options.delta_d_m * options.delta_d_m);
   std::vector<Correspondence> out;
   for (int y = rect.y0; y < rect.y1; ++y) {
@@ -60,7 +68,7 @@ std::vector<Correspondence> associate(const PyramidLevel& model, const PyramidLe
       const Eigen::Vector3f d = pc - vc.head<3>();
       if (d.squaredNorm() > delta_d2) continue;
       const Eigen::Vector3f n_moved = T.topLeftCorner<3, 3>() * nm.head<3>();
-      if (n_moved.dot(nc.head<3>()) < cos_theta) continue;
+      if (n_moved.dot(nc.head<3>()) < angle_gate_cos(vc.z())) continue;
       const Eigen::Vector3f n = n_moved.normalized();
       out.push_back({pc.cast<double>(), n.cast<double>(), double(d.dot(n)), double(vc.z())});
     }

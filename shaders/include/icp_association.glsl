@@ -35,6 +35,17 @@ struct Correspondence {
   float depth_m;  // of the captured pixel
 };
 
+// The cosine of the widest angle allowed between the moved model normal and the captured
+// one at this depth: delta_theta, or three times the captured normal's own angular noise
+// where that is larger. Central differences over two pixels tilt it by about
+// atan(sqrt(2) sigma(z) / (2 z / f)): 36 deg through the WFOV lens at 2.7 m, 63 deg
+// through a 640x480 pinhole with f = 700 there, where a fixed 45 deg gate dropped 78 % of
+// the unwinder's correct matches and lost it.
+float angle_gate_cos(float depth) {
+  float tan_sigma = p.noise.z * p.camera.focal_principal.x * pow(depth, p.noise.y - 1.0);
+  return min(p.gates.y, inversesqrt(1.0 + 9.0 * tan_sigma * tan_sigma));
+}
+
 // Entry e of the point list, if it has a correspondence.
 bool associate(uint e, out Correspondence c) {
   vec4 vm = model_points[2u * e];
@@ -54,7 +65,7 @@ bool associate(uint e, out Correspondence c) {
   vec3 d = c.point - vec3(rays[j] * depth, depth);
   if (dot(d, d) > p.gates.x * p.gates.x) return false;
   vec3 n_moved = mat3(p.model_to_captured) * nm.xyz;
-  if (dot(n_moved, c.normal) < p.gates.y) return false;
+  if (dot(n_moved, c.normal) < angle_gate_cos(depth)) return false;
   // The residual along the model's normal, not the captured one: computed from noisy
   // neighbours (6-12 mm at 2-3 m against 9 mm between pixels), a captured normal tilts
   // with the very noise it then measures, and on thin or grazing surfaces it pins

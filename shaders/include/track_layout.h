@@ -38,8 +38,9 @@ struct IcpParams {
   // Huber 1.345), its lower bound (m), 1 if the step uses it (0: gates.z), the share of
   // the correspondences whose residuals it covers at least
   vec4 robust;
-  // The depth noise's floor under the data-driven scale: kernel factor x sigma at 1 m
-  // (0 with a fixed scale or no kernel), sigma's exponent on depth (IcpOptions), 0, 0
+  // The depth noise (IcpOptions): the floor under the data-driven scale, kernel factor x
+  // sigma at 1 m (0 with a fixed scale or no kernel); sigma's exponent on depth; sigma at
+  // 1 m / sqrt(2), for the captured normals' angular noise (icp_association.glsl); 0
   vec4 noise;
   ivec4 captured_rect;     // captured pixels computed this frame, at this level
   uvec4 size_active;       // level width, height, 1 if the object still iterates, 0

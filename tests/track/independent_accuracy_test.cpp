@@ -226,6 +226,25 @@ TEST_F(IndependentAccuracy, TheUnwinderSeenFromAfarComesBackToItsHeightThroughNo
   EXPECT_LT(e.rotation_deg, 0.1);
 }
 
+TEST_F(IndependentAccuracy, ThroughAFinePinholeTheNormalGateAllowsForTheCapturedNormalsNoise) {
+  // 640x480 at f = 700 puts the pixels 3.7 mm apart at 2.6 m, where the noise is 10 mm:
+  // the captured normals tilt by about 60 deg, and a fixed 45 deg gate matched 39 % of
+  // the unwinder's pixels (degraded; lost in bobbin-insertion, where the bobbin hides
+  // more of it). Widened to 3x that noise, the gate matches 77 %.
+  const Scene scene = unwinder_on_the_floor();
+  const camera::Intrinsics camera = pinhole_camera();
+  const Eigen::Isometry3d w_T_c = looking_at({-0.3, 0.3, 0.6}, 2.6, 80, 18);
+  Tracker tracker = Tracker::create(context(), camera);
+  const ObjectId id = tracker.add_object(tracked_mesh(scene.model, camera), "unwinder");
+  const Eigen::Isometry3d truth = w_T_c.inverse() * scene.w_T_o;
+  tracker.initialize(id, truth);
+  tracker.track(noisy_frame(camera, scene, w_T_c, 0), 0.001);
+  const ObjectEstimate& e = tracker.estimate(id);
+  EXPECT_EQ(e.state, TrackingState::tracking) << "inlier ratio " << e.inlier_ratio;
+  EXPECT_LT(error_between(e.c_T_o, truth).translation_m, 1e-3);
+  EXPECT_LT(error_between(e.c_T_o, truth).rotation_deg, 0.05);
+}
+
 TEST_F(IndependentAccuracy, OnNoiseFreeFramesTheSensorsNoiseKeepsTheFacesThatPinTheUnwindersHeight) {
   // Noise-free, the residuals of the faces that fit tend to zero and so does the
   // data-driven scale: the few thin faces that pin the height of a pose started 15 mm

@@ -18,7 +18,9 @@ enum class RobustKernel { none, huber, tukey };
 
 struct IcpOptions {
   double delta_d_m = 0.05;                   // largest 3-D distance of a correspondence
-  double delta_theta_rad = 45.0 * M_PI / 180.0;  // largest angle between their normals
+  // Largest angle between their normals, widened to 3x the captured normal's own angular
+  // noise where that is larger (from depth_sigma_at_1m_m below).
+  double delta_theta_rad = 45.0 * M_PI / 180.0;
   // Weights on the point-to-plane residual. Unweighted least squares takes in every
   // surface the model lacks or has in excess (a hand on a rim, a box touching the
   // object, the floor it stands on) and biases its minimum; a robust kernel whose scale
@@ -50,7 +52,7 @@ struct IcpOptions {
   // smoothed frames), the few surfaces that alone pin a direction would otherwise fall
   // out of the cost: on noise-free ray-cast frames the unwinder, 2.4 m away, whose height
   // only its thin top faces pin, sank 38 cm. 0: the data-driven scale alone. A fixed
-  // robust_scale_m is used as given.
+  // robust_scale_m is used as given. The same law widens the normal gate (delta_theta_rad).
   double depth_sigma_at_1m_m = 0.0015;
   double depth_sigma_exponent = 2.0;
 };
