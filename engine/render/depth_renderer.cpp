@@ -52,6 +52,7 @@ struct DepthRenderer::State {
   gpu::Buffer rays;
   gpu::Image depth;
   gpu::Image ids;
+  gpu::Image normals;
   gpu::Image z_buffer;
   std::vector<GpuMesh> meshes;
   std::vector<layout::vec4> planes;      // all meshes' triangles, in add order
@@ -87,7 +88,8 @@ DepthRenderer DepthRenderer::create(const gpu::Context& context,
                                  .push_constant_bytes = sizeof(layout::DrawPush),
                                  .vertex_stride_bytes = sizeof(Eigen::Vector3f),
                                  .vertex_attributes = {{.location = 0, .format = gpu::VertexFormat::float32x3}},
-                                 .color_formats = {gpu::ImageFormat::r32_float, gpu::ImageFormat::r32_uint},
+                                 .color_formats = {gpu::ImageFormat::r32_float, gpu::ImageFormat::r32_uint,
+                                                   gpu::ImageFormat::r32_uint},
                                  .depth_format = gpu::ImageFormat::depth32_float};
   gpu::Pipeline pipeline = gpu::Pipeline::create_graphics(context, desc);
   // The projection keeps the camera's axes (x right, y down, in the camera and in the
@@ -115,6 +117,7 @@ DepthRenderer DepthRenderer::create(const gpu::Context& context,
       .rays = std::move(ray_buffer),
       .depth = gpu::Image::create(context, w, h, gpu::ImageFormat::r32_float),
       .ids = gpu::Image::create(context, w, h, gpu::ImageFormat::r32_uint),
+      .normals = gpu::Image::create(context, w, h, gpu::ImageFormat::r32_uint),
       .z_buffer = gpu::Image::create(context, w, h, gpu::ImageFormat::depth32_float)});
   return DepthRenderer(std::move(state));
 }
@@ -167,8 +170,8 @@ std::uint32_t DepthRenderer::add_mesh(std::span<const Eigen::Vector3f> positions
 void DepthRenderer::record(gpu::CommandStream& stream, std::span<const MeshInstance> instances,
                            std::optional<gpu::Rect> area) const {
   const State& s = *state_;
-  stream.begin_rendering({.color = {&s.depth, &s.ids},
-                          .clear_color = {{0, 0, 0, 0}, {0, 0, 0, 0}},
+  stream.begin_rendering({.color = {&s.depth, &s.ids, &s.normals},
+                          .clear_color = {{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}},
                           .depth = &s.z_buffer,
                           .clear_depth = 1.0f,
                           .area = area});
@@ -197,6 +200,7 @@ DepthFrame DepthRenderer::render(std::span<const MeshInstance> instances) const 
 
 const gpu::Image& DepthRenderer::depth_image() const { return state_->depth; }
 const gpu::Image& DepthRenderer::id_image() const { return state_->ids; }
+const gpu::Image& DepthRenderer::normal_image() const { return state_->normals; }
 
 DepthFrame DepthRenderer::download() const {
   DepthFrame frame;
@@ -204,8 +208,10 @@ DepthFrame DepthRenderer::download() const {
   frame.height = state_->intrinsics.height;
   frame.depth_m.resize(std::size_t(frame.width) * std::size_t(frame.height));
   frame.object_id.resize(frame.depth_m.size());
+  frame.normal_code.resize(frame.depth_m.size());
   state_->depth.download(std::as_writable_bytes(std::span(frame.depth_m)));
   state_->ids.download(std::as_writable_bytes(std::span(frame.object_id)));
+  state_->normals.download(std::as_writable_bytes(std::span(frame.normal_code)));
   return frame;
 }
 

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "vkloco/error.hpp"
+#include "vkloco/render/normal_code.hpp"
 
 namespace vkloco::render {
 namespace {
@@ -63,11 +64,18 @@ class Bvh {
     if (!triangles_.empty()) build(0, static_cast<std::uint32_t>(order_.size()));
   }
 
-  // Nearest hit along (x, y, 1) with depth in (near, far): depth and object id, or 0, 0.
-  std::pair<double, std::uint32_t> cast(const Eigen::Vector3d& dir, double near_m, double far_m) const {
+  struct Hit {
+    double depth_m = 0.0;
+    std::uint32_t object_id = 0;    // 0: nothing
+    std::uint32_t normal_code = 0;  // the triangle's normal, facing the camera
+  };
+
+  // Nearest hit along (x, y, 1) with depth in (near, far).
+  Hit cast(const Eigen::Vector3d& dir, double near_m, double far_m) const {
     double best = far_m;
     std::uint32_t best_id = 0;
-    if (nodes_.empty()) return {0.0, 0u};
+    const Triangle* best_triangle = nullptr;
+    if (nodes_.empty()) return {};
     const Eigen::Vector3d inv_dir = dir.cwiseInverse();
     std::array<std::uint32_t, 128> stack{};
     int top = 0;
@@ -82,6 +90,7 @@ class Bvh {
           if (z > near_m && z < best) {
             best = z;
             best_id = t.object_id;
+            best_triangle = &t;
           }
         }
       } else {
@@ -89,7 +98,10 @@ class Bvh {
         stack[top++] = node.right;
       }
     }
-    return best_id == 0 ? std::pair{0.0, 0u} : std::pair{best, best_id};
+    if (best_id == 0) return {};
+    Eigen::Vector3d n = (best_triangle->b - best_triangle->a).cross(best_triangle->c - best_triangle->a).normalized();
+    if (n.dot(dir) > 0.0) n = -n;
+    return {best, best_id, encode_normal(n.cast<float>())};
   }
 
  private:
@@ -164,10 +176,11 @@ void cast_rows(const Bvh& bvh, const camera::RayTable& rays, const DepthRenderOp
     for (int u = 0; u < frame.width; ++u) {
       const auto ray = rays.ray(u, v);
       if (!ray) continue;
-      const auto [depth, id] = bvh.cast(Eigen::Vector3d(ray->x(), ray->y(), 1.0), options.near_m, options.far_m);
+      const Bvh::Hit hit = bvh.cast(Eigen::Vector3d(ray->x(), ray->y(), 1.0), options.near_m, options.far_m);
       const std::size_t i = std::size_t(v) * std::size_t(frame.width) + std::size_t(u);
-      frame.depth_m[i] = static_cast<float>(depth);
-      frame.object_id[i] = id;
+      frame.depth_m[i] = static_cast<float>(hit.depth_m);
+      frame.object_id[i] = hit.object_id;
+      frame.normal_code[i] = hit.normal_code;
     }
   }
 }
@@ -183,6 +196,7 @@ DepthFrame ray_cast(const camera::RayTable& rays, std::span<const TriangleMesh> 
   frame.height = rays.height();
   frame.depth_m.assign(std::size_t(frame.width) * std::size_t(frame.height), 0.0f);
   frame.object_id.assign(frame.depth_m.size(), 0u);
+  frame.normal_code.assign(frame.depth_m.size(), 0u);
   const auto band_start = [&](unsigned band) { return int(std::int64_t(frame.height) * band / threads); };
   std::vector<std::jthread> workers;
   for (unsigned band = 1; band < threads; ++band) {

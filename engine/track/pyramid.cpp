@@ -7,6 +7,7 @@
 
 #include "track_layout.h"
 #include "vkloco/error.hpp"
+#include "vkloco/render/normal_code.hpp"
 
 namespace vkloco::track {
 namespace {
@@ -70,23 +71,6 @@ void vertex_normal(PyramidLevel& level, const camera::RayTable& rays, const Pixe
       if (length > 0.0f) level.normals[i] = Eigen::Vector4f(c.x() / length, c.y() / length, c.z() / length, 1.0f);
     }
   }
-}
-
-// shaders/include/normal_code.glsl's decode_normal.
-Eigen::Vector4f decode_normal(std::uint32_t code) {
-  if (code == 0) return Eigen::Vector4f::Zero();
-  const auto snorm = [](std::uint32_t bits) {
-    return std::clamp(float(std::int16_t(std::uint16_t(bits))) / 32767.0f, -1.0f, 1.0f);
-  };
-  Eigen::Vector3f n(snorm(code & 0xffffu), snorm(code >> 16), 0.0f);
-  n.z() = 1.0f - std::abs(n.x()) - std::abs(n.y());
-  if (n.z() < 0.0f) {
-    const float x = n.x(), y = n.y();
-    n.x() = (1.0f - std::abs(y)) * (x >= 0.0f ? 1.0f : -1.0f);
-    n.y() = (1.0f - std::abs(x)) * (y >= 0.0f ? 1.0f : -1.0f);
-  }
-  n.normalize();
-  return {n.x(), n.y(), n.z(), 1.0f};
 }
 
 layout::PyramidPush push_for(std::uint32_t width, std::uint32_t height, std::uint32_t source_width,
@@ -175,7 +159,8 @@ GpuPyramid GpuPyramid::create(const gpu::Context& context, const PyramidKernels&
     }
     levels.push_back(std::move(level));
   }
-  return GpuPyramid(context, kernels, std::move(levels), static_cast<float>(options.depth_jump_m));
+  return GpuPyramid(context, kernels, std::move(levels), static_cast<float>(options.depth_jump_m),
+                    options.level0_normals_given);
 }
 
 void GpuPyramid::record(gpu::CommandStream& stream, std::optional<PixelRect> rect) const {
@@ -197,7 +182,7 @@ void GpuPyramid::record(gpu::CommandStream& stream, std::optional<PixelRect> rec
                     groups_for(r));
   }
   stream.barrier(gpu::Stage::compute | gpu::Stage::transfer, gpu::Stage::compute);
-  for (std::size_t l = 0; l < levels_.size(); ++l) {
+  for (std::size_t l = level0_normals_given_ ? 1 : 0; l < levels_.size(); ++l) {
     const Level& level = levels_[l];
     const PixelRect r = rect_at(l);
     if (r.area() <= 0) continue;
@@ -218,7 +203,7 @@ PyramidLevel GpuPyramid::download(int level) const {
   l.normals.download_span(std::span(normal_codes));
   l.rays.download_span(std::span(rays));
   out.normals.resize(pixels);
-  for (std::size_t i = 0; i < pixels; ++i) out.normals[i] = decode_normal(normal_codes[i]);
+  for (std::size_t i = 0; i < pixels; ++i) out.normals[i] = render::decode_normal(normal_codes[i]);
   out.vertices.assign(pixels, Eigen::Vector4f::Zero());
   for (std::size_t i = 0; i < pixels; ++i) {
     const float d = out.depth_m[i];

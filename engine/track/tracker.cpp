@@ -168,6 +168,7 @@ struct Tracker::State {
   render::DepthRenderer renderer;
   gpu::Buffer rendered_depth;
   gpu::Buffer rendered_ids;
+  gpu::Buffer rendered_normals;
   gpu::Pipeline select_object;
   IcpKernels icp_kernels;
   GpuPyramid captured;
@@ -280,6 +281,7 @@ void Tracker::State::record_prepare() {
     s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
     s.copy(renderer.depth_image(), rendered_depth, to_gpu_rect(drawn));
     s.copy(renderer.id_image(), rendered_ids, to_gpu_rect(drawn));
+    s.copy(renderer.normal_image(), rendered_normals, to_gpu_rect(drawn));
     s.barrier(gpu::Stage::transfer, gpu::Stage::compute);
     end_region(s);
   }
@@ -291,7 +293,8 @@ void Tracker::State::record_prepare() {
     if (o.rect.area() > 0) {
       const layout::SelectPush push{
           .size_id = {std::uint32_t(intrinsics.width), std::uint32_t(intrinsics.height), std::uint32_t(i + 1), 0},
-          .rect = {o.rect.x0, o.rect.y0, o.rect.x1, o.rect.y1}};
+          .rect = {o.rect.x0, o.rect.y0, o.rect.x1, o.rect.y1},
+          .thresholds = {float(options.pyramid.depth_jump_m), 0.0f, 0.0f, 0.0f}};
       s.dispatch(select_object, o.select_set, push, context.grid_stride_groups(std::uint32_t(o.rect.area())));
     }
     o.model.record(s, o.rect);
@@ -431,7 +434,8 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
   using gpu::BindingType;
   gpu::Pipeline select_object = gpu::Pipeline::create_compute(
       context, {.shader = "track/select_object_depth.comp",
-                .bindings = {BindingType::storage_buffer, BindingType::storage_buffer, BindingType::storage_buffer},
+                .bindings = {BindingType::storage_buffer, BindingType::storage_buffer, BindingType::storage_buffer,
+                             BindingType::storage_buffer, BindingType::storage_buffer},
                 .push_constant_bytes = sizeof(layout::SelectPush)});
   auto state = std::unique_ptr<State>(new State{
       .context = context,
@@ -443,6 +447,7 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
       .renderer = std::move(renderer),
       .rendered_depth = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::device),
       .rendered_ids = gpu::Buffer::create(context, pixels * sizeof(std::uint32_t), gpu::BufferKind::device),
+      .rendered_normals = gpu::Buffer::create(context, pixels * sizeof(std::uint32_t), gpu::BufferKind::device),
       .select_object = std::move(select_object),
       .icp_kernels = IcpKernels::create(context),
       .captured = std::move(captured),
@@ -465,11 +470,15 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
     throw Error("object '" + name + "': the rolling axis must be a finite, non-zero vector");
   }
   s.renderer.add_mesh(model.positions, model.indices);
-  GpuPyramid pyramid = GpuPyramid::create(s.context, s.pyramid_kernels, s.cameras, s.options.pyramid);
+  // Level 0's normals are the renderer's exact face normals (select_object_depth.comp).
+  PyramidOptions model_pyramid = s.options.pyramid;
+  model_pyramid.level0_normals_given = true;
+  GpuPyramid pyramid = GpuPyramid::create(s.context, s.pyramid_kernels, s.cameras, model_pyramid);
   gpu::Buffer results = gpu::Buffer::create(s.context, ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(s.context, s.icp_kernels, s.cameras, pyramid, s.captured, results, 0);
   gpu::DescriptorSet select_set = gpu::DescriptorSet::create(s.context, s.select_object);
-  select_set.bind(0, s.rendered_depth).bind(1, s.rendered_ids).bind(2, pyramid.depth(0));
+  select_set.bind(0, s.rendered_depth).bind(1, s.rendered_ids).bind(2, pyramid.depth(0))
+      .bind(3, s.rendered_normals).bind(4, pyramid.normals(0));
   s.objects.push_back(State::Object{.name = name,
                                     .pyramid_region = "model pyramid " + name,
                                     .icp_region = "icp " + name,

@@ -18,8 +18,9 @@ struct PyramidPush {
 
 // One object's pixels of the frame's render of all objects (push constants).
 struct SelectPush {
-  uvec4 size_id;  // image width, height, the object's id in the id image, 0
-  ivec4 rect;     // the pixels written: x0, y0, x1, y1 (exclusive)
+  uvec4 size_id;     // image width, height, the object's id in the id image, 0
+  ivec4 rect;        // the pixels written: x0, y0, x1, y1 (exclusive)
+  vec4 thresholds;   // depth jump (m) across which no normal is kept (PyramidOptions), 0, 0, 0
 };
 
 // Gathering a level's model pixels into the ICP's point list (push constants).
@@ -54,7 +55,7 @@ struct ReducePush {
 #ifdef __cplusplus
 static_assert(sizeof(PyramidPush) == 64);
 static_assert(sizeof(CompactPush) == 32);
-static_assert(sizeof(SelectPush) == 32);
+static_assert(sizeof(SelectPush) == 48);
 static_assert(sizeof(IcpParams) == 224);
 static_assert(sizeof(ReducePush) == 16);
 }  // namespace vkloco::shader_layout

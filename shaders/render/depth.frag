@@ -2,6 +2,7 @@
 // Exact depth: the pixel's ray (ray table) meets the triangle's plane, so depth is right
 // however coarsely the distorted triangle was rasterized (DESIGN.md, tracker step 3).
 #extension GL_GOOGLE_include_directive : require
+#include "normal_code.glsl"
 #include "render_layout.h"
 
 layout(std140, set = 0, binding = 0) uniform Uniforms { RenderUniforms u; };
@@ -12,6 +13,10 @@ layout(push_constant) uniform Push { DrawPush draw; };
 
 layout(location = 0) out float depth_m;
 layout(location = 1) out uint object_id;
+// The triangle's exact normal in the camera, facing it (normal_code.glsl): the tracker's
+// model normals at full resolution, where central differences of the depth would mix
+// the faces of a crease.
+layout(location = 2) out uint normal_code;
 
 void main() {
   ivec2 px = ivec2(gl_FragCoord.xy);
@@ -25,5 +30,6 @@ void main() {
   if (!(z > u.depth_range.x && z < u.depth_range.y)) discard;
   depth_m = z;
   object_id = draw.triangles_object.y;
+  normal_code = encode_normal(dot(n_c, vec3(ray, 1.0)) > 0.0 ? -n_c : n_c);
   gl_FragDepth = z * u.depth_range.z;
 }

@@ -12,6 +12,7 @@
 #include "vkloco/mesh/load_model.hpp"
 #include "vkloco/mesh/orientation.hpp"
 #include "vkloco/render/depth_renderer.hpp"
+#include "vkloco/render/normal_code.hpp"
 #include "vkloco/render/ray_caster.hpp"
 
 namespace vkloco::render {
@@ -45,6 +46,25 @@ class DepthRendering : public test::GpuTest {
     EXPECT_GE(double(a.within_half_mm), 0.99 * double(a.both_valid))
         << a.within_half_mm << " of " << a.both_valid << " pixels within 0.5 mm";
     EXPECT_EQ(a.silhouette_mismatch_off_edge, 0u);
+    expect_same_normals(gpu, cpu);
+  }
+
+  // Each pixel's triangle normal, facing the camera: where both hit the same surface
+  // within 0.5 mm, the same direction within 0.02 deg (the code's own error is 0.006 deg),
+  // but on pixels along edges, where the two may hit neighbouring triangles.
+  static void expect_same_normals(const DepthFrame& gpu, const DepthFrame& cpu) {
+    std::size_t compared = 0, differing = 0;
+    for (std::size_t i = 0; i < gpu.depth_m.size(); ++i) {
+      if (!(gpu.depth_m[i] > 0.0f && cpu.depth_m[i] > 0.0f) || std::abs(gpu.depth_m[i] - cpu.depth_m[i]) > 0.5e-3f) continue;
+      ASSERT_NE(gpu.normal_code[i], 0u);
+      ASSERT_NE(cpu.normal_code[i], 0u);
+      const Eigen::Vector3f g = decode_normal(gpu.normal_code[i]).head<3>(), c = decode_normal(cpu.normal_code[i]).head<3>();
+      ++compared;
+      // The sine of the angle: a cosine this close to 1 is below float's resolution.
+      if (g.dot(c) <= 0.0f || g.cross(c).norm() > std::sin(0.02f * float(M_PI) / 180.0f)) ++differing;
+    }
+    EXPECT_GT(compared, 2000u);
+    EXPECT_LE(double(differing), 0.01 * double(compared)) << differing << " of " << compared << " normals differ";
   }
 };
 

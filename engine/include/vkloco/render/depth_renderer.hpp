@@ -32,12 +32,15 @@ struct MeshInstance {
   std::uint32_t object_id = 1;  // written to the id image; 0 is reserved for "nothing"
 };
 
-// A downloaded render: row-major, depth in metres along z (0 = nothing), object ids.
+// A downloaded render: row-major, depth in metres along z (0 = nothing), object ids, and
+// each pixel's triangle normal in the camera, facing it, as a 32-bit code
+// (shaders/include/normal_code.glsl, track::decode_normal; 0 = nothing).
 struct DepthFrame {
   int width = 0;
   int height = 0;
   std::vector<float> depth_m;
   std::vector<std::uint32_t> object_id;
+  std::vector<std::uint32_t> normal_code;
 };
 
 class DepthRenderer {
@@ -54,7 +57,7 @@ class DepthRenderer {
   std::uint32_t add_mesh(std::span<const Eigen::Vector3f> positions_m,
                          std::span<const std::uint32_t> triangle_indices);
 
-  // Records the render of `instances` into depth_image() and id_image(); with `area`,
+  // Records the render of `instances` into depth_image(), id_image() and normal_image(); with `area`,
   // only that part of the images is cleared and drawn (the rest keeps older contents).
   void record(gpu::CommandStream& stream, std::span<const MeshInstance> instances,
               std::optional<gpu::Rect> area = std::nullopt) const;
@@ -64,6 +67,7 @@ class DepthRenderer {
 
   const gpu::Image& depth_image() const;  // r32_float, metres, 0 = nothing
   const gpu::Image& id_image() const;     // r32_uint, 0 = nothing
+  const gpu::Image& normal_image() const;  // r32_uint normal codes, 0 = nothing
   // Downloads the last render.
   DepthFrame download() const;
 

@@ -16,7 +16,7 @@ struct TriangleMesh {
   std::span<const std::uint32_t> triangle_indices;
 };
 
-// Depth (metres along z) and object id per pixel, as DepthRenderer would render
+// Depth (metres along z), object id and triangle normal per pixel, as DepthRenderer would render
 // `instances`, whose `mesh` index `meshes`. The rows are cast in `threads` (>= 1) bands of
 // consecutive rows; each pixel depends on its own ray only, so the image is bit-identical
 // for any thread count. Throws vkloco::Error for a bad mesh index or no thread.

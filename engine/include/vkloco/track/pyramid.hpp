@@ -32,6 +32,10 @@ struct PyramidOptions {
   // Depths farther apart than this belong to different surfaces: downsampling does not
   // average them and normals are not taken across them.
   double depth_jump_m = 0.05;
+  // The caller writes level 0's normal map itself (the tracker: the renderer's exact
+  // face normals, where central differences of the depth would mix the faces of a
+  // crease); GpuPyramid::record() computes the coarser levels' only.
+  bool level0_normals_given = false;
 };
 
 // One level: row-major maps; a vertex or normal with w = 0 is invalid, depth 0 is none.
@@ -78,7 +82,8 @@ class GpuPyramid {
   const gpu::Buffer& depth(int level) const { return levels_.at(level).depth; }
   const gpu::Buffer& normals(int level) const { return levels_.at(level).normals; }
 
-  // Records the downsampling of depth(0) and every level's normal map inside
+  // Records the downsampling of depth(0) and every level's normal map (but level 0's when
+  // PyramidOptions::level0_normals_given) inside
   // level_rect(rect, level) (no rect: everywhere); outside it the maps keep older contents
   // and must not be read.
   void record(gpu::CommandStream& stream, std::optional<PixelRect> rect = std::nullopt) const;
@@ -94,13 +99,15 @@ class GpuPyramid {
     gpu::DescriptorSet vertex_normal_set;
     std::optional<gpu::DescriptorSet> downsample_set;  // from the level above; none at 0
   };
-  GpuPyramid(gpu::Context context, PyramidKernels kernels, std::vector<Level> levels, float depth_jump_m)
+  GpuPyramid(gpu::Context context, PyramidKernels kernels, std::vector<Level> levels, float depth_jump_m,
+             bool level0_normals_given)
       : context_(std::move(context)), kernels_(std::move(kernels)), levels_(std::move(levels)),
-        depth_jump_m_(depth_jump_m) {}
+        depth_jump_m_(depth_jump_m), level0_normals_given_(level0_normals_given) {}
   gpu::Context context_;
   PyramidKernels kernels_;  // shares the pipelines
   std::vector<Level> levels_;
   float depth_jump_m_;
+  bool level0_normals_given_;
 };
 
 }  // namespace vkloco::track
