@@ -35,10 +35,12 @@ vkloco_engine_module(track
   PRIVATE_DEPS vkloco_shader_layouts)
 
 vkloco_engine_module(io PUBLIC_DEPS vkloco_camera vkloco_files Eigen3::Eigen PRIVATE_DEPS PNG::PNG)
+# Trajectory metrics (TUM RGB-D's ATE and RPE) on poses read by io.
+vkloco_engine_module(eval PUBLIC_DEPS vkloco_io Eigen3::Eigen)
 vkloco_engine_module(sensor
   PUBLIC_DEPS vkloco_render vkloco_mesh vkloco_camera vkloco_gpu vkloco_io Eigen3::Eigen
   PRIVATE_DEPS vkloco_shader_layouts)
 
 add_library(vkloco_engine INTERFACE)
-target_link_libraries(vkloco_engine INTERFACE vkloco_files vkloco_camera vkloco_gpu vkloco_render vkloco_track vkloco_mesh vkloco_io vkloco_sensor)
+target_link_libraries(vkloco_engine INTERFACE vkloco_files vkloco_camera vkloco_gpu vkloco_render vkloco_track vkloco_mesh vkloco_io vkloco_eval vkloco_sensor)
 add_library(vkloco::engine ALIAS vkloco_engine)
