@@ -235,3 +235,44 @@ else()
   set(bench_visp_output "\"rmse_t_m\":[0-9.e-]+.*\"visp_built_in\":false")
 endif()
 vkloco_cli_test(BenchTrackShortRun ARGS bench track --frames 8 EXPECT_RC 0 EXPECT_OUTPUT "${bench_visp_output}")
+
+# vkloco eval: a unit square and the same square turned and shifted (tests/data/trajectories).
+set(trajectories ${PROJECT_SOURCE_DIR}/tests/data/trajectories)
+vkloco_cli_test(EvalAteOfARigidlyMovedSquareIsZero
+                ARGS eval ate ${trajectories}/square_ref.txt ${trajectories}/square_est.txt
+                EXPECT_RC 0 EXPECT_OUTPUT "4 associated poses \\(within 0.02 s\\), rigidly aligned.*rmse 0.000000 ")
+vkloco_cli_test(EvalAteWithoutAlignmentSeesTheShift
+                ARGS eval ate --no-align ${trajectories}/square_ref.txt ${trajectories}/square_est.txt
+                EXPECT_RC 0 EXPECT_OUTPUT "not aligned.*rmse [1-9]")
+vkloco_cli_test(EvalAteJson
+                ARGS --json eval ate ${trajectories}/square_ref.txt ${trajectories}/square_est.txt
+                EXPECT_RC 0 EXPECT_OUTPUT "\"ate_rmse_m\": [0-9.e-]+,.*\"metric\": \"ate\",.*\"pairs\": 4,")
+vkloco_cli_test(EvalRpeJson
+                ARGS eval rpe ${trajectories}/square_ref.txt ${trajectories}/square_est.txt --delta 1 --json
+                EXPECT_RC 0
+                EXPECT_OUTPUT "\"delta_s\": 1.0,.*\"pairs\": 2,.*\"rpe_r_rmse_deg\": [0-9.e-]+,.*\"rpe_r_rmse_deg_per_s\": [0-9.e-]+,.*\"rpe_t_rmse_m\": [0-9.e-]+,.*\"rpe_t_rmse_m_per_s\": [0-9.e-]+")
+vkloco_cli_test(EvalRpeSummary
+                ARGS eval rpe ${trajectories}/square_ref.txt ${trajectories}/square_est.txt
+                EXPECT_RC 0 EXPECT_OUTPUT "over 1 s: 2 pose pairs among 4 associated poses.*translation per second .* m/s")
+vkloco_cli_test(EvalMissingFile ARGS eval ate /nonexistent/ref.txt ${trajectories}/square_est.txt
+                EXPECT_RC 1 EXPECT_OUTPUT "error: /nonexistent/ref.txt: no such file")
+vkloco_cli_test(EvalMalformedLineNamesFileAndLine
+                ARGS eval rpe ${trajectories}/square_ref.txt ${trajectories}/invalid/seven_fields.txt
+                EXPECT_RC 1
+                EXPECT_OUTPUT "error: .*invalid/seven_fields.txt:3: expected 8 fields 'timestamp tx ty tz qx qy qz qw', got 7")
+vkloco_cli_test(EvalZeroQuaternion
+                ARGS eval ate ${trajectories}/invalid/zero_quaternion.txt ${trajectories}/square_est.txt
+                EXPECT_RC 1 EXPECT_OUTPUT "zero_quaternion.txt:3: the quaternion qx qy qz qw must have unit length, got length 0")
+vkloco_cli_test(EvalAteNeedsThreeAssociatedPoses
+                ARGS eval ate ${trajectories}/square_ref.txt ${trajectories}/far_stamps.txt
+                EXPECT_RC 1
+                EXPECT_OUTPUT "error: EST [^ ]*far_stamps.txt against REF [^ ]*square_ref.txt: the absolute trajectory error needs at least 3 associated poses to align the trajectories, got 0")
+vkloco_cli_test(EvalRpeNeedsAPair
+                ARGS eval rpe ${trajectories}/square_ref.txt ${trajectories}/far_stamps.txt
+                EXPECT_RC 1 EXPECT_OUTPUT "far_stamps.txt against REF .*: the relative pose error found no pose pair")
+vkloco_cli_test(EvalRejectsANonPositiveWindow
+                ARGS eval ate --max-difference=0 ${trajectories}/square_ref.txt ${trajectories}/square_est.txt
+                EXPECT_RC 1 EXPECT_OUTPUT "error: --max-difference must be > 0 seconds, got 0")
+vkloco_cli_test(EvalNeedsAMetric ARGS eval EXPECT_RC nonzero EXPECT_OUTPUT "ate.*rpe|A subcommand is required")
+vkloco_cli_test(EvalHelpNamesBothMetrics ARGS eval --help EXPECT_RC 0
+                EXPECT_OUTPUT "ate.*Absolute trajectory error.*rpe.*Relative pose error")

@@ -21,5 +21,6 @@ void add_bench_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_track_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_view_command(CLI::App& app, const GlobalOptions& global, Run& run);
+void add_eval_command(CLI::App& app, const GlobalOptions& global, Run& run);
 
 }  // namespace vkloco::cli
