@@ -52,7 +52,8 @@ struct AteResult {
 
 // Absolute trajectory error: positions of associated poses, EST aligned onto REF by the
 // rotation and translation (no scale) minimizing the squared residuals (Horn 1987, here
-// Umeyama 1991 through Eigen::umeyama). Throws with fewer than 3 associated pairs.
+// Umeyama 1991 through Eigen::umeyama). Throws with fewer than 3 associated pairs (1
+// without alignment).
 AteResult absolute_trajectory_error(std::span<const io::StampedPose> ref, std::span<const io::StampedPose> est,
                                     const AteOptions& options = {});
 
