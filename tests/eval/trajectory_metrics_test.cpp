@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "support/error_of.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/eval/trajectory_metrics.hpp"
 
@@ -15,6 +16,7 @@ namespace {
 
 using ::testing::HasSubstr;
 using io::StampedPose;
+using test::error_of;
 
 constexpr double kRadPerDeg = M_PI / 180.0;
 
@@ -38,16 +40,6 @@ std::vector<StampedPose> at_stamps(const std::vector<double>& stamps_s) {
 // A unit square in the z = 0 plane, one corner a second from 0 s.
 std::vector<StampedPose> square() {
   return {{0.0, pose_at({0, 0, 0})}, {1.0, pose_at({1, 0, 0})}, {2.0, pose_at({1, 1, 0})}, {3.0, pose_at({0, 1, 0})}};
-}
-
-template <class Body>
-std::string error_of(const Body& body) {
-  try {
-    body();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 TEST(Associate, TakesTheNearestStampWithinTheWindowAndLeavesTheRestUnmatched) {

@@ -10,20 +10,9 @@
 
 #include <unistd.h>
 
-#include "vkloco/error.hpp"
+#include "support/error_of.hpp"
 
 namespace vkloco::test {
-
-// The message of the vkloco::Error that `body` throws, or "no error".
-template <class Body>
-std::string error_of(const Body& body) {
-  try {
-    body();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 class TempFolderTest : public ::testing::Test {
  protected:
