@@ -1,4 +1,4 @@
-#include "vkloco/track/camera_levels.hpp"
+#include "camera_levels.hpp"
 
 #include "vkloco/error.hpp"
 

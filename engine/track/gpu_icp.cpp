@@ -1,4 +1,4 @@
-#include "vkloco/track/gpu_icp.hpp"
+#include "gpu_icp.hpp"
 
 #include <algorithm>
 #include <cmath>

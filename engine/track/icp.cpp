@@ -1,4 +1,4 @@
-#include "vkloco/track/icp.hpp"
+#include "icp.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

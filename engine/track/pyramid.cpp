@@ -1,4 +1,4 @@
-#include "vkloco/track/pyramid.hpp"
+#include "pyramid.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -140,7 +140,8 @@ PyramidKernels PyramidKernels::create(const gpu::Context& context) {
 }
 
 GpuPyramid GpuPyramid::create(const gpu::Context& context, const PyramidKernels& kernels,
-                              const CameraLevels& cameras, const PyramidOptions& options) {
+                              const CameraLevels& cameras, const PyramidOptions& options,
+                              Level0Normals level0_normals) {
   std::vector<Level> levels;
   for (int l = 0; l < cameras.levels(); ++l) {
     const auto w = static_cast<std::uint32_t>(cameras.intrinsics(l).width);
@@ -160,7 +161,7 @@ GpuPyramid GpuPyramid::create(const gpu::Context& context, const PyramidKernels&
     levels.push_back(std::move(level));
   }
   return GpuPyramid(context, kernels, std::move(levels), static_cast<float>(options.depth_jump_m),
-                    options.level0_normals_given);
+                    level0_normals == Level0Normals::given);
 }
 
 void GpuPyramid::record(gpu::CommandStream& stream, std::optional<PixelRect> rect) const {

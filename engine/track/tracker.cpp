@@ -11,8 +11,8 @@
 #include "vkloco/mesh/subdivide.hpp"
 #include "vkloco/gpu/command_stream.hpp"
 #include "vkloco/render/depth_renderer.hpp"
-#include "vkloco/track/camera_levels.hpp"
-#include "vkloco/track/gpu_icp.hpp"
+#include "camera_levels.hpp"
+#include "gpu_icp.hpp"
 
 namespace vkloco::track {
 namespace {
@@ -471,9 +471,8 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
   }
   s.renderer.add_mesh(model.positions, model.indices);
   // Level 0's normals are the renderer's exact face normals (select_object_depth.comp).
-  PyramidOptions model_pyramid = s.options.pyramid;
-  model_pyramid.level0_normals_given = true;
-  GpuPyramid pyramid = GpuPyramid::create(s.context, s.pyramid_kernels, s.cameras, model_pyramid);
+  GpuPyramid pyramid = GpuPyramid::create(s.context, s.pyramid_kernels, s.cameras, s.options.pyramid,
+                                          GpuPyramid::Level0Normals::given);
   gpu::Buffer results = gpu::Buffer::create(s.context, ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(s.context, s.icp_kernels, s.cameras, pyramid, s.captured, results, 0);
   gpu::DescriptorSet select_set = gpu::DescriptorSet::create(s.context, s.select_object);

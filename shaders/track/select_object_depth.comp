@@ -3,7 +3,7 @@
 // all tracked objects (DESIGN.md, tracker steps 3-4): a pixel keeps them only where the id
 // image shows this object, so that an object hidden behind another is matched with its
 // visible pixels only, never with the other's. The normals are level 0 of the object's
-// model pyramid (PyramidOptions::level0_normals_given).
+// model pyramid (GpuPyramid::Level0Normals::given).
 #extension GL_GOOGLE_include_directive : require
 #include "rect_cursor.glsl"
 #include "track_layout.h"

@@ -7,7 +7,7 @@
 #include "support/shapes.hpp"
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/render/depth_renderer.hpp"
-#include "vkloco/track/camera_levels.hpp"
+#include "track/camera_levels.hpp"
 
 namespace vkloco::test {
 

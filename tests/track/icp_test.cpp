@@ -8,9 +8,9 @@
 #include "support/gpu_fixture.hpp"
 #include "support/shapes.hpp"
 #include "support/track_scenes.hpp"
-#include "vkloco/track/gpu_icp.hpp"
+#include "track/gpu_icp.hpp"
 #include "track_layout.h"
-#include "vkloco/track/icp.hpp"
+#include "track/icp.hpp"
 
 namespace vkloco::track {
 namespace {

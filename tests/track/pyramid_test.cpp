@@ -4,7 +4,7 @@
 #include "support/gpu_fixture.hpp"
 #include "support/shapes.hpp"
 #include "support/track_scenes.hpp"
-#include "vkloco/track/pyramid.hpp"
+#include "track/pyramid.hpp"
 
 namespace vkloco::track {
 namespace {

@@ -18,8 +18,7 @@
 #include "vkloco/camera/intrinsics.hpp"
 #include "vkloco/gpu/context.hpp"
 #include "vkloco/mesh/mesh.hpp"
-#include "vkloco/track/icp.hpp"
-#include "vkloco/track/pyramid.hpp"
+#include "vkloco/track/options.hpp"
 
 namespace vkloco::track {
 

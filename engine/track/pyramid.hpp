@@ -9,11 +9,12 @@
 #include <span>
 #include <vector>
 
+#include "camera_levels.hpp"
 #include "vkloco/gpu/buffer.hpp"
 #include "vkloco/gpu/command_stream.hpp"
 #include "vkloco/gpu/context.hpp"
 #include "vkloco/gpu/pipeline.hpp"
-#include "vkloco/track/camera_levels.hpp"
+#include "vkloco/track/options.hpp"
 
 namespace vkloco::track {
 
@@ -28,15 +29,6 @@ struct PixelRect {
 // width x height level.
 PixelRect level_rect(const PixelRect& rect, int level, int width, int height);
 
-struct PyramidOptions {
-  // Depths farther apart than this belong to different surfaces: downsampling does not
-  // average them and normals are not taken across them.
-  double depth_jump_m = 0.05;
-  // The caller writes level 0's normal map itself (the tracker: the renderer's exact
-  // face normals, where central differences of the depth would mix the faces of a
-  // crease); GpuPyramid::record() computes the coarser levels' only.
-  bool level0_normals_given = false;
-};
 
 // One level: row-major maps; a vertex or normal with w = 0 is invalid, depth 0 is none.
 struct PyramidLevel {
@@ -71,8 +63,13 @@ class PyramidKernels {
 // upload or a copy of a render) and records record() after it.
 class GpuPyramid {
  public:
+  // With Level0Normals::given the caller writes level 0's normal map itself (the
+  // tracker's models: the renderer's exact face normals, where central differences of the
+  // depth would mix the faces of a crease), and record() computes the coarser levels' only.
+  enum class Level0Normals { computed, given };
   static GpuPyramid create(const gpu::Context& context, const PyramidKernels& kernels,
-                           const CameraLevels& cameras, const PyramidOptions& options = {});
+                           const CameraLevels& cameras, const PyramidOptions& options = {},
+                           Level0Normals level0_normals = Level0Normals::computed);
 
   int levels() const { return static_cast<int>(levels_.size()); }
   // On the GPU a level is its depth map and its normal map, one 32-bit code per pixel
@@ -83,7 +80,7 @@ class GpuPyramid {
   const gpu::Buffer& normals(int level) const { return levels_.at(level).normals; }
 
   // Records the downsampling of depth(0) and every level's normal map (but level 0's when
-  // PyramidOptions::level0_normals_given) inside
+  // it is given) inside
   // level_rect(rect, level) (no rect: everywhere); outside it the maps keep older contents
   // and must not be read.
   void record(gpu::CommandStream& stream, std::optional<PixelRect> rect = std::nullopt) const;

@@ -7,13 +7,13 @@
 
 #include <vector>
 
+#include "camera_levels.hpp"
+#include "icp.hpp"
+#include "pyramid.hpp"
 #include "vkloco/gpu/buffer.hpp"
 #include "vkloco/gpu/command_stream.hpp"
 #include "vkloco/gpu/context.hpp"
 #include "vkloco/gpu/pipeline.hpp"
-#include "vkloco/track/camera_levels.hpp"
-#include "vkloco/track/icp.hpp"
-#include "vkloco/track/pyramid.hpp"
 
 namespace vkloco::track {
 
