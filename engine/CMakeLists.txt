@@ -41,6 +41,10 @@ vkloco_engine_module(sensor
   PUBLIC_DEPS vkloco_render vkloco_mesh vkloco_camera vkloco_gpu vkloco_io Eigen3::Eigen
   PRIVATE_DEPS vkloco_shader_layouts)
 
+# The object mask and the masked depth and colour in an undistorted colour pinhole, the
+# SLAM's input (DESIGN.md, tracker step 7).
+vkloco_engine_module(mask PUBLIC_DEPS vkloco_camera vkloco_io Eigen3::Eigen)
+
 add_library(vkloco_engine INTERFACE)
-target_link_libraries(vkloco_engine INTERFACE vkloco_files vkloco_camera vkloco_gpu vkloco_render vkloco_track vkloco_mesh vkloco_io vkloco_eval vkloco_sensor)
+target_link_libraries(vkloco_engine INTERFACE vkloco_files vkloco_camera vkloco_gpu vkloco_render vkloco_track vkloco_mesh vkloco_io vkloco_eval vkloco_sensor vkloco_mask)
 add_library(vkloco::engine ALIAS vkloco_engine)
