@@ -143,7 +143,9 @@ TEST(RectifyDepth, CrossingOnePixelLinesAreFilledWithTheMeanOfTheirNeighbours) {
   const camera::RayTable rays(camera);
   std::vector<float> depth_m(16 * 16, 0.0f);
   for (int v = 0; v < 16; ++v) {
-    for (int u = 0; u < 16; ++u) depth_at(depth_m, 16, u, v) = 1.0f + 0.001f * static_cast<float>(u);
+    for (int u = 0; u < 16; ++u) {
+      depth_at(depth_m, 16, u, v) = 1.0f + 0.001f * static_cast<float>(u);
+    }
   }
   for (int i = 0; i < 16; ++i) {
     depth_at(depth_m, 16, 7, i) = 0.0f;
