@@ -15,6 +15,10 @@ ColorUndistortion::ColorUndistortion(const camera::Intrinsics& color,
                                      const camera::Intrinsics& pinhole)
     : color_(color), pinhole_(pinhole) {
   camera::validate(pinhole, "pinhole");
+  if (pinhole.model != camera::LensModel::pinhole) {
+    throw Error("undistort colour: the target camera's model must be \"pinhole\", got \"" +
+                std::string(camera::to_string(pinhole.model)) + "\"");
+  }
   const camera::CameraModel<double> model(color);
   const double last_u = color.width - 1;
   const double last_v = color.height - 1;

@@ -96,6 +96,9 @@ TEST(UndistortColor, ErrorsNameTheInputAndTheExpectation) {
   const io::ColorImage grey{1280, 720, 1, std::vector<std::uint8_t>(1280 * 720, 0)};
   EXPECT_EQ(test::error_of([&] { undistortion.apply(grey); }),
             "undistort colour: the image must have 3 or 4 channels, got 1");
+  EXPECT_EQ(test::error_of([&] { ColorUndistortion(color, color); }),
+            "undistort colour: the target camera's model must be \"pinhole\", got "
+            "\"brown_conrady\"");
 }
 
 }  // namespace

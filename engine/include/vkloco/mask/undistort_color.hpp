@@ -16,7 +16,7 @@ namespace vkloco::mask {
 // included).
 class ColorUndistortion {
  public:
-  // vkloco::Error for invalid intrinsics.
+  // vkloco::Error for invalid intrinsics or a `pinhole` of another model.
   ColorUndistortion(const camera::Intrinsics& color, const camera::Intrinsics& pinhole);
 
   // The image in the pinhole, bilinear. A pixel whose ray projects outside the colour
