@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "vkloco/error.hpp"
 
@@ -114,7 +115,8 @@ RectifiedDepth rectify_depth_to_color(std::span<const float> depth_m,
       const float d = depth_m[static_cast<std::size_t>(v) * depth_rays.width() + u];
       const auto ray = depth_rays.ray(u, v);
       if (!(d > 0.0f) || !ray) continue;
-      const Eigen::Vector3d p_d(double((*ray).x()) * d, double((*ray).y()) * d, double(d));
+      const Eigen::Vector2d xy = ray->cast<double>();
+      const Eigen::Vector3d p_d(xy.x() * d, xy.y() * d, d);
       const Eigen::Vector3d p_c = rotation * p_d + translation;
       if (!(p_c.z() > 0.0)) continue;
       // Pixel centres at integers: the pixel whose centre is nearest owns the point.
@@ -127,8 +129,8 @@ RectifiedDepth rectify_depth_to_color(std::span<const float> depth_m,
       if (target == 0.0f || z < target) target = z;
     }
   }
-  out.depth_m =
-      fill_one_pixel_holes(splat_m, width, height, options.hole_fill_relative_tolerance);
+  out.depth_m = fill_one_pixel_holes(std::move(splat_m), width, height,
+                                     options.hole_fill_relative_tolerance);
   return out;
 }
 
