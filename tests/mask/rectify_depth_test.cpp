@@ -71,6 +71,7 @@ TEST(RectifyDepth, PlaneSeenByTheAzureKinectMatchesTheRayPlaneIntersection) {
   const Eigen::Vector3d normal = color_T_depth.linear() * Eigen::Vector3d::UnitZ();
   const double offset = 1.0 + normal.dot(color_T_depth.translation());
   const camera::Intrinsics& pinhole = rectified.pinhole;
+  int covered = 0;
   int central = 0;
   int central_covered = 0;
   for (int v = 0; v < 360; ++v) {
@@ -79,6 +80,7 @@ TEST(RectifyDepth, PlaneSeenByTheAzureKinectMatchesTheRayPlaneIntersection) {
       const bool is_central = std::abs(u - 320) < 160 && std::abs(v - 180) < 90;
       central += is_central ? 1 : 0;
       if (d == 0.0f) continue;
+      ++covered;
       central_covered += is_central ? 1 : 0;
       const Eigen::Vector3d ray((u - pinhole.cx) / pinhole.fx, (v - pinhole.cy) / pinhole.fy, 1.0);
       EXPECT_NEAR(d, offset / normal.dot(ray), 1e-3) << u << "," << v;
@@ -87,6 +89,9 @@ TEST(RectifyDepth, PlaneSeenByTheAzureKinectMatchesTheRayPlaneIntersection) {
   // Where the depth is denser than the colour pinhole, the splats and the one-pixel
   // fill leave no hole.
   EXPECT_EQ(central_covered, central);
+  // Towards the pinhole's edges its pixels are smaller in angle than the depth's and the
+  // gaps two pixels wide (measured: 82.4 % of the whole image covered).
+  EXPECT_GT(covered, 0.8 * 640 * 360);
 }
 
 // A colour camera 10 cm to the side: the pixel u of the depth camera at depth d lands on
