@@ -86,6 +86,22 @@ double effective_metric_radius(const Intrinsics& intrinsics) {
                                                              : intrinsics.metric_radius;
 }
 
+Intrinsics resized(const Intrinsics& intrinsics, int width, int height) {
+  if (width <= 0 || height <= 0) {
+    throw Error("a camera can only be resized to a positive size, got " + std::to_string(width) + "x" +
+                std::to_string(height));
+  }
+  const double scale_x = double(width) / intrinsics.width, scale_y = double(height) / intrinsics.height;
+  Intrinsics result = intrinsics;
+  result.width = width;
+  result.height = height;
+  result.fx = intrinsics.fx * scale_x;
+  result.fy = intrinsics.fy * scale_y;
+  result.cx = (intrinsics.cx + 0.5) * scale_x - 0.5;
+  result.cy = (intrinsics.cy + 0.5) * scale_y - 0.5;
+  return result;
+}
+
 Intrinsics intrinsics_at_level(const Intrinsics& intrinsics, int level) {
   if (level < 0 || level > 30)
     throw Error("pyramid level must be in [0, 30], got " + std::to_string(level));
@@ -95,17 +111,7 @@ Intrinsics intrinsics_at_level(const Intrinsics& intrinsics, int level) {
                 std::to_string(intrinsics.height) + " image cannot be halved " +
                 std::to_string(level) + " times: width and height must be divisible by " +
                 std::to_string(factor));
-  const double scale = 1.0 / factor;
-  Intrinsics result = intrinsics;
-  result.width = intrinsics.width >> level;
-  result.height = intrinsics.height >> level;
-  result.fx = intrinsics.fx * scale;
-  result.fy = intrinsics.fy * scale;
-  // Pixel centres sit at integers, so the level-l pixel i covers level-0 pixels
-  // [i 2^l - 0.5, (i + 1) 2^l - 0.5): its centre is at (i + 0.5) 2^l - 0.5.
-  result.cx = (intrinsics.cx + 0.5) * scale - 0.5;
-  result.cy = (intrinsics.cy + 0.5) * scale - 0.5;
-  return result;
+  return resized(intrinsics, intrinsics.width >> level, intrinsics.height >> level);
 }
 
 }  // namespace vkloco::camera

@@ -18,17 +18,9 @@ camera::Intrinsics undistorted_pinhole(const camera::Intrinsics& color, int widt
     throw Error("undistorted pinhole: the size must be positive, got " + std::to_string(width) +
                 "x" + std::to_string(height));
   }
-  const double scale_x = static_cast<double>(width) / color.width;
-  const double scale_y = static_cast<double>(height) / color.height;
-  camera::Intrinsics pinhole;
-  pinhole.model = camera::LensModel::pinhole;
-  pinhole.width = width;
-  pinhole.height = height;
-  pinhole.fx = color.fx * scale_x;
-  pinhole.fy = color.fy * scale_y;
-  pinhole.cx = (color.cx + 0.5) * scale_x - 0.5;
-  pinhole.cy = (color.cy + 0.5) * scale_y - 0.5;
-  return pinhole;
+  const camera::Intrinsics scaled = camera::resized(color, width, height);
+  return {.model = camera::LensModel::pinhole, .width = width, .height = height, .fx = scaled.fx, .fy = scaled.fy,
+          .cx = scaled.cx, .cy = scaled.cy};
 }
 
 namespace {

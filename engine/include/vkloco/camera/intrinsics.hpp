@@ -51,10 +51,16 @@ void validate(const Intrinsics& intrinsics, std::string_view name = "intrinsics"
 // it is unset (<= 1e-4) as in the SDK. Meaningless for a pinhole.
 double effective_metric_radius(const Intrinsics& intrinsics);
 
-// The intrinsics of pyramid level `level` (0 = full resolution): the image halves per
-// level, focal lengths halve, the principal point moves as pixel centres do,
-// cx' = (cx + 0.5) / 2^level - 0.5; normalized distortion terms stay. Throws
-// vkloco::Error when the image size is not divisible by 2^level or level < 0.
+// The same camera imaged at width x height: focal lengths scale with the size, and the
+// principal point moves as pixel centres do (they sit at integers, so the new pixel i
+// covers old pixels [i s - 0.5, (i + 1) s - 0.5) for a scale 1 / s): cx' = (cx + 0.5) *
+// width / intrinsics.width - 0.5 (same for y). Normalized distortion terms stay. Throws
+// vkloco::Error when the size is not positive.
+Intrinsics resized(const Intrinsics& intrinsics, int width, int height);
+
+// The intrinsics of pyramid level `level` (0 = full resolution): resized() to an image
+// halved per level. Throws vkloco::Error when the image size is not divisible by 2^level
+// or level < 0.
 Intrinsics intrinsics_at_level(const Intrinsics& intrinsics, int level);
 
 }  // namespace vkloco::camera
