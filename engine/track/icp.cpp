@@ -28,7 +28,7 @@ struct Correspondence {
   Eigen::Vector3d point;   // the model point moved into the captured camera
   Eigen::Vector3d normal;  // the model's normal, moved with it
   double r = 0.0;          // point-to-plane residual
-  double depth_m = 0.0;    // of the captured pixel
+  double noise_growth = 0.0;  // (z / 1 m)^exponent of the depth noise at the captured pixel
 };
 
 // The correspondences of one step, as shaders/include/icp_association.glsl finds them
@@ -44,8 +44,8 @@ std::vector<Correspondence> associate(const PyramidLevel& model, const PyramidLe
   // angular noise at that depth where larger.
   const float noise_tan = float(options.depth_sigma_at_1m_m / std::sqrt(2.0)) * float(captured_camera.fx);
   const float exponent = float(options.depth_sigma_exponent);
-  const auto angle_gate_cos = [&](float depth_m) {
-    const float tan_sigma = noise_tan * std::pow(depth_m, exponent - 1.0f);
+  const auto angle_gate_cos = [&](float depth_m, float noise_growth) {
+    const float tan_sigma = noise_tan * noise_growth / depth_m;
     return std::min(cos_theta, 1.0f / std::sqrt(1.0f + 9.0f * tan_sigma * tan_sigma));
   };
   const float delta_d2 = static_cast<float>(options.delta_d_m * options.delta_d_m);
@@ -68,9 +68,10 @@ std::vector<Correspondence> associate(const PyramidLevel& model, const PyramidLe
       const Eigen::Vector3f d = pc - vc.head<3>();
       if (d.squaredNorm() > delta_d2) continue;
       const Eigen::Vector3f n_moved = T.topLeftCorner<3, 3>() * nm.head<3>();
-      if (n_moved.dot(nc.head<3>()) < angle_gate_cos(vc.z())) continue;
+      const float noise_growth = std::pow(vc.z(), exponent);
+      if (n_moved.dot(nc.head<3>()) < angle_gate_cos(vc.z(), noise_growth)) continue;
       const Eigen::Vector3f n = n_moved.normalized();
-      out.push_back({pc.cast<double>(), n.cast<double>(), double(d.dot(n)), double(vc.z())});
+      out.push_back({pc.cast<double>(), n.cast<double>(), double(d.dot(n)), double(noise_growth)});
     }
   }
   return out;
@@ -148,7 +149,7 @@ IcpStep associate_and_reduce(const PyramidLevel& model, const PyramidLevel& capt
   std::array<double, 29> sums{};
   const double noise_factor = noise_floor_factor(options);
   for (const Correspondence& c : correspondences) {
-    const double scale_m = std::max(step.robust_scale_m, noise_factor * std::pow(c.depth_m, options.depth_sigma_exponent));
+    const double scale_m = std::max(step.robust_scale_m, noise_factor * c.noise_growth);
     const double w = robust_weight(options.robust, scale_m, c.r);
     Eigen::Matrix<double, 6, 1> J;
     J << c.normal, c.point.cross(c.normal);

@@ -32,7 +32,7 @@ struct Correspondence {
   vec3 point;   // the model point moved into the captured camera
   vec3 normal;  // the moved model normal, along which the residual is measured
   float r;      // point-to-plane residual, metres
-  float depth_m;  // of the captured pixel
+  float noise_growth;  // (z / 1 m)^exponent of the depth noise at the captured pixel
 };
 
 // The cosine of the widest angle allowed between the moved model normal and the captured
@@ -41,8 +41,8 @@ struct Correspondence {
 // atan(sqrt(2) sigma(z) / (2 z / f)): 36 deg through the WFOV lens at 2.7 m, 63 deg
 // through a 640x480 pinhole with f = 700 there, where a fixed 45 deg gate dropped 78 % of
 // the unwinder's correct matches and lost it.
-float angle_gate_cos(float depth) {
-  float tan_sigma = p.noise.z * p.camera.focal_principal.x * pow(depth, p.noise.y - 1.0);
+float angle_gate_cos(float depth, float noise_growth) {
+  float tan_sigma = p.noise.z * p.camera.focal_principal.x * noise_growth / depth;
   return min(p.gates.y, inversesqrt(1.0 + 9.0 * tan_sigma * tan_sigma));
 }
 
@@ -65,14 +65,15 @@ bool associate(uint e, out Correspondence c) {
   vec3 d = c.point - vec3(rays[j] * depth, depth);
   if (dot(d, d) > p.gates.x * p.gates.x) return false;
   vec3 n_moved = mat3(p.model_to_captured) * nm.xyz;
-  if (dot(n_moved, c.normal) < angle_gate_cos(depth)) return false;
+  // One pow per correspondence, for the gate here and the weight's noise floor.
+  c.noise_growth = pow(depth, p.noise.y);
+  if (dot(n_moved, c.normal) < angle_gate_cos(depth, c.noise_growth)) return false;
   // The residual along the model's normal, not the captured one: computed from noisy
   // neighbours (6-12 mm at 2-3 m against 9 mm between pixels), a captured normal tilts
   // with the very noise it then measures, and on thin or grazing surfaces it pins
   // nothing. The model's is exact, up to its finite differences across creases.
   c.normal = normalize(n_moved);
   c.r = dot(d, c.normal);
-  c.depth_m = depth;
   return true;
 }
 

@@ -72,7 +72,7 @@ void main() {
   for (uint j = 0u; j < n; ++j) {
     Correspondence c;
     if (associate(j * stride + k, c)) {
-      add_row(c, robust_weight(c.r, max(scale_m, p.noise.x * pow(c.depth_m, p.noise.y))), sums);
+      add_row(c, robust_weight(c.r, max(scale_m, p.noise.x * c.noise_growth)), sums);
     }
   }
   float total = workgroup_reduce(sums);
