@@ -26,7 +26,10 @@ find_package(CLI11 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(draco REQUIRED)
 find_package(PNG REQUIRED)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core rgbd)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core rgbd features2d calib3d flann imgproc imgcodecs)
+# The SLAM's optimizations and its map file.
+find_package(Ceres 2.1 REQUIRED)
+find_package(SQLite3 3.40 REQUIRED)
 # Optional: ViSP's dense depth tracker, the same-problem peer of `vkloco bench track`
 # (Debian: libvisp-dev; -DCMAKE_DISABLE_FIND_PACKAGE_VISP=ON builds without it). ViSP's
 # package configuration sets CMAKE_CXX_STANDARD to 17 and appends -fopenmp -fPIC to
@@ -50,6 +53,7 @@ find_program(SPIRV_DIS spirv-dis REQUIRED)
 
 add_subdirectory(shaders)
 add_subdirectory(engine)
+add_subdirectory(slam)
 add_subdirectory(tools)
 
 if(VKLOCO_BUILD_TESTS)

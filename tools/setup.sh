@@ -21,6 +21,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libtinygltf-dev libdraco-dev libpng-dev
   libopencv-dev libopencv-contrib-dev libvisp-dev
+  libceres-dev libsqlite3-dev
   libglfw3-dev xvfb
   libgtest-dev libgmock-dev libbenchmark-dev
 )
