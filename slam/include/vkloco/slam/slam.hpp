@@ -1,0 +1,123 @@
+#pragma once
+// The keyframe RGB-D SLAM (DESIGN.md, "SLAM"): ORB features with depth, tracked against a
+// local map of recent keyframes (PnP RANSAC, then a pose refinement), keyframes after
+// enough motion or when tracking thins, local bundle adjustment and loop closure with
+// Ceres, relocalization after a loss. Three modes: mapping, localization in a read-only
+// map, and mapping while localizing, where the prior map stays fixed and new keyframes form
+// a temporary layer that forget_temporary() drops.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
+
+#include "vkloco/camera/intrinsics.hpp"
+#include "vkloco/slam/map.hpp"
+
+namespace vkloco::slam {
+
+enum class Mode { mapping, localization, map_localize };
+
+// "mapping" / "localization" / "map-localize", the names of `vkloco slam --mode`.
+std::string_view to_string(Mode mode);
+// The mode named `name`; vkloco::Error listing the names otherwise.
+Mode parse_mode(std::string_view name);
+
+struct SlamOptions {
+  Mode mode = Mode::mapping;
+  int orb_features = 1000;       // per frame
+  double keyframe_translation_m = 0.1;  // a keyframe after this much motion ...
+  double keyframe_rotation_rad = 0.1;   // ... or this much rotation since the last one
+  bool loop_closure = true;
+  // Runs every optimization in the calling thread, in order, so that two runs on the same
+  // frames give identical results; otherwise local bundle adjustment and loop closure run
+  // on a worker thread.
+  bool deterministic = false;
+  // Depth outside [min, max] gives a feature no 3-D point (the sensor's reliable range).
+  double min_depth_m = 0.1;
+  double max_depth_m = 6.0;
+};
+
+// One RGB-D frame in the SLAM's camera (Slam::create's `camera`): the grey image the
+// features are detected in and the depth registered to it pixel for pixel.
+struct RgbdFrame {
+  double timestamp_s = 0.0;
+  cv::Mat gray;     // CV_8UC1, camera.width x camera.height
+  cv::Mat depth_m;  // CV_32FC1, same size; z in metres, 0 = none (masked pixels are 0)
+  // Optional priors: the direction of gravity in the camera frame (unit vector, from an
+  // IMU), and the camera's pose in the robot's odometry frame (its motion since the last
+  // frame is the motion guess instead of the constant-velocity one).
+  std::optional<Eigen::Vector3d> gravity_c;
+  std::optional<Eigen::Isometry3d> odom_T_c;
+};
+
+enum class TrackingState {
+  tracking,     // pose from tracking against the local map
+  relocalized,  // pose from relocalization in the map after a loss (or at the start)
+  lost,         // no pose: too few verified matches
+};
+
+std::string_view to_string(TrackingState state);
+
+struct TrackResult {
+  TrackingState state = TrackingState::lost;
+  std::optional<Eigen::Isometry3d> w_T_c;  // set unless lost
+  int matches = 0;   // map points matched before the pose refinement
+  int inliers = 0;   // matches kept by the refinement
+  bool new_keyframe = false;
+  bool loop_closed = false;
+};
+
+struct SlamStats {
+  std::size_t frames = 0;
+  std::size_t tracked_frames = 0;  // tracking or relocalized
+  std::size_t lost_frames = 0;
+  std::size_t keyframes = 0;       // in the map now
+  std::size_t loop_closures = 0;
+  std::size_t relocalizations = 0;
+};
+
+// A frame's pose in the map as the SLAM now knows it: the frame's pose relative to its
+// reference keyframe, composed with that keyframe's optimized pose.
+struct FramePose {
+  double timestamp_s = 0.0;
+  Eigen::Isometry3d w_T_c = Eigen::Isometry3d::Identity();
+  TrackingState state = TrackingState::tracking;
+};
+
+class Slam {
+ public:
+  // `camera` is the camera of every frame's grey image (distortion allowed: features are
+  // undistorted through camera::CameraModel). Localization and map-localize need a
+  // `prior` map whose camera is the same (vkloco::Error otherwise, or for invalid options).
+  static Slam create(const camera::Intrinsics& camera, const SlamOptions& options,
+                     std::optional<Map> prior = {});
+  ~Slam();
+  Slam(Slam&&) noexcept;
+  Slam& operator=(Slam&&) noexcept;
+
+  // Tracks one frame; frames come in time order. vkloco::Error when the images do not
+  // have the camera's size and types.
+  TrackResult track(const RgbdFrame& frame);
+
+  // Drops the temporary layer (map-localize): its keyframes, points and links.
+  void forget_temporary();
+
+  // Waits for pending optimizations, then: the map, every tracked frame's pose with the
+  // optimized keyframes, and the counts.
+  Map map() const;
+  std::vector<FramePose> trajectory() const;
+  SlamStats stats() const;
+
+ private:
+  struct Impl;
+  explicit Slam(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vkloco::slam
