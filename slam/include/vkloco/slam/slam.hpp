@@ -34,10 +34,13 @@ struct SlamOptions {
   double keyframe_translation_m = 0.1;  // a keyframe after this much motion ...
   double keyframe_rotation_rad = 0.1;   // ... or this much rotation since the last one
   bool loop_closure = true;
-  // Runs every optimization in the calling thread, in order, so that two runs on the same
-  // frames give identical results; otherwise local bundle adjustment and loop closure run
-  // on a worker thread.
+  // Optimizations run in the calling thread, in frame order. Deterministic: Ceres uses one
+  // thread, so that two runs on the same frames give identical results; otherwise it uses
+  // two, whose sums may round differently run to run.
   bool deterministic = false;
+  // Features deeper than this get a point but no depth row in the optimizations (their
+  // depth is too noisy to weigh like a near one): 40 virtual baselines, as ORB-SLAM2.
+  double close_depth_m = 3.0;
   // Depth outside [min, max] gives a feature no 3-D point (the sensor's reliable range).
   double min_depth_m = 0.1;
   double max_depth_m = 6.0;
@@ -104,6 +107,11 @@ class Slam {
   // Tracks one frame; frames come in time order. vkloco::Error when the images do not
   // have the camera's size and types.
   TrackResult track(const RgbdFrame& frame);
+
+  // A bundle adjustment of the whole map (the keyframes the mode lets move and all their
+  // points), as a mapping run ends or after a loop closure; frames move with their
+  // keyframes. Nothing in localization mode.
+  void optimize();
 
   // Drops the temporary layer (map-localize): its keyframes, points and links.
   void forget_temporary();
