@@ -9,16 +9,13 @@
 #include "vkloco/error.hpp"
 
 namespace vkloco::files {
-namespace {
 
 // Process id and a counter: two writers (processes or threads) never share a temporary.
-std::filesystem::path temporary_beside(const std::filesystem::path& path) {
+std::filesystem::path temporary_path_beside(const std::filesystem::path& path) {
   static std::atomic<unsigned> counter{0};
   return path.parent_path() / ("." + path.filename().string() + ".tmp" +
                                std::to_string(::getpid()) + "-" + std::to_string(counter++));
 }
-
-}  // namespace
 
 std::string read_file_bytes(const std::filesystem::path& path, std::string_view what) {
   std::error_code error;
@@ -34,7 +31,7 @@ std::string read_file_bytes(const std::filesystem::path& path, std::string_view 
 }
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
-  const std::filesystem::path temporary = temporary_beside(path);
+  const std::filesystem::path temporary = temporary_path_beside(path);
   {
     std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
     if (!stream) throw Error(path.string() + ": cannot create a file in " + path.parent_path().string());

@@ -16,4 +16,9 @@ std::string read_file_bytes(const std::filesystem::path& path, std::string_view 
 // only replaced by a complete one.
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
 
+// A new name beside `path` for the temporary that replaces it: hidden (a leading dot) and
+// unique per process and call, so that two writers never share one and a listing of the
+// folder passes it by. Writers that build their file in place (the SQLite map) use it.
+std::filesystem::path temporary_path_beside(const std::filesystem::path& path);
+
 }  // namespace vkloco::files
