@@ -29,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // "VKLM" in ASCII, in `PRAGMA application_id`: it tells a vkloco map from any other SQLite
-// file (file(1) and the sqlite3 shell's .dbinfo show it).
+// file (file(1) prints it).
 constexpr std::int32_t kApplicationId = 0x564B4C4D;
 
 // ---------------------------------------------------------------------------------------
@@ -37,9 +37,10 @@ constexpr std::int32_t kApplicationId = 0x564B4C4D;
 // INTEGER, TEXT or BLOB column. Doubles and floats go into ANY columns: a REAL column
 // stores an integral value as an integer and gives -0.0 back as +0.0 (SQLite 3.40,
 // measured), while ANY keeps a bound double as its 8 IEEE bytes, so a round trip is
-// bit-exact (floats widen to doubles exactly). Features are rows, not per-keyframe blobs:
-// 1000 keyframes x 1000 features save and load in about a second each that way (see
-// tools/bench/map_file_benchmark.cpp), and the rows stay readable in the sqlite3 shell.
+// bit-exact (floats widen to doubles exactly). Features are rows, not per-keyframe blobs,
+// so that the sqlite3 shell can query them: 1000 keyframes x 1000 features save in 1.8 s
+// and load in 1.6 s of CPU that way, where blobs of the features took 0.15 s and 0.45 s
+// (tools/bench/map_file_benchmark.cpp, on the 2-core development machine).
 
 constexpr std::string_view kInteger = "INTEGER NOT NULL";
 constexpr std::string_view kReal = "ANY NOT NULL";
@@ -54,8 +55,6 @@ struct Column {
 struct Table {
   std::string_view name;
   std::vector<Column> columns;
-  std::string_view constraints;  // table constraints after the columns, if any
-  std::string_view options;      // after the closing parenthesis
   std::string_view order_by;     // the order a load reads the rows in
   int key_columns;               // the leading columns that name a row in errors
 };
@@ -76,7 +75,7 @@ const Table& camera_table() {
        {"cx", kReal}, {"cy", kReal}, {"k1", kReal}, {"k2", kReal}, {"k3", kReal}, {"k4", kReal},
        {"k5", kReal}, {"k6", kReal}, {"p1", kReal}, {"p2", kReal}, {"codx", kReal}, {"cody", kReal},
        {"metric_radius", kReal}},
-      "", "STRICT", "rowid", 0};
+      "rowid", 0};
   return table;
 }
 
@@ -84,7 +83,7 @@ const Table& keyframes_table() {
   static const Table table = [] {
     Table t{"keyframes",
             {{"id", "INTEGER PRIMARY KEY"}, {"timestamp_s", kReal}, {"layer", kText}},
-            "", "STRICT", "id", 1};
+            "id", 1};
     add_matrix_columns(t.columns, "w_T_c", 4, 4);
     return t;
   }();
@@ -93,7 +92,7 @@ const Table& keyframes_table() {
 
 // The rows go in keyframe by keyframe, feature by feature, and a load reads them back in
 // that (rowid) order. No primary key on (keyframe_id, idx): its b-tree made a save of
-// 1000 x 1000 features 1.0 s slower and the file 8% larger (measured); a load checks
+// 1000 x 1000 features take 2.8 s instead of 1.8 s and the file 8% larger (measured); a load checks
 // instead that the indices of each keyframe run 0, 1, 2, ...
 const Table& features_table() {
   static const Table table{
@@ -102,7 +101,7 @@ const Table& features_table() {
        {"u_px", kReal}, {"v_px", kReal}, {"x", kReal}, {"y", kReal}, {"depth_m", kReal},
        {"octave", kInteger}, {"angle_deg", kReal}, {"descriptor", kBlob},
        {"point_id", "INTEGER REFERENCES points(id)"}},
-      "", "STRICT", "rowid", 2};
+      "rowid", 2};
   return table;
 }
 
@@ -112,7 +111,7 @@ const Table& points_table() {
       {{"id", "INTEGER PRIMARY KEY"}, {"x_w", kReal}, {"y_w", kReal}, {"z_w", kReal},
        {"descriptor", kBlob}, {"layer", kText},
        {"reference_keyframe_id", "INTEGER NOT NULL REFERENCES keyframes(id)"}},
-      "", "STRICT", "id", 1};
+      "id", 1};
   return table;
 }
 
@@ -124,7 +123,7 @@ const Table& links_table() {
              {"from_keyframe", "INTEGER NOT NULL REFERENCES keyframes(id)"},
              {"to_keyframe", "INTEGER NOT NULL REFERENCES keyframes(id)"},
              {"kind", kText}},
-            "", "STRICT", "id", 1};
+            "id", 1};
     add_matrix_columns(t.columns, "from_T_to", 4, 4);
     add_matrix_columns(t.columns, "information", 6, 6);
     return t;
@@ -134,14 +133,14 @@ const Table& links_table() {
 
 const Table& metadata_table() {
   static const Table table{
-      "metadata", {{"key", "TEXT PRIMARY KEY NOT NULL"}, {"value", kText}}, "", "STRICT", "key", 1};
+      "metadata", {{"key", "TEXT PRIMARY KEY NOT NULL"}, {"value", kText}}, "key", 1};
   return table;
 }
 
 // quick_check finds damaged pages, not a flipped bit inside a stored number; a checksum of
 // every value, written with them and recomputed from the loaded map, does.
 const Table& checksum_table() {
-  static const Table table{"checksum", {{"value", kInteger}}, "", "STRICT", "rowid", 0};
+  static const Table table{"checksum", {{"value", kInteger}}, "rowid", 0};
   return table;
 }
 
@@ -161,7 +160,7 @@ std::string create_sql(const Table& table) {
   for (std::size_t i = 0; i < table.columns.size(); ++i) {
     sql += (i ? ", " : "") + table.columns[i].name + " " + std::string(table.columns[i].type);
   }
-  return sql + std::string(table.constraints) + ") " + std::string(table.options) + ";\n";
+  return sql + ") STRICT;\n";
 }
 
 std::string insert_sql(const Table& table) {
@@ -197,8 +196,6 @@ class Connection {
     if (status != SQLITE_OK) fail("cannot open the map");
     sqlite3_extended_result_codes(raw, 1);
   }
-
-  const fs::path& named() const { return named_; }
 
   // "<path>: <doing>: <SQLite's reason>", or the plainer diagnosis that the SQLite error
   // stands for: a file of another kind, or a damaged map.
@@ -287,9 +284,7 @@ class RowWriter {
   }
 
   void insert() {
-    if (sqlite3_step(statement_.get()) != SQLITE_DONE) {
-      fail();
-    }
+    if (sqlite3_step(statement_.get()) != SQLITE_DONE) fail();
     sqlite3_reset(statement_.get());
     column_ = 0;
   }
@@ -312,7 +307,9 @@ class RowWriter {
 class RowReader {
  public:
   RowReader(Connection& db, const Table& table)
-      : db_(db), table_(table), statement_(db.prepare(select_sql(table), "cannot read table " + std::string(table.name))) {}
+      : db_(db),
+        table_(table),
+        statement_(db.prepare(select_sql(table), "cannot read table " + std::string(table.name))) {}
 
   bool next_row() {
     column_ = 0;
@@ -356,7 +353,8 @@ class RowReader {
     expect(SQLITE_BLOB, "a blob");
     const int size = sqlite3_column_bytes(statement_.get(), column_);
     if (size != static_cast<int>(sizeof(Descriptor))) {
-      inconsistent(column_, "is " + std::to_string(size) + " bytes, a descriptor has " + std::to_string(sizeof(Descriptor)));
+      inconsistent(column_, "is " + std::to_string(size) + " bytes, a descriptor has " +
+                                std::to_string(sizeof(Descriptor)));
     }
     Descriptor descriptor;
     std::memcpy(descriptor.data(), sqlite3_column_blob(statement_.get(), column_++), descriptor.size());
@@ -531,15 +529,16 @@ std::optional<std::string> misordered_id(const std::vector<Entry>& entries, std:
   return std::nullopt;
 }
 
+// The names in these messages are built only for a problem: a map has a million features.
 std::optional<std::string> feature_problem(const Map& map, const Keyframe& keyframe, std::size_t index) {
   const Feature& feature = keyframe.features[index];
-  const std::string name = keyframe_name(keyframe.id) + "'s feature " + std::to_string(index);
+  const auto name = [&] { return keyframe_name(keyframe.id) + "'s feature " + std::to_string(index); };
   if (!feature.uv_px.allFinite() || !feature.xy.allFinite() || !std::isfinite(feature.depth_m) ||
       !std::isfinite(feature.angle_deg)) {
-    return name + " has a value that is not finite";
+    return name() + " has a value that is not finite";
   }
   if (feature.point != kNoPoint && !has_id(map.points, feature.point)) {
-    return name + " observes point " + std::to_string(feature.point) + ", which is not in the map";
+    return name() + " observes point " + std::to_string(feature.point) + ", which is not in the map";
   }
   return std::nullopt;
 }
@@ -554,22 +553,22 @@ std::optional<std::string> keyframe_problem(const Map& map, const Keyframe& keyf
 }
 
 std::optional<std::string> point_problem(const Map& map, const MapPoint& point) {
-  const std::string name = "point " + std::to_string(point.id);
-  if (point.id == kNoPoint) return name + ": the id stands for \"no point\" in features";
-  if (!point.position_w.allFinite()) return name + "'s position is not finite";
+  const auto name = [&] { return "point " + std::to_string(point.id); };
+  if (point.id == kNoPoint) return name() + ": the id stands for \"no point\" in features";
+  if (!point.position_w.allFinite()) return name() + "'s position is not finite";
   if (!has_id(map.keyframes, point.reference_keyframe)) {
-    return name + "'s reference keyframe " + std::to_string(point.reference_keyframe) + " is not in the map";
+    return name() + "'s reference keyframe " + std::to_string(point.reference_keyframe) + " is not in the map";
   }
   return std::nullopt;
 }
 
 std::optional<std::string> link_problem(const Map& map, const Link& link, std::size_t index) {
-  const std::string name = "link " + std::to_string(index) + " (" + std::string(to_string(link.kind)) + ")";
+  const auto name = [&] { return "link " + std::to_string(index) + " (" + std::string(to_string(link.kind)) + ")"; };
   for (const KeyframeId end : {link.from, link.to}) {
-    if (!has_id(map.keyframes, end)) return name + " names " + keyframe_name(end) + ", which is not in the map";
+    if (!has_id(map.keyframes, end)) return name() + " names " + keyframe_name(end) + ", which is not in the map";
   }
-  if (!link.from_T_to.matrix().allFinite()) return name + "'s pose from_T_to is not finite";
-  if (!link.information.allFinite()) return name + "'s information is not finite";
+  if (!link.from_T_to.matrix().allFinite()) return name() + "'s pose from_T_to is not finite";
+  if (!link.information.allFinite()) return name() + "'s information is not finite";
   return std::nullopt;
 }
 
@@ -742,7 +741,7 @@ camera::Intrinsics read_camera(Connection& db) {
   try {
     camera.model = camera::parse_lens_model(model);
   } catch (const Error& error) {
-    row.inconsistent(0, error.what());
+    row.inconsistent(0, std::string("names an ") + error.what());
   }
   camera.width = row.integer32();
   camera.height = row.integer32();

@@ -16,6 +16,7 @@
 #include <functional>
 #include <iterator>
 #include <limits>
+#include <memory>
 #include <string>
 #include <thread>
 
@@ -103,7 +104,10 @@ Map small_map() {
   map.links.push_back({20, 10, LinkKind::loop, pose(-0.2, {-1.0, 0, 0}), information * 0.5});
   map.links.push_back({100, 20, LinkKind::layer, pose(0.0, {0, 0, 0}), Eigen::Matrix<double, 6, 6>::Identity()});
 
-  map.metadata = {{"sequence", "lab/bobbin_01"}, {"empty", ""}, {"note", "quotes ' \" and a\nnewline, ünïcödé"}};
+  map.metadata = {{"sequence", "lab/bobbin_01"},
+                  {"empty", ""},
+                  {"note", "quotes ' \" and a\nnewline, ünïcödé"},
+                  {std::string("nul\0key", 7), std::string("a\0b", 3)}};
   return map;
 }
 
@@ -120,12 +124,16 @@ Map large_map(int keyframes, int features, int seed) {
     for (int i = 0; i < features; ++i) {
       const bool has_point = i % 3 == 0;
       const PointId point = has_point ? static_cast<PointId>(map.points.size()) : kNoPoint;
-      keyframe.features.push_back(feature(static_cast<float>(i % 512), static_cast<float>(seed + i / 512), 1.0f + 0.001f * static_cast<float>(i),
-                                          point, seed + i));
-      if (has_point) map.points.push_back({point, {0.1 * i, 0.2 * k, static_cast<double>(seed)}, descriptor_for(i), Layer::prior, k});
+      const float u = static_cast<float>(i % 512);
+      const float v = static_cast<float>(seed + i / 512);
+      keyframe.features.push_back(feature(u, v, 1.0f + 0.001f * static_cast<float>(i), point, seed + i));
+      if (!has_point) continue;
+      map.points.push_back({point, {0.1 * i, 0.2 * k, static_cast<double>(seed)}, descriptor_for(i), Layer::prior, k});
     }
-    if (k > 0) map.links.push_back({k - 1, k, LinkKind::neighbour, pose(0.01, {0.1, 0, 0}),
-                                Eigen::Matrix<double, 6, 6>::Identity()});
+    if (k > 0) {
+      map.links.push_back(
+          {k - 1, k, LinkKind::neighbour, pose(0.01, {0.1, 0, 0}), Eigen::Matrix<double, 6, 6>::Identity()});
+    }
   }
   return map;
 }
@@ -140,14 +148,17 @@ template <typename Derived>
 std::string hex(const Eigen::MatrixBase<Derived>& m) {
   std::string text;
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    for (Eigen::Index c = 0; c < m.cols(); ++c) text += " " + hex(static_cast<double>(m(r, c)));
+    for (Eigen::Index c = 0; c < m.cols(); ++c) text.append(" ").append(hex(static_cast<double>(m(r, c))));
   }
   return text;
 }
 
 std::string hex(const Descriptor& descriptor) {
   std::string text = " ";
-  for (const std::uint8_t byte : descriptor) text += "0123456789abcdef"[byte >> 4], text += "0123456789abcdef"[byte & 15];
+  for (const std::uint8_t byte : descriptor) {
+    text += "0123456789abcdef"[byte >> 4];
+    text += "0123456789abcdef"[byte & 15];
+  }
   return text;
 }
 
@@ -159,7 +170,7 @@ std::string dump(const Map& map) {
                      std::to_string(c.height);
   for (const double v : {c.fx, c.fy, c.cx, c.cy, c.k[0], c.k[1], c.k[2], c.k[3], c.k[4], c.k[5], c.p1, c.p2,
                          c.codx, c.cody, c.metric_radius}) {
-    text += " " + hex(v);
+    text.append(" ").append(hex(v));
   }
   text += "\n";
   for (const Keyframe& keyframe : map.keyframes) {
@@ -198,27 +209,33 @@ void overwrite_byte(const fs::path& path, std::size_t at, char byte) {
   stream.put(byte);
 }
 
+struct DatabaseCloser {
+  void operator()(sqlite3* db) const { sqlite3_close(db); }
+};
+using Database = std::unique_ptr<sqlite3, DatabaseCloser>;
+
+Database open_database(const fs::path& path, int flags) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(path.c_str(), &db, flags, nullptr);
+  return Database(db);
+}
+
 // Runs `sql` on the SQLite file at `path`, as a user with the sqlite3 shell would.
 void edit(const fs::path& path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr), SQLITE_OK);
+  const Database db = open_database(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   char* message = nullptr;
-  const int status = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message);
+  const int status = sqlite3_exec(db.get(), sql.c_str(), nullptr, nullptr, &message);
   const std::string reason = message ? message : "";
   sqlite3_free(message);
-  sqlite3_close(db);
   ASSERT_EQ(status, SQLITE_OK) << sql << ": " << reason;
 }
 
 std::int64_t query_integer(const fs::path& path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
-  sqlite3_stmt* statement = nullptr;
-  sqlite3_prepare_v2(db, sql.c_str(), -1, &statement, nullptr);
-  const std::int64_t value = sqlite3_step(statement) == SQLITE_ROW ? sqlite3_column_int64(statement, 0) : -1;
-  sqlite3_finalize(statement);
-  sqlite3_close(db);
-  return value;
+  const Database db = open_database(path, SQLITE_OPEN_READONLY);
+  sqlite3_stmt* raw = nullptr;
+  sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &raw, nullptr);
+  const std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> statement(raw, sqlite3_finalize);
+  return sqlite3_step(raw) == SQLITE_ROW ? sqlite3_column_int64(raw, 0) : -1;
 }
 
 // The message of the vkloco::Error that `action` throws, or a test failure.
@@ -398,6 +415,8 @@ INSTANTIATE_TEST_SUITE_P(
         Edit{"ShortDescriptor", "UPDATE features SET descriptor = x'0102' WHERE keyframe_id = 11",
              "inconsistent map: table features, row keyframe_id 11 idx 0, column descriptor is 2 bytes, a "
              "descriptor has 32"},
+        Edit{"UnknownCameraModel", "UPDATE camera SET model = 'fisheye'",
+             "inconsistent map: table camera, column model names an unknown camera model \"fisheye\""},
         Edit{"UnknownLayer", "UPDATE keyframes SET layer = 'permanent' WHERE id = 20",
              "inconsistent map: table keyframes, row id 20, column layer names an unknown layer \"permanent\""},
         Edit{"UnknownLinkKind", "UPDATE links SET kind = 'teleport' WHERE id = 2",
@@ -436,7 +455,8 @@ TEST_F(MapFile, SavingIntoAMissingFolderFails) {
 TEST_F(MapFile, AFailedReplaceLeavesNoTemporary) {
   fs::create_directory(file("map.vklm"));
   fs::create_directory(file("map.vklm") / "inside");
-  EXPECT_THAT(error_of([&] { save_map(small_map(), file("map.vklm")); }), HasSubstr("map.vklm: cannot replace the map"));
+  EXPECT_THAT(error_of([&] { save_map(small_map(), file("map.vklm")); }),
+              HasSubstr("map.vklm: cannot replace the map"));
   EXPECT_EQ(names_in(folder_), std::vector<std::string>{"map.vklm"});
 }
 

@@ -3,6 +3,23 @@
 // descriptors, map points, links and metadata, with a format version. A save is one
 // transaction on a new file that then replaces the old one by a rename, so that a save
 // interrupted at any point leaves the previous map readable.
+//
+// The file, for tools that read it with SQLite: PRAGMA application_id 0x564B4C4D ("VKLM"),
+// PRAGMA user_version the format version, and these STRICT tables:
+//   camera     one row: model ("pinhole" or "brown_conrady"), width, height, fx, fy, cx,
+//              cy, k1..k6, p1, p2, codx, cody, metric_radius
+//   keyframes  id, timestamp_s, layer ("prior" or "temporary"), w_T_c_00..w_T_c_33
+//              (the 4x4 matrix, row-major)
+//   features   keyframe_id, idx, u_px, v_px, x, y, depth_m, octave, angle_deg, descriptor
+//              (a 32-byte blob), point_id (NULL for none); in keyframe, then idx order
+//   points     id, x_w, y_w, z_w, descriptor, layer, reference_keyframe_id
+//   links      id (the place in Map::links), from_keyframe, to_keyframe, kind
+//              ("neighbour", "loop" or "layer"), from_T_to_00..33, information_00..55
+//   metadata   key, value: Map::metadata
+//   checksum   value: a 64-bit checksum of all the values above, so that a map changed
+//              outside save_map() (a flipped bit, an edit in the sqlite3 shell) fails to load
+// Every number is stored bit-exactly, as an 8-byte IEEE double (floats widened). A map is
+// saved byte for byte the same each time (with the same SQLite version).
 
 #include <filesystem>
 
