@@ -38,9 +38,9 @@ constexpr std::int32_t kApplicationId = 0x564B4C4D;
 // stores an integral value as an integer and gives -0.0 back as +0.0 (SQLite 3.40,
 // measured), while ANY keeps a bound double as its 8 IEEE bytes, so a round trip is
 // bit-exact (floats widen to doubles exactly). Features are rows, not per-keyframe blobs,
-// so that the sqlite3 shell can query them: 1000 keyframes x 1000 features save in 1.8 s
-// and load in 1.6 s of CPU that way, where blobs of the features took 0.15 s and 0.45 s
-// (tools/bench/map_file_benchmark.cpp, on the 2-core development machine).
+// so that the sqlite3 shell can query them: 1000 keyframes x 1000 features save and load
+// in about 2 s of CPU each that way, where per-keyframe blobs of the features took 0.15 s
+// and 0.45 s (tools/bench/map_file_benchmark.cpp, on the 2-core development machine).
 
 constexpr std::string_view kInteger = "INTEGER NOT NULL";
 constexpr std::string_view kReal = "ANY NOT NULL";
