@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
+#include <future>
 #include <map>
 #include <set>
 #include <string>
@@ -158,6 +160,11 @@ struct Slam::Impl {
 
   std::vector<FrameRecord> records;
   SlamStats counts;
+
+  // The background local bundle adjustment (not in deterministic mode): a copy of its
+  // problem is solved on a worker thread and written back by the tracking thread.
+  std::future<std::pair<BundleProblem, BundleResult>> background;
+  KeyframeId waiting_keyframe = -1;
 
   Impl(const camera::Intrinsics& camera_in, const SlamOptions& options_in)
       : camera(camera_in),
@@ -512,14 +519,54 @@ struct Slam::Impl {
     return out;
   }
 
+  // The local bundle adjustment of a new keyframe: at once in deterministic mode, else on
+  // a worker thread while tracking goes on (one at a time; a keyframe made meanwhile
+  // waits for the next turn).
   void local_bundle_adjustment(KeyframeId id) {
+    if (options.deterministic) {
+      bundle_adjustment(local_bundle_keyframes(id));
+      return;
+    }
+    waiting_keyframe = id;
+    poll_background();
+  }
+
+  std::vector<KeyframeId> local_bundle_keyframes(KeyframeId id) const {
     std::vector<KeyframeId> local = most_covisible(id, kBundleKeyframes, kMinCovisibility);
     local.push_back(id);
-    bundle_adjustment(local);
+    return local;
+  }
+
+  // Applies a finished background adjustment and starts the waiting one.
+  void poll_background() {
+    using namespace std::chrono_literals;
+    if (background.valid() && background.wait_for(0s) == std::future_status::ready) {
+      auto [problem, result] = background.get();
+      apply_bundle(problem, result);
+    }
+    if (!background.valid() && waiting_keyframe >= 0 && keyframes.contains(waiting_keyframe)) {
+      BundleProblem problem = bundle_problem(local_bundle_keyframes(waiting_keyframe));
+      waiting_keyframe = -1;
+      if (problem.observations.empty()) return;
+      const ResidualScale s = scale;
+      background = std::async(std::launch::async, [problem = std::move(problem), s]() mutable {
+        BundleResult result = bundle_adjust(problem, s, 1);
+        return std::make_pair(std::move(problem), std::move(result));
+      });
+    }
+  }
+
+  // Waits for the background adjustment, if any, and applies it.
+  void finish_background() {
+    if (background.valid()) {
+      auto [problem, result] = background.get();
+      apply_bundle(problem, result);
+    }
   }
 
   // Every keyframe the mode lets move, and their points.
   void global_bundle_adjustment() {
+    finish_background();
     std::vector<KeyframeId> all;
     for (const auto& [id, state] : keyframes) {
       if (!is_fixed_keyframe(id)) all.push_back(id);
@@ -527,9 +574,16 @@ struct Slam::Impl {
     if (all.size() > 1) bundle_adjustment(all);
   }
 
+  void bundle_adjustment(const std::vector<KeyframeId>& local) {
+    BundleProblem problem = bundle_problem(local);
+    if (problem.observations.empty()) return;
+    const BundleResult result = bundle_adjust(problem, scale, threads);
+    apply_bundle(problem, result);
+  }
+
   // Bundle adjustment of the `local` keyframes and every point they see; the other
   // keyframes that see those points hold them in place.
-  void bundle_adjustment(const std::vector<KeyframeId>& local) {
+  BundleProblem bundle_problem(const std::vector<KeyframeId>& local) const {
     BundleProblem problem;
     std::set<KeyframeId> local_set(local.begin(), local.end());
     for (KeyframeId kf : local) {
@@ -558,10 +612,20 @@ struct Slam::Impl {
     }
     // The gauge: with no keyframe held, the whole local map could drift freely.
     if (!any_fixed && !problem.w_T_c.empty()) problem.fixed_keyframes.insert(problem.w_T_c.begin()->first);
-    if (problem.observations.empty()) return;
-    const BundleResult result = bundle_adjust(problem, scale, threads);
-    for (const auto& [kf, pose] : problem.w_T_c) keyframes.at(kf).keyframe.w_T_c = pose;
-    for (const auto& [pid, p] : problem.points_w) points.at(pid).point.position_w = p;
+    return problem;
+  }
+
+  // Writes an adjustment back to what still exists: in the background case, tracking may
+  // have removed observations or points meanwhile.
+  void apply_bundle(const BundleProblem& problem, const BundleResult& result) {
+    for (const auto& [kf, pose] : problem.w_T_c) {
+      auto it = keyframes.find(kf);
+      if (it != keyframes.end() && !problem.fixed_keyframes.contains(kf)) it->second.keyframe.w_T_c = pose;
+    }
+    for (const auto& [pid, p] : problem.points_w) {
+      auto it = points.find(pid);
+      if (it != points.end() && !problem.fixed_points.contains(pid)) it->second.point.position_w = p;
+    }
     for (std::size_t i = 0; i < problem.observations.size(); ++i) {
       if (!result.outlier[i]) continue;
       const BundleObservation& o = problem.observations[i];
@@ -599,6 +663,7 @@ struct Slam::Impl {
       const std::vector<Match> matches = match_by_descriptor(kf.keyframe.features, points_of(around));
       const auto pnp = solve_pnp(kf.keyframe.features, matches);
       if (!pnp || pnp->inliers < kMinLoopInliers) continue;
+      finish_background();
       apply_loop(id, c.keyframe, pnp->w_T_c, kf.keyframe.features, matches, pnp->inlier);
       return true;
     }
@@ -681,6 +746,7 @@ struct Slam::Impl {
   TrackResult track(const RgbdFrame& frame) {
     check_frame(frame, camera);
     ++counts.frames;
+    poll_background();
     std::vector<Feature> features = extractor.extract(frame.gray, frame.depth_m);
     const FeatureGrid grid(features, camera.fx, camera.fy, camera.cx, camera.cy);
     TrackResult result;
@@ -783,6 +849,8 @@ struct Slam::Impl {
   // ---- Layers and export -------------------------------------------------------------
 
   void forget_temporary() {
+    finish_background();
+    waiting_keyframe = -1;
     // Frames keep the pose they had; their keyframes go.
     for (FrameRecord& r : records) {
       auto it = keyframes.find(r.reference);
@@ -826,6 +894,7 @@ struct Slam::Impl {
   }
 
   Map export_map() {
+    finish_background();
     refresh_links();
     Map map;
     map.camera = camera;
@@ -871,7 +940,8 @@ struct Slam::Impl {
     links = map.links;
   }
 
-  std::vector<FramePose> trajectory() const {
+  std::vector<FramePose> trajectory() {
+    finish_background();
     std::vector<FramePose> out;
     out.reserve(records.size());
     for (const FrameRecord& r : records) {
