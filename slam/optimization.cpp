@@ -149,7 +149,10 @@ BundleResult bundle_adjust(BundleProblem& bundle, const ResidualScale& scale, in
                           chi2_threshold(o.observation);
     }
   }
-  for (auto& [id, w_T_c] : bundle.w_T_c) w_T_c = poses.at(id).w_T_c();
+  // Fixed poses are left as given: the round trip through the parameters would round them.
+  for (auto& [id, w_T_c] : bundle.w_T_c) {
+    if (!bundle.fixed_keyframes.contains(id)) w_T_c = poses.at(id).w_T_c();
+  }
   return result;
 }
 
@@ -219,6 +222,7 @@ void optimize_pose_graph(std::map<KeyframeId, Eigen::Isometry3d>& w_T_c,
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options(ceres::SPARSE_NORMAL_CHOLESKY, 20, threads), &problem, &summary);
   for (auto& [id, pose] : w_T_c) {
+    if (fixed.contains(id)) continue;
     const WorldPose& p = poses.at(id);
     pose = Eigen::Isometry3d::Identity();
     pose.linear() = Eigen::Map<const Eigen::Quaterniond>(p.q.data()).normalized().toRotationMatrix();
