@@ -32,5 +32,10 @@ vkloco_test_suite(io LIBS vkloco_io)
 vkloco_test_suite(sensor LIBS vkloco_sensor)
 vkloco_test_suite(eval LIBS vkloco_eval)
 vkloco_test_suite(mask LIBS vkloco_mask)
-vkloco_test_suite(slam LIBS vkloco_slam vkloco_io vkloco_eval)
+vkloco_test_suite(slam LIBS vkloco_slam vkloco_io vkloco_eval opencv_core opencv_features2d
+                             opencv_imgproc opencv_imgcodecs)
+# Place recognition is tested on public images that the repository does not carry: ICL-NUIM
+# next to it, in ../shared/data (the tests skip when it is absent).
+target_compile_definitions(vkloco_slam_tests PRIVATE
+  VKLOCO_ICL_DIR="${PROJECT_SOURCE_DIR}/../shared/data/icl_livingroom1_micro")
 add_subdirectory(cli)
