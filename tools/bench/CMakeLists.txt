@@ -5,3 +5,11 @@ add_executable(vkloco-bench-render render_benchmark.cpp)
 target_link_libraries(vkloco-bench-render PRIVATE vkloco_render vkloco_mesh vkloco_camera vkloco_gpu
                                                   benchmark::benchmark vkloco_warnings)
 target_compile_definitions(vkloco-bench-render PRIVATE VKLOCO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+# Place recognition: the library's vocabulary tree against FLANN LSH voting on ICL-NUIM.
+add_executable(vkloco-bench-place place_recognition_benchmark.cpp)
+target_link_libraries(vkloco-bench-place PRIVATE vkloco_slam nlohmann_json::nlohmann_json opencv_core
+                                                 opencv_features2d opencv_flann opencv_imgproc
+                                                 opencv_imgcodecs vkloco_warnings)
+target_compile_definitions(vkloco-bench-place PRIVATE
+  VKLOCO_ICL_DIR="${PROJECT_SOURCE_DIR}/../shared/data/icl_livingroom1_micro")
