@@ -8,3 +8,11 @@ target_compile_definitions(vkloco-bench-render PRIVATE VKLOCO_ASSETS_DIR="${PROJ
 
 add_executable(vkloco-bench-mapfile map_file_benchmark.cpp)
 target_link_libraries(vkloco-bench-mapfile PRIVATE vkloco_slam SQLite::SQLite3 benchmark::benchmark vkloco_warnings)
+
+# Place recognition: the library's vocabulary tree against FLANN LSH voting on ICL-NUIM.
+add_executable(vkloco-bench-place place_recognition_benchmark.cpp)
+target_link_libraries(vkloco-bench-place PRIVATE vkloco_slam nlohmann_json::nlohmann_json opencv_core
+                                                 opencv_features2d opencv_flann opencv_imgproc
+                                                 opencv_imgcodecs vkloco_warnings)
+target_compile_definitions(vkloco-bench-place PRIVATE
+  VKLOCO_ICL_DIR="${PROJECT_SOURCE_DIR}/../shared/data/icl_livingroom1_micro")
