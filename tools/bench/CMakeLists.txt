@@ -16,3 +16,7 @@ target_link_libraries(vkloco-bench-place PRIVATE vkloco_slam nlohmann_json::nloh
                                                  opencv_imgcodecs vkloco_warnings)
 target_compile_definitions(vkloco-bench-place PRIVATE
   VKLOCO_ICL_DIR="${PROJECT_SOURCE_DIR}/../shared/data/icl_livingroom1_micro")
+
+# Relocalization in a 1000-keyframe map of ICL-NUIM copies.
+add_executable(vkloco-bench-slam-relocalization slam_relocalization.cpp)
+target_link_libraries(vkloco-bench-slam-relocalization PRIVATE vkloco_slam opencv_imgcodecs opencv_imgproc vkloco_warnings)

@@ -1,0 +1,189 @@
+// The SLAM on public data it did not make (ICL-NUIM living room 1, Open3D's trajectory as
+// the reference), in its three modes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "icl_frames.hpp"
+#include "vkloco/error.hpp"
+#include "vkloco/eval/trajectory_metrics.hpp"
+#include "vkloco/files/files.hpp"
+#include "vkloco/slam/map_file.hpp"
+#include "vkloco/slam/slam.hpp"
+
+namespace vkloco::slam {
+namespace {
+
+using testing::icl_available;
+using testing::icl_camera;
+using testing::icl_frame;
+using testing::stamped;
+
+SlamOptions deterministic(Mode mode = Mode::mapping) {
+  SlamOptions options;
+  options.mode = mode;
+  options.deterministic = true;
+  return options;
+}
+
+struct SlamRun {
+  Slam slam;
+  std::vector<TrackResult> results;
+};
+
+SlamRun run(Slam slam, int first, int last, int step = 1, bool band = false) {
+  SlamRun r{std::move(slam), {}};
+  for (int i = first; i <= last; i += step) r.results.push_back(r.slam.track(icl_frame(i, band)));
+  return r;
+}
+
+std::size_t count_state(const std::vector<TrackResult>& results, TrackingState state) {
+  return static_cast<std::size_t>(std::count_if(results.begin(), results.end(),
+                                                [&](const TrackResult& r) { return r.state == state; }));
+}
+
+std::string map_bytes(const Map& map, const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("vkloco_slam_test_" + name + ".vklm");
+  save_map(map, path);
+  std::string bytes = files::read_file_bytes(path);
+  std::filesystem::remove(path);
+  return bytes;
+}
+
+double ate_m(const std::vector<FramePose>& trajectory) {
+  return eval::absolute_trajectory_error(testing::icl_reference(), stamped(trajectory)).translation_m.rmse;
+}
+
+class SlamOnIcl : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!icl_available()) GTEST_SKIP() << "no " << testing::icl_folder() << " (public data beside the repository)";
+  }
+};
+
+// Measured 1.17 cm (2026-12-16); RTAB-Map 0.23.8 reached 1.23 cm on these frames.
+TEST_F(SlamOnIcl, MapsEveryFrameWithinACentimetreAndAHalfOfOpen3ds) {
+  SlamRun r = run(Slam::create(icl_camera(), deterministic()), 0, 210);
+  EXPECT_EQ(count_state(r.results, TrackingState::lost), 0u);
+  EXPECT_EQ(r.slam.trajectory().size(), 211u);
+  EXPECT_LT(ate_m(r.slam.trajectory()), 0.015);
+  const SlamStats stats = r.slam.stats();
+  EXPECT_EQ(stats.frames, 211u);
+  EXPECT_EQ(stats.tracked_frames, 211u);
+  EXPECT_GT(stats.keyframes, 10u);
+}
+
+// The central third of every depth image zeroed, as a tracked object would be: those
+// features get no 3-D point, and the rest must carry the pose. Measured 1.25 cm.
+TEST_F(SlamOnIcl, MapsEveryFrameWithTheCentralThirdOfTheDepthMasked) {
+  SlamRun r = run(Slam::create(icl_camera(), deterministic()), 0, 210, 1, /*band=*/true);
+  EXPECT_EQ(count_state(r.results, TrackingState::lost), 0u);
+  EXPECT_LT(ate_m(r.slam.trajectory()), 0.015);
+}
+
+TEST_F(SlamOnIcl, TwoDeterministicRunsGiveIdenticalPosesAndMaps) {
+  SlamRun a = run(Slam::create(icl_camera(), deterministic()), 0, 45);
+  SlamRun b = run(Slam::create(icl_camera(), deterministic()), 0, 45);
+  const auto ta = a.slam.trajectory();
+  const auto tb = b.slam.trajectory();
+  ASSERT_EQ(ta.size(), tb.size());
+  for (std::size_t i = 0; i < ta.size(); ++i) {
+    EXPECT_EQ(ta[i].w_T_c.matrix(), tb[i].w_T_c.matrix()) << "frame " << i;
+  }
+  EXPECT_EQ(map_bytes(a.slam.map(), "a"), map_bytes(b.slam.map(), "b"));
+}
+
+// Localization in a prior map from a start far from the map's first keyframe: the first
+// frame is relocalized, the rest tracked, each within a centimetre of where mapping put
+// it, and the map stays exactly as it was.
+TEST_F(SlamOnIcl, LocalizesFromAnyStartWithoutChangingTheMap) {
+  SlamRun mapping = run(Slam::create(icl_camera(), deterministic()), 0, 210);
+  const Map prior = mapping.slam.map();
+  const std::vector<FramePose> mapped = mapping.slam.trajectory();
+
+  SlamRun local = run(Slam::create(icl_camera(), deterministic(Mode::localization), prior), 150, 210, 3);
+  ASSERT_FALSE(local.results.empty());
+  EXPECT_EQ(local.results.front().state, TrackingState::relocalized);
+  EXPECT_EQ(count_state(local.results, TrackingState::lost), 0u);
+  for (const FramePose& p : local.slam.trajectory()) {
+    const auto same = std::find_if(mapped.begin(), mapped.end(),
+                                   [&](const FramePose& m) { return m.timestamp_s == p.timestamp_s; });
+    ASSERT_NE(same, mapped.end());
+    EXPECT_LT((same->w_T_c.translation() - p.w_T_c.translation()).norm(), 0.01) << "t = " << p.timestamp_s;
+  }
+  EXPECT_EQ(map_bytes(local.slam.map(), "local"), map_bytes(prior, "prior"));
+}
+
+// Mapping while localizing: frames beyond the prior map add temporary keyframes, the
+// prior's keyframes never move, and forget_temporary() gives the prior back exactly.
+TEST_F(SlamOnIcl, MapLocalizeKeepsThePriorFixedAndForgetsItsTemporaryLayer) {
+  const Map prior = run(Slam::create(icl_camera(), deterministic()), 0, 110).slam.map();
+  SlamRun live = run(Slam::create(icl_camera(), deterministic(Mode::map_localize), prior), 90, 210);
+  EXPECT_EQ(count_state(live.results, TrackingState::lost), 0u);
+  const Map during = live.slam.map();
+  std::size_t temporary = 0;
+  for (const Keyframe& k : during.keyframes) {
+    if (k.layer == Layer::temporary) {
+      ++temporary;
+      continue;
+    }
+    const auto same = std::find_if(prior.keyframes.begin(), prior.keyframes.end(),
+                                   [&](const Keyframe& p) { return p.id == k.id; });
+    ASSERT_NE(same, prior.keyframes.end());
+    EXPECT_EQ(same->w_T_c.matrix(), k.w_T_c.matrix()) << "prior keyframe " << k.id << " moved";
+  }
+  EXPECT_GT(temporary, 0u);
+  EXPECT_TRUE(std::any_of(during.links.begin(), during.links.end(),
+                          [](const Link& l) { return l.kind == LinkKind::layer; }));
+  live.slam.forget_temporary();
+  EXPECT_EQ(map_bytes(live.slam.map(), "forgotten"), map_bytes(prior, "prior2"));
+  // Tracking goes on in the prior alone.
+  EXPECT_NE(live.slam.track(icl_frame(100)).state, TrackingState::lost);
+}
+
+// A blank frame loses tracking; a view of a mapped place relocalizes where mapping had it.
+TEST_F(SlamOnIcl, RelocalizesAfterALoss) {
+  SlamRun r = run(Slam::create(icl_camera(), deterministic()), 0, 60);
+  const std::vector<FramePose> before = r.slam.trajectory();
+  RgbdFrame blank = icl_frame(61);
+  blank.gray.setTo(0);
+  blank.depth_m.setTo(0.0f);
+  EXPECT_EQ(r.slam.track(blank).state, TrackingState::lost);
+  RgbdFrame again = icl_frame(20);
+  again.timestamp_s = testing::icl_stamp(62);
+  const TrackResult back = r.slam.track(again);
+  ASSERT_EQ(back.state, TrackingState::relocalized);
+  EXPECT_LT((back.w_T_c->translation() - before[20].w_T_c.translation()).norm(), 0.02);
+  EXPECT_EQ(r.slam.stats().relocalizations, 1u);
+  EXPECT_EQ(r.slam.stats().lost_frames, 1u);
+}
+
+TEST(Slam, RejectsFramesOfAnotherSizeOrType) {
+  Slam slam = Slam::create(testing::icl_camera(), deterministic());
+  RgbdFrame frame;
+  frame.gray = cv::Mat(240, 320, CV_8UC1, cv::Scalar(0));
+  frame.depth_m = cv::Mat(480, 640, CV_32FC1, cv::Scalar(0));
+  EXPECT_THROW(slam.track(frame), Error);
+  frame.gray = cv::Mat(480, 640, CV_8UC1, cv::Scalar(0));
+  frame.depth_m = cv::Mat(480, 640, CV_16UC1, cv::Scalar(0));
+  EXPECT_THROW(slam.track(frame), Error);
+}
+
+TEST(Slam, LocalizationNeedsAPriorMapOfTheSameCamera) {
+  EXPECT_THROW(Slam::create(testing::icl_camera(), deterministic(Mode::localization)), Error);
+  Map prior;
+  prior.camera = testing::icl_camera();
+  prior.camera.fx = 500.0;
+  prior.keyframes.emplace_back();
+  EXPECT_THROW(Slam::create(testing::icl_camera(), deterministic(Mode::map_localize), prior), Error);
+}
+
+TEST(Slam, ModesHaveTheirCommandLineNames) {
+  EXPECT_EQ(parse_mode("map-localize"), Mode::map_localize);
+  EXPECT_EQ(to_string(Mode::localization), "localization");
+  EXPECT_THROW(parse_mode("odometry"), Error);
+}
+
+}  // namespace
+}  // namespace vkloco::slam
