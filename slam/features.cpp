@@ -1,7 +1,8 @@
 #include "features.hpp"
 
+#include "bit_count.hpp"
+
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -167,7 +168,7 @@ int descriptor_distance(const Descriptor& a, const Descriptor& b) {
     std::uint64_t x = 0, y = 0;
     std::memcpy(&x, a.data() + i, 8);
     std::memcpy(&y, b.data() + i, 8);
-    distance += std::popcount(x ^ y);
+    distance += bit_count(x ^ y);
   }
   return distance;
 }

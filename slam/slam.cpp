@@ -303,15 +303,19 @@ struct Slam::Impl {
                                          const std::vector<PointId>& candidates) const {
     std::vector<Match> matches;
     std::set<PointId> used;
+    // The candidates' descriptors side by side: the inner loop runs features x points times.
+    std::vector<Descriptor> descriptors;
+    descriptors.reserve(candidates.size());
+    for (PointId id : candidates) descriptors.push_back(points.at(id).point.descriptor);
     for (std::size_t i = 0; i < features.size(); ++i) {
       int best = 256, second = 256;
       PointId best_id = kNoPoint;
-      for (PointId id : candidates) {
-        const int d = descriptor_distance(points.at(id).point.descriptor, features[i].descriptor);
+      for (std::size_t j = 0; j < descriptors.size(); ++j) {
+        const int d = descriptor_distance(descriptors[j], features[i].descriptor);
         if (d < best) {
           second = best;
           best = d;
-          best_id = id;
+          best_id = candidates[j];
         } else if (d < second) {
           second = d;
         }
@@ -398,32 +402,31 @@ struct Slam::Impl {
 
   // Candidates from place recognition, each verified by PnP and then by the local map
   // around it; the best-supported pose wins.
+  // Candidates from place recognition, best first, each given a first pose by PnP on its
+  // own points (matching every feature against a wider neighbourhood costs more than the
+  // budget in a large map) and confirmed by the local-map search around that pose; the
+  // first confirmed wins.
   std::optional<Tracked> relocalize(const std::vector<Feature>& features, const FeatureGrid& grid) {
     std::vector<Descriptor> descriptors;
     for (const Feature& f : features) descriptors.push_back(f.descriptor);
-    std::optional<Tracked> best;
+    const KeyframeId saved_reference = reference;
+    const std::vector<PointId> saved_points = last_points;
     for (const PlaceCandidate& c : places.query(descriptors, kRelocalizationCandidates)) {
-      std::vector<KeyframeId> around{c.keyframe};
-      for (const auto& [kf, w] : keyframes.at(c.keyframe).covisibility) {
-        if (w >= kMinCovisibility) around.push_back(kf);
-      }
-      const auto pnp = solve_pnp(features, match_by_descriptor(features, points_of(around)));
+      const auto pnp = solve_pnp(features, match_by_descriptor(features, points_of({c.keyframe})));
       if (!pnp || pnp->inliers < kMinRelocalizedInliers / 2) continue;
-      const KeyframeId saved_reference = reference;
-      const std::vector<PointId> saved_points = last_points;
       reference = c.keyframe;
       last_points.clear();
       auto tracked = track_local_map(features, grid, pnp->w_T_c, kGuessRadiusPx, kMinRelocalizedInliers);
-      reference = saved_reference;
       last_points = saved_points;
-      if (tracked && (!best || tracked->inliers.size() > best->inliers.size())) {
-        best = tracked;
-        best_reference = c.keyframe;
+      if (tracked) {
+        relocalized_reference = c.keyframe;
+        return tracked;
       }
     }
-    return best;
+    reference = saved_reference;
+    return std::nullopt;
   }
-  KeyframeId best_reference = 0;
+  KeyframeId relocalized_reference = 0;
 
   Eigen::Isometry3d motion_guess(const RgbdFrame& frame) const {
     if (frame.odom_T_c && last_odom_T_c) {
@@ -657,7 +660,7 @@ struct Slam::Impl {
     for (const PlaceCandidate& c : places.query(descriptors, kLoopCandidates, excluded)) {
       if (!keyframes.contains(c.keyframe)) continue;
       std::vector<KeyframeId> around{c.keyframe};
-      for (KeyframeId n : most_covisible(c.keyframe, 5, kMinCovisibility)) around.push_back(n);
+      for (KeyframeId n : most_covisible(c.keyframe, 2, kMinCovisibility)) around.push_back(n);
       std::set<KeyframeId> excluded_set(excluded.begin(), excluded.end());
       std::erase_if(around, [&](KeyframeId k) { return excluded_set.contains(k); });
       const std::vector<Match> matches = match_by_descriptor(kf.keyframe.features, points_of(around));
@@ -779,7 +782,7 @@ struct Slam::Impl {
       pose = relocalize(features, grid);
       if (pose) {
         state = TrackingState::relocalized;
-        reference = best_reference;
+        reference = relocalized_reference;
         ++counts.relocalizations;
       }
     }

@@ -5,7 +5,6 @@
 // reaches by descending to the nearest child, in Hamming distance, at every level.
 
 #include <array>
-#include <bit>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -13,6 +12,8 @@
 
 #include "vkloco/slam/map.hpp"
 #include "vkloco/slam/place_recognition.hpp"
+
+#include "bit_count.hpp"
 
 namespace vkloco::slam {
 
@@ -22,8 +23,8 @@ using DescriptorBits = std::array<std::uint64_t, 4>;
 DescriptorBits to_bits(const Descriptor& descriptor);
 
 inline int hamming_distance(const DescriptorBits& a, const DescriptorBits& b) {
-  return std::popcount(a[0] ^ b[0]) + std::popcount(a[1] ^ b[1]) +
-         std::popcount(a[2] ^ b[2]) + std::popcount(a[3] ^ b[3]);
+  return bit_count(a[0] ^ b[0]) + bit_count(a[1] ^ b[1]) + bit_count(a[2] ^ b[2]) +
+         bit_count(a[3] ^ b[3]);
 }
 
 class VocabularyTree {
