@@ -33,4 +33,6 @@ vkloco_test_suite(sensor LIBS vkloco_sensor)
 vkloco_test_suite(eval LIBS vkloco_eval)
 vkloco_test_suite(mask LIBS vkloco_mask)
 vkloco_test_suite(slam LIBS vkloco_slam vkloco_io vkloco_eval)
+# The tools' libraries: the SLAM's input frames and object masks, the top view.
+vkloco_test_suite(tools LIBS vkloco_slam_input vkloco_top_view)
 add_subdirectory(cli)

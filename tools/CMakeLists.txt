@@ -6,9 +6,23 @@ list(FILTER vkloco_cli_sources EXCLUDE REGEX "/bench_visp(_missing)?\\.cpp$")
 if(NOT VISP_FOUND)
   list(APPEND vkloco_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/vkloco/bench_visp_missing.cpp)
 endif()
+# The SLAM's input frames (a sequence's depth and colour, registered or rectified, objects
+# masked by their renders): shared by `vkloco slam`, `vkloco bench slam` and the mission loop.
+add_library(vkloco_slam_input STATIC slam_input/slam_input.cpp slam_input/object_masker.cpp)
+target_include_directories(vkloco_slam_input PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/slam_input/include)
+target_link_libraries(vkloco_slam_input
+  PUBLIC vkloco_slam vkloco_io vkloco_camera vkloco_gpu vkloco_mask opencv_core Eigen3::Eigen
+  PRIVATE vkloco_render vkloco_track vkloco_mesh opencv_imgproc vkloco_warnings)
+# The map seen from above, drawn with OpenCV: `vkloco slam` and, later, the enriched-map and
+# mission reports.
+add_library(vkloco_top_view STATIC top_view/top_view.cpp)
+target_include_directories(vkloco_top_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/top_view/include)
+target_link_libraries(vkloco_top_view PUBLIC vkloco_io Eigen3::Eigen PRIVATE vkloco_error opencv_core opencv_imgproc vkloco_warnings)
+
 add_executable(vkloco ${vkloco_cli_sources})
 target_link_libraries(vkloco PRIVATE vkloco::engine CLI11::CLI11 spdlog::spdlog
-                                     nlohmann_json::nlohmann_json opencv_core opencv_rgbd glfw OpenGL::GL
+                                     nlohmann_json::nlohmann_json opencv_core opencv_rgbd opencv_imgproc opencv_imgcodecs
+                                     vkloco_slam vkloco_slam_input vkloco_top_view glfw OpenGL::GL
                                      vkloco_warnings)
 target_compile_definitions(vkloco PRIVATE
   VKLOCO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
