@@ -276,3 +276,37 @@ vkloco_cli_test(EvalRejectsANonPositiveWindow
 vkloco_cli_test(EvalNeedsAMetric ARGS eval EXPECT_RC nonzero EXPECT_OUTPUT "ate.*rpe|A subcommand is required")
 vkloco_cli_test(EvalHelpNamesBothMetrics ARGS eval --help EXPECT_RC 0
                 EXPECT_OUTPUT "ate.*Absolute trajectory error.*rpe.*Relative pose error")
+
+# vkloco import redwood: the public ICL-NUIM micro cut (shared/data, outside the repository)
+# laid out as a sequence folder once, its first 60 frames, for the SLAM's tests below;
+# without the data those tests are not added.
+set(icl_data ${PROJECT_SOURCE_DIR}/../shared/data/icl_livingroom1_micro)
+set(icl_seq ${CMAKE_CURRENT_BINARY_DIR}/icl_livingroom1_micro_60)
+vkloco_cli_test(ImportRedwoodMissingImages
+                ARGS import redwood --images /nonexistent/image --depth /nonexistent/depth --log /nonexistent/x.log
+                     --intrinsics /nonexistent/camera.json --out ${CMAKE_CURRENT_BINARY_DIR}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "error: --images /nonexistent/image: no such folder")
+if(EXISTS ${icl_data}/open3d_trajectory.log)
+  set(VKLOCO_ICL_DATA ON)
+  set(icl_import import redwood --images ${icl_data}/image --depth ${icl_data}/depth
+                 --log ${icl_data}/open3d_trajectory.log --intrinsics ${icl_data}/camera_primesense.json)
+  vkloco_cli_test(ImportIclMicro ARGS ${icl_import} --frames 60 --out ${icl_seq} --overwrite
+                  EXPECT_RC 0 EXPECT_OUTPUT "imported 60 frames \\(640x480, fx 525.0 fy 525.0 cx 319.5 cy 239.5\\)")
+  set_tests_properties(cli.ImportIclMicro PROPERTIES FIXTURES_SETUP icl_sequence)
+  # Stamps 1 + i / 30 s; the ground truth is the .log's first 60 poses.
+  add_test(NAME cli.ImportedIclIsASequenceFolder
+           COMMAND sh -c "grep -q '^1.033333 rgb/' ${icl_seq}/rgb.txt && grep -q '^2.966667 depth/' ${icl_seq}/depth.txt && test $(grep -vc '^#' ${icl_seq}/groundtruth.txt) -eq 60 && grep -q '\"depth_scale\": 0.001' ${icl_seq}/calibration.json")
+  set_tests_properties(cli.ImportedIclIsASequenceFolder PROPERTIES FIXTURES_REQUIRED icl_sequence)
+  vkloco_cli_test(ImportRedwoodMalformedLog
+                  ARGS import redwood --images ${icl_data}/image --depth ${icl_data}/depth
+                       --log ${icl_data}/camera_primesense.json --intrinsics ${icl_data}/camera_primesense.json
+                       --out ${CMAKE_CURRENT_BINARY_DIR}/never
+                  EXPECT_RC 1 EXPECT_OUTPUT "camera_primesense.json:1: expected a header of three integers")
+  vkloco_cli_test(ImportRedwoodBadIntrinsics
+                  ARGS import redwood --images ${icl_data}/image --depth ${icl_data}/depth
+                       --log ${icl_data}/open3d_trajectory.log --intrinsics ${icl_data}/open3d_trajectory.log
+                       --out ${CMAKE_CURRENT_BINARY_DIR}/never
+                  EXPECT_RC 1 EXPECT_OUTPUT "open3d_trajectory.log: malformed JSON")
+else()
+  message(STATUS "${icl_data} not found: the CLI tests on ICL-NUIM are skipped")
+endif()

@@ -22,5 +22,6 @@ void add_track_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_view_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_eval_command(CLI::App& app, const GlobalOptions& global, Run& run);
+void add_import_command(CLI::App& app, const GlobalOptions& global, Run& run);
 
 }  // namespace vkloco::cli
