@@ -310,3 +310,82 @@ if(EXISTS ${icl_data}/open3d_trajectory.log)
 else()
   message(STATUS "${icl_data} not found: the CLI tests on ICL-NUIM are skipped")
 endif()
+
+# vkloco slam: option errors first (no file is read before they are told).
+set(slam_out ${CMAKE_CURRENT_BINARY_DIR}/slam)
+vkloco_cli_test(SlamNeedsASequence ARGS slam --out ${slam_out}/never EXPECT_RC nonzero
+                EXPECT_OUTPUT "--sequence is required")
+vkloco_cli_test(SlamUnknownMode ARGS slam --sequence /nonexistent/seq --mode explore --out ${slam_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "error: --mode must be mapping, localization or map-localize, got 'explore'")
+vkloco_cli_test(SlamLocalizationNeedsAMap
+                ARGS slam --sequence /nonexistent/seq --mode localization --out ${slam_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "error: --mode localization needs --map FILE")
+vkloco_cli_test(SlamMapLocalizeNeedsAMap
+                ARGS slam --sequence /nonexistent/seq --mode map-localize --out ${slam_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "error: --mode map-localize needs --map FILE")
+vkloco_cli_test(SlamMappingRefusesAPriorMap
+                ARGS slam --sequence /nonexistent/seq --map /nonexistent/map.db --out ${slam_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "error: --map is the prior map of --mode localization or map-localize")
+vkloco_cli_test(SlamMissingMapFile
+                ARGS slam --sequence /nonexistent/seq --mode localization --map /nonexistent/map.db --out ${slam_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "error: /nonexistent/map.db: no such map file")
+vkloco_cli_test(SlamMaskModelsAndTrajectoriesPairUp
+                ARGS slam --sequence /nonexistent/seq --mask-models ${bobbin} ${bobbin} --mask-trajectories x.txt
+                     --out ${slam_out}/never
+                EXPECT_RC 1
+                EXPECT_OUTPUT "error: --mask-models and --mask-trajectories pair by order: got 2 models and 1 trajectories")
+vkloco_cli_test(SlamMissingSequence ARGS slam --sequence /nonexistent/seq --out ${slam_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "error: /nonexistent/seq: no such sequence folder")
+vkloco_cli_test(SlamDepthOnlySequence ARGS slam --sequence ${track_seq} --out ${slam_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "track_sequence: a depth-only sequence \\(no rgb.txt\\); the SLAM detects its features in colour")
+set_tests_properties(cli.SlamDepthOnlySequence PROPERTIES FIXTURES_REQUIRED track_sequence)
+vkloco_cli_test(SlamPlainTumNeedsACalibration ARGS slam --sequence ${PROJECT_SOURCE_DIR}/tests/data/sequences/tum_plain
+                     --out ${slam_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "no calibration.json; a plain TUM dataset needs its camera calibration")
+vkloco_cli_test(BenchSlamHelpNamesItsPeer ARGS bench slam --help EXPECT_RC 0
+                EXPECT_OUTPUT "cv::rgbd::RgbdICPOdometry.*one JSON line")
+# Masks on the 3-frame bobbin sequence of the view tests (the synthetic Kinect: rectified
+# into the colour pinhole): the bobbin's own ground truth masks all 3 frames; the same
+# trajectory 100 s later masks none, and the summary says so.
+vkloco_cli_test(SlamMasksTheBobbin
+                ARGS --json slam --sequence ${view_seq} --mask-models ${bobbin}
+                     --mask-trajectories ${view_out}/tracked/bobbin.txt --out ${slam_out}/masked --overwrite
+                EXPECT_RC 0 EXPECT_OUTPUT "\"masks\":\\[{\"masked_frames\":3,\"masked_pixels\":[1-9][0-9]*,\"name\":\"bobbin\",\"unposed_frames\":0}\\].*\"registration\":\"rectified\"")
+vkloco_cli_test(SlamMaskWithoutPosesMasksNothing
+                ARGS --json slam --sequence ${view_seq} --mask-models ${bobbin}
+                     --mask-trajectories ${view_out}/shifted/bobbin.txt --out ${slam_out}/unposed --overwrite
+                EXPECT_RC 0 EXPECT_OUTPUT "\"masked_frames\":0,\"masked_pixels\":0,\"name\":\"bobbin\",\"unposed_frames\":3")
+set_tests_properties(cli.SlamMasksTheBobbin cli.SlamMaskWithoutPosesMasksNothing PROPERTIES FIXTURES_REQUIRED view_sequence)
+
+# vkloco slam on the first 60 frames of ICL-NUIM: the files and the summary's keys; a second
+# --deterministic run writes the same trajectory and map; localization and map-localize
+# leave the prior map byte for byte as it was.
+if(VKLOCO_ICL_DATA)
+  set(icl_out ${slam_out}/icl)
+  vkloco_cli_test(SlamMapsIcl ARGS slam --sequence ${icl_seq} --deterministic --out ${icl_out}/a --overwrite
+                  EXPECT_RC 0 EXPECT_OUTPUT "slam mapping: 60 frames of .*, [0-9]+ tracked, .*ATE [0-9.]+ m")
+  set_tests_properties(cli.SlamMapsIcl PROPERTIES FIXTURES_SETUP icl_map FIXTURES_REQUIRED icl_sequence)
+  add_test(NAME cli.SlamIclOutputs COMMAND ${CMAKE_COMMAND} -DOUT=${icl_out}/a -P ${CMAKE_CURRENT_SOURCE_DIR}/check_slam_outputs.cmake)
+  add_test(NAME cli.SlamDeterministicRunsWriteIdenticalFiles
+           COMMAND sh -c "$<TARGET_FILE:vkloco> slam --sequence ${icl_seq} --deterministic --out ${icl_out}/b --overwrite >/dev/null && cmp ${icl_out}/a/trajectory.txt ${icl_out}/b/trajectory.txt && cmp ${icl_out}/a/map.db ${icl_out}/b/map.db")
+  add_test(NAME cli.SlamMapLocalizeLeavesThePriorMapByteIdentical
+           COMMAND sh -c "mkdir -p ${icl_out}/prior && cp ${icl_out}/a/map.db ${icl_out}/prior/map.db && $<TARGET_FILE:vkloco> slam --sequence ${icl_seq} --frames 30 --mode map-localize --map ${icl_out}/prior/map.db --deterministic --out ${icl_out}/map_localize --overwrite >/dev/null && cmp ${icl_out}/a/map.db ${icl_out}/prior/map.db && test -f ${icl_out}/map_localize/map.db")
+  add_test(NAME cli.SlamLocalizationWritesNoMap
+           COMMAND sh -c "mkdir -p ${icl_out}/prior_loc && cp ${icl_out}/a/map.db ${icl_out}/prior_loc/map.db && $<TARGET_FILE:vkloco> slam --sequence ${icl_seq} --frames 30 --mode localization --map ${icl_out}/prior_loc/map.db --deterministic --out ${icl_out}/localization --overwrite >/dev/null && cmp ${icl_out}/a/map.db ${icl_out}/prior_loc/map.db && ${CMAKE_COMMAND} -DOUT=${icl_out}/localization -DEXPECT_MAP=0 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_slam_outputs.cmake")
+  # --calibration replaces the folder's calibration.json (as plain TUM datasets need).
+  vkloco_cli_test(SlamCalibrationOption
+                  ARGS --json slam --sequence ${icl_seq} --calibration ${pinhole} --frames 3 --out ${icl_out}/calibration
+                       --overwrite
+                  EXPECT_RC 0 EXPECT_OUTPUT "\"fx\":700.0.*\"frames\":3,")
+  set_tests_properties(cli.SlamCalibrationOption PROPERTIES FIXTURES_REQUIRED icl_sequence)
+  vkloco_cli_test(SlamRefusesToOverwriteThePriorMap
+                  ARGS slam --sequence ${icl_seq} --mode localization --map ${icl_out}/a/map.db --out ${icl_out}/a --overwrite
+                  EXPECT_RC 1 EXPECT_OUTPUT "a/map.db is the --map file itself")
+  set_tests_properties(cli.SlamIclOutputs cli.SlamDeterministicRunsWriteIdenticalFiles
+                       cli.SlamMapLocalizeLeavesThePriorMapByteIdentical cli.SlamLocalizationWritesNoMap
+                       cli.SlamRefusesToOverwriteThePriorMap
+                       PROPERTIES FIXTURES_REQUIRED "icl_sequence;icl_map" ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+  vkloco_cli_test(BenchSlamShortRun ARGS bench slam --sequence ${icl_seq} --frames 20 --deterministic
+                  EXPECT_RC 0 EXPECT_OUTPUT "\"ate_m\":[0-9.e-]+,.*\"frames\":20,.*\"ms_median\":[0-9.e-]+,.*\"opencv_ate_m\":[0-9.e-]+,.*\"opencv_ms_median\":[0-9.e-]+")
+  set_tests_properties(cli.BenchSlamShortRun PROPERTIES FIXTURES_REQUIRED icl_sequence)
+endif()

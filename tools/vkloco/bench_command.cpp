@@ -498,6 +498,7 @@ void add_bench_command(CLI::App& app, const GlobalOptions& global, Run& run) {
       ->check(CLI::Range(1u, 10u))
       ->capture_default_str();
   track->callback([&run, &global, options] { run = [&global, options] { return run_bench(*options, global); }; });
+  add_bench_slam_command(*bench, global, run);
 }
 
 }  // namespace vkloco::cli

@@ -22,6 +22,9 @@ void add_track_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_view_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_eval_command(CLI::App& app, const GlobalOptions& global, Run& run);
+void add_slam_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_import_command(CLI::App& app, const GlobalOptions& global, Run& run);
+// `vkloco bench slam`, a subcommand of `bench`.
+void add_bench_slam_command(CLI::App& bench, const GlobalOptions& global, Run& run);
 
 }  // namespace vkloco::cli

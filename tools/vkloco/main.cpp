@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   vkloco::cli::add_synth_command(app, global, run);
   vkloco::cli::add_view_command(app, global, run);
   vkloco::cli::add_eval_command(app, global, run);
+  vkloco::cli::add_slam_command(app, global, run);
   vkloco::cli::add_import_command(app, global, run);
   allow_global_options_anywhere(app);
   try {
