@@ -8,3 +8,15 @@ target_compile_definitions(vkloco-bench-render PRIVATE VKLOCO_ASSETS_DIR="${PROJ
 
 add_executable(vkloco-bench-mapfile map_file_benchmark.cpp)
 target_link_libraries(vkloco-bench-mapfile PRIVATE vkloco_slam SQLite::SQLite3 benchmark::benchmark vkloco_warnings)
+
+# Place recognition: the library's vocabulary tree against FLANN LSH voting on ICL-NUIM.
+add_executable(vkloco-bench-place place_recognition_benchmark.cpp)
+target_link_libraries(vkloco-bench-place PRIVATE vkloco_slam nlohmann_json::nlohmann_json opencv_core
+                                                 opencv_features2d opencv_flann opencv_imgproc
+                                                 opencv_imgcodecs vkloco_warnings)
+target_compile_definitions(vkloco-bench-place PRIVATE
+  VKLOCO_ICL_DIR="${PROJECT_SOURCE_DIR}/../shared/data/icl_livingroom1_micro")
+
+# Relocalization in a 1000-keyframe map of ICL-NUIM copies.
+add_executable(vkloco-bench-slam-relocalization slam_relocalization.cpp)
+target_link_libraries(vkloco-bench-slam-relocalization PRIVATE vkloco_slam opencv_imgcodecs opencv_imgproc vkloco_warnings)
