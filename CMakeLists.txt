@@ -9,6 +9,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(VKLOCO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VKLOCO_VALIDATION_DEFAULT "Enable the Khronos validation layer unless VKLOCO_VALIDATION=0" OFF)
 option(VKLOCO_WERROR "Treat compiler warnings as errors" OFF)
+# Public data the SLAM tests and benchmarks measure against (ICL-NUIM's micro cut), kept
+# beside the repository, not in it; tests that need it skip, saying so, where it is absent.
+set(VKLOCO_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder holding icl_livingroom1_micro/ (public data the SLAM tests use)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

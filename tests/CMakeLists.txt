@@ -37,8 +37,8 @@ vkloco_test_suite(slam LIBS vkloco_slam vkloco_io vkloco_eval SQLite::SQLite3 op
 # The SLAM and its place recognition are tested on public data that the repository does not
 # carry: ICL-NUIM next to it, in ../shared/data (those tests skip when it is absent).
 target_compile_definitions(vkloco_slam_tests PRIVATE
-  VKLOCO_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
-  VKLOCO_ICL_DIR="${PROJECT_SOURCE_DIR}/../shared/data/icl_livingroom1_micro")
+  VKLOCO_SHARED_DATA_DIR="${VKLOCO_SHARED_DATA_DIR}"
+  VKLOCO_ICL_DIR="${VKLOCO_SHARED_DATA_DIR}/icl_livingroom1_micro")
 # The tools' libraries: the SLAM's input frames and object masks, the top view.
 vkloco_test_suite(tools LIBS vkloco_slam_input vkloco_top_view)
 add_subdirectory(cli)

@@ -44,7 +44,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-cmake --preset release
+# VKLOCO_SHARED_DATA names the folder of public test data (icl_livingroom1_micro/) when it
+# is not ../shared/data beside the repository; tests that need it skip without it.
+cmake --preset release ${VKLOCO_SHARED_DATA:+-DVKLOCO_SHARED_DATA_DIR="$VKLOCO_SHARED_DATA"}
 cmake --build --preset release
 
 case "$mode" in

@@ -280,7 +280,7 @@ vkloco_cli_test(EvalHelpNamesBothMetrics ARGS eval --help EXPECT_RC 0
 # vkloco import redwood: the public ICL-NUIM micro cut (shared/data, outside the repository)
 # laid out as a sequence folder once, its first 60 frames, for the SLAM's tests below;
 # without the data those tests are not added.
-set(icl_data ${PROJECT_SOURCE_DIR}/../shared/data/icl_livingroom1_micro)
+set(icl_data ${VKLOCO_SHARED_DATA_DIR}/icl_livingroom1_micro)
 set(icl_seq ${CMAKE_CURRENT_BINARY_DIR}/icl_livingroom1_micro_60)
 vkloco_cli_test(ImportRedwoodMissingImages
                 ARGS import redwood --images /nonexistent/image --depth /nonexistent/depth --log /nonexistent/x.log

@@ -15,7 +15,7 @@ target_link_libraries(vkloco-bench-place PRIVATE vkloco_slam nlohmann_json::nloh
                                                  opencv_features2d opencv_flann opencv_imgproc
                                                  opencv_imgcodecs vkloco_warnings)
 target_compile_definitions(vkloco-bench-place PRIVATE
-  VKLOCO_ICL_DIR="${PROJECT_SOURCE_DIR}/../shared/data/icl_livingroom1_micro")
+  VKLOCO_ICL_DIR="${VKLOCO_SHARED_DATA_DIR}/icl_livingroom1_micro")
 
 # Relocalization in a 1000-keyframe map of ICL-NUIM copies.
 add_executable(vkloco-bench-slam-relocalization slam_relocalization.cpp)
