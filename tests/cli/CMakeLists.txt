@@ -357,6 +357,18 @@ vkloco_cli_test(SlamMaskWithoutPosesMasksNothing
                 EXPECT_RC 0 EXPECT_OUTPUT "\"masked_frames\":0,\"masked_pixels\":0,\"name\":\"bobbin\",\"unposed_frames\":3")
 set_tests_properties(cli.SlamMasksTheBobbin cli.SlamMaskWithoutPosesMasksNothing PROPERTIES FIXTURES_REQUIRED view_sequence)
 
+# vkloco slam on a synthetic Kinect walk through the lab (rectified into the colour
+# pinhole), depth ray-cast on the CPU from the models as in their files: every frame
+# tracked and the ATE under 2 cm (measured 0.64 cm). The GPU-rendered depth of this walk
+# has phantom surfaces on two frames (an open renderer bug), so this uses the ray caster.
+add_test(NAME cli.SynthLabWalkForSlam
+         COMMAND sh -c "VKLOCO_VALIDATION=1 LP_NUM_THREADS=2 $<TARGET_FILE:vkloco> synth --scenario lab-walk --frames 60 --depth-source raycast --out ${slam_out}/lab_walk --overwrite >/dev/null")
+set_tests_properties(cli.SynthLabWalkForSlam PROPERTIES FIXTURES_SETUP slam_lab_walk)
+vkloco_cli_test(SlamMapsTheSyntheticLabWithinTwoCentimetres
+                ARGS slam --sequence ${slam_out}/lab_walk --deterministic --out ${slam_out}/lab_walk_map --overwrite
+                EXPECT_RC 0 EXPECT_OUTPUT "60 frames of .*, 60 tracked, 0 lost, .*ATE 0[.]0[01][0-9]* m")
+set_tests_properties(cli.SlamMapsTheSyntheticLabWithinTwoCentimetres PROPERTIES FIXTURES_REQUIRED slam_lab_walk)
+
 # vkloco slam on the first 60 frames of ICL-NUIM: the files and the summary's keys; a second
 # --deterministic run writes the same trajectory and map; localization and map-localize
 # leave the prior map byte for byte as it was.
