@@ -340,7 +340,13 @@ struct Slam::Impl {
   }
 
   // The pose from matches without a guess: PnP RANSAC on the rays, then refinement.
-  std::optional<PoseEstimate> solve_pnp(const std::vector<Feature>& features,
+  // A pose from PnP, and the RANSAC inliers it was refined on (its `inlier` flags are
+  // per entry of `matches`).
+  struct PnpEstimate : PoseEstimate {
+    std::vector<Match> matches;
+  };
+
+  std::optional<PnpEstimate> solve_pnp(const std::vector<Feature>& features,
                                         const std::vector<Match>& matches) const {
     if (matches.size() < 10) return std::nullopt;
     std::vector<cv::Point3d> object;
@@ -368,7 +374,8 @@ struct Slam::Impl {
     }
     std::vector<Match> kept;
     for (int i : inliers) kept.push_back(matches[static_cast<std::size_t>(i)]);
-    PoseEstimate estimate = refine_pose(c_T_w.inverse(), point_matches(features, kept), scale);
+    PnpEstimate estimate{refine_pose(c_T_w.inverse(), point_matches(features, kept), scale), {}};
+    estimate.matches = std::move(kept);
     return estimate;
   }
 
@@ -655,28 +662,25 @@ struct Slam::Impl {
          recent < id; ++recent) {
       excluded.push_back(recent);
     }
+    const std::set<KeyframeId> excluded_set(excluded.begin(), excluded.end());
     std::vector<Descriptor> descriptors;
     for (const Feature& f : kf.keyframe.features) descriptors.push_back(f.descriptor);
     for (const PlaceCandidate& c : places.query(descriptors, kLoopCandidates, excluded)) {
       if (!keyframes.contains(c.keyframe)) continue;
       std::vector<KeyframeId> around{c.keyframe};
       for (KeyframeId n : most_covisible(c.keyframe, 2, kMinCovisibility)) around.push_back(n);
-      std::set<KeyframeId> excluded_set(excluded.begin(), excluded.end());
       std::erase_if(around, [&](KeyframeId k) { return excluded_set.contains(k); });
-      const std::vector<Match> matches = match_by_descriptor(kf.keyframe.features, points_of(around));
-      const auto pnp = solve_pnp(kf.keyframe.features, matches);
+      const auto pnp = solve_pnp(kf.keyframe.features, match_by_descriptor(kf.keyframe.features, points_of(around)));
       if (!pnp || pnp->inliers < kMinLoopInliers) continue;
       finish_background();
-      apply_loop(id, c.keyframe, pnp->w_T_c, kf.keyframe.features, matches, pnp->inlier);
+      apply_loop(id, c.keyframe, pnp->w_T_c, pnp->matches, pnp->inlier);
       return true;
     }
     return false;
   }
 
   void apply_loop(KeyframeId id, KeyframeId candidate, const Eigen::Isometry3d& corrected_w_T_c,
-                  const std::vector<Feature>& features, const std::vector<Match>& matches,
-                  const std::vector<bool>& inlier) {
-    (void)features;
+                  const std::vector<Match>& matches, const std::vector<bool>& inlier) {
     std::map<KeyframeId, Eigen::Isometry3d> before;
     for (const auto& [kid, state] : keyframes) before[kid] = state.keyframe.w_T_c;
     std::vector<PoseGraphEdge> edges;
