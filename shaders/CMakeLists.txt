@@ -10,8 +10,12 @@ vkloco_add_shaders(vkloco_shaders SOURCES
   gpu/self_check_triangle.frag
   camera/project_points.comp
   render/depth.vert
+  render/depth_clipped.vert
+  render/depth_clipped.geom
   render/depth.frag
   sensor/color.vert
+  sensor/color_clipped.vert
+  sensor/color_clipped.geom
   sensor/color.frag
   track/downsample_depth.comp
   track/vertex_normal.comp

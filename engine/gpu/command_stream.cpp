@@ -18,6 +18,14 @@ struct CommandStream::Impl {
   bool recording = false;
   bool recorded = false;  // a finished recording that submit_and_wait() may run again
   bool rendering = false;
+  // What draw_indexed() last bound inside the current rendering: lavapipe re-validates its
+  // whole graphics state on each bind, which costs more than a small draw.
+  struct Bound {
+    const void* pipeline = nullptr;
+    const void* set = nullptr;
+    const void* vertices = nullptr;
+    const void* indices = nullptr;
+  } bound;
   std::vector<std::string> region_names;          // in the order they began
   std::vector<std::uint32_t> open_regions;        // indices into region_names
   std::vector<RegionTime> region_times;
@@ -230,29 +238,41 @@ void CommandStream::begin_rendering(const RenderTarget& target) {
                                               float(first->height()), 0.0f, 1.0f});
   impl_->commands.setScissor(0, area);
   impl_->rendering = true;
+  impl_->bound = {};
 }
 
 void CommandStream::draw_indexed(const Pipeline& pipeline, const DescriptorSet* set,
                                  std::span<const std::byte> push_constants,
                                  const Buffer& vertices, const Buffer& indices_u32,
-                                 std::uint32_t index_count) {
+                                 std::uint32_t index_count, std::uint32_t first_index) {
   require(impl_->rendering, "draw_indexed() outside begin_rendering()/end_rendering()");
   const Pipeline::Impl& p = *pipeline.impl();
   require(p.bind_point == vk::PipelineBindPoint::eGraphics, "draw_indexed() of a compute pipeline");
   require(push_constants.size() == p.push_constant_bytes, "push constant size differs from the pipeline's");
-  require(index_count * sizeof(std::uint32_t) <= indices_u32.size_bytes(), "index count exceeds the index buffer");
+  require((std::uint64_t(first_index) + index_count) * sizeof(std::uint32_t) <= indices_u32.size_bytes(),
+          "index range exceeds the index buffer");
+  require(set != nullptr || p.bindings.empty(), "the pipeline has bindings but no descriptor set was given");
+  require(set == nullptr || set->impl()->pipeline.get() == &p, "descriptor set made for another pipeline");
   const auto& cmd = impl_->commands;
-  cmd.bindPipeline(vk::PipelineBindPoint::eGraphics, *p.pipeline);
-  if (set != nullptr) {
-    require(set->impl()->pipeline.get() == &p, "descriptor set made for another pipeline");
+  Impl::Bound& bound = impl_->bound;
+  if (bound.pipeline != &p) {
+    cmd.bindPipeline(vk::PipelineBindPoint::eGraphics, *p.pipeline);
+    bound = {.pipeline = &p};
+  }
+  if (set != nullptr && bound.set != set->impl().get()) {
     cmd.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *p.layout, 0, *set->impl()->set, nullptr);
-  } else {
-    require(p.bindings.empty(), "the pipeline has bindings but no descriptor set was given");
+    bound.set = set->impl().get();
   }
   if (!push_constants.empty()) cmd.pushConstants<std::byte>(*p.layout, p.stages, 0, push_constants);
-  cmd.bindVertexBuffers(0, *vertices.impl()->buffer, vk::DeviceSize{0});
-  cmd.bindIndexBuffer(*indices_u32.impl()->buffer, 0, vk::IndexType::eUint32);
-  cmd.drawIndexed(index_count, 1, 0, 0, 0);
+  if (bound.vertices != vertices.impl().get()) {
+    cmd.bindVertexBuffers(0, *vertices.impl()->buffer, vk::DeviceSize{0});
+    bound.vertices = vertices.impl().get();
+  }
+  if (bound.indices != indices_u32.impl().get()) {
+    cmd.bindIndexBuffer(*indices_u32.impl()->buffer, 0, vk::IndexType::eUint32);
+    bound.indices = indices_u32.impl().get();
+  }
+  cmd.drawIndexed(index_count, 1, first_index, 0, 0);
 }
 
 void CommandStream::end_rendering() {

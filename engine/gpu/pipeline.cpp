@@ -1,5 +1,7 @@
 #include "vkloco/gpu/pipeline.hpp"
 
+#include <optional>
+
 #include "gpu_objects.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/shaders/embedded.hpp"
@@ -116,17 +118,23 @@ Pipeline Pipeline::create_compute(const Context& context, const ComputePipelineD
 Pipeline Pipeline::create_graphics(const Context& context, const GraphicsPipelineDesc& desc) {
   auto impl = std::make_shared<Impl>();
   impl->context = context.impl();
-  impl->name = desc.vertex_shader + "+" + desc.fragment_shader;
+  const bool has_geometry = !desc.geometry_shader.empty();
+  impl->name = desc.vertex_shader + "+" + (has_geometry ? desc.geometry_shader + "+" : "") + desc.fragment_shader;
   impl->bind_point = vk::PipelineBindPoint::eGraphics;
-  create_layouts(*impl, desc.bindings, desc.push_constant_bytes,
-                 vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment);
+  vk::ShaderStageFlags stages = vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment;
+  if (has_geometry) stages |= vk::ShaderStageFlagBits::eGeometry;
+  create_layouts(*impl, desc.bindings, desc.push_constant_bytes, stages);
   const vk::raii::ShaderModule vertex = load_module(*impl->context, desc.vertex_shader);
   const vk::raii::ShaderModule fragment = load_module(*impl->context, desc.fragment_shader);
-  const std::array stages{
-      vk::PipelineShaderStageCreateInfo{.stage = vk::ShaderStageFlagBits::eVertex,
-                                        .module = *vertex, .pName = "main"},
-      vk::PipelineShaderStageCreateInfo{.stage = vk::ShaderStageFlagBits::eFragment,
-                                        .module = *fragment, .pName = "main"}};
+  std::optional<vk::raii::ShaderModule> geometry;
+  if (has_geometry) geometry.emplace(load_module(*impl->context, desc.geometry_shader));
+  std::vector<vk::PipelineShaderStageCreateInfo> shader_stages{
+      {.stage = vk::ShaderStageFlagBits::eVertex, .module = *vertex, .pName = "main"},
+      {.stage = vk::ShaderStageFlagBits::eFragment, .module = *fragment, .pName = "main"}};
+  if (geometry) {
+    shader_stages.insert(shader_stages.begin() + 1,
+                         {.stage = vk::ShaderStageFlagBits::eGeometry, .module = **geometry, .pName = "main"});
+  }
   const vk::VertexInputBindingDescription vertex_binding{
       .binding = 0, .stride = desc.vertex_stride_bytes, .inputRate = vk::VertexInputRate::eVertex};
   std::vector<vk::VertexInputAttributeDescription> attributes;
@@ -171,8 +179,8 @@ Pipeline Pipeline::create_graphics(const Context& context, const GraphicsPipelin
       .depthAttachmentFormat = desc.depth_format ? gpu::to_vk(*desc.depth_format) : vk::Format::eUndefined};
   const vk::GraphicsPipelineCreateInfo info{
       .pNext = &rendering,
-      .stageCount = static_cast<std::uint32_t>(stages.size()),
-      .pStages = stages.data(),
+      .stageCount = static_cast<std::uint32_t>(shader_stages.size()),
+      .pStages = shader_stages.data(),
       .pVertexInputState = &vertex_input,
       .pInputAssemblyState = &assembly,
       .pViewportState = &viewport,

@@ -1,5 +1,7 @@
 #include "vkloco/render/depth_renderer.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "render_layout.h"
@@ -9,6 +11,7 @@
 #include "vkloco/gpu/buffer.hpp"
 #include "vkloco/gpu/pipeline.hpp"
 #include "vkloco/mesh/orientation.hpp"
+#include "vkloco/render/view_chunks.hpp"
 
 namespace vkloco::render {
 namespace {
@@ -17,10 +20,16 @@ namespace layout = vkloco::shader_layout;
 
 struct GpuMesh {
   gpu::Buffer vertices;
-  gpu::Buffer indices;
-  std::uint32_t index_count = 0;
+  gpu::Buffer indices;  // in chunk order
+  std::vector<ViewChunk> chunks;
   std::uint32_t first_triangle = 0;  // into the shared plane buffer
   bool closed = false;               // triangles facing away are hidden: skip them
+};
+
+// A pipeline and its descriptor set (bound to the shared buffers once they exist).
+struct Pass {
+  gpu::Pipeline pipeline;
+  std::optional<gpu::DescriptorSet> set;
 };
 
 // Planes n . p + w = 0 of each triangle in its object frame (unit n; zero for degenerate
@@ -46,8 +55,10 @@ std::vector<layout::vec4> triangle_planes(std::span<const Eigen::Vector3f> posit
 struct DepthRenderer::State {
   gpu::Context context;
   camera::Intrinsics intrinsics;
-  gpu::Pipeline pipeline;          // every triangle
-  gpu::Pipeline culling_pipeline;  // closed meshes: without the triangles facing away
+  DepthRenderOptions options;
+  // [clipped][culling]: chunks wholly in view are projected per vertex, the others clipped
+  // first (render/view_chunks.hpp); closed meshes are drawn without the triangles facing away.
+  std::array<std::array<Pass, 2>, 2> passes;
   gpu::Buffer uniforms;
   gpu::Buffer rays;
   gpu::Image depth;
@@ -57,8 +68,6 @@ struct DepthRenderer::State {
   std::vector<GpuMesh> meshes;
   std::vector<layout::vec4> planes;      // all meshes' triangles, in add order
   std::optional<gpu::Buffer> plane_buffer;
-  std::optional<gpu::DescriptorSet> set;          // for `pipeline`
-  std::optional<gpu::DescriptorSet> culling_set;  // the same bindings, for `culling_pipeline`
 };
 
 DepthRenderer::DepthRenderer(std::unique_ptr<State> state) : state_(std::move(state)) {}
@@ -81,22 +90,24 @@ DepthRenderer DepthRenderer::create(const gpu::Context& context,
                 std::to_string(options.near_m) + ", far_m " + std::to_string(options.far_m));
   }
   using gpu::BindingType;
-  gpu::GraphicsPipelineDesc desc{.vertex_shader = "render/depth.vert",
-                                 .fragment_shader = "render/depth.frag",
-                                 .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer,
-                                              BindingType::storage_buffer},
-                                 .push_constant_bytes = sizeof(layout::DrawPush),
-                                 .vertex_stride_bytes = sizeof(Eigen::Vector3f),
-                                 .vertex_attributes = {{.location = 0, .format = gpu::VertexFormat::float32x3}},
-                                 .color_formats = {gpu::ImageFormat::r32_float, gpu::ImageFormat::r32_uint,
-                                                   gpu::ImageFormat::r32_uint},
-                                 .depth_format = gpu::ImageFormat::depth32_float};
-  gpu::Pipeline pipeline = gpu::Pipeline::create_graphics(context, desc);
-  // The projection keeps the camera's axes (x right, y down, in the camera and in the
-  // framebuffer), so a triangle counter-clockwise seen from outside stays so on screen:
-  // Vulkan's front face (counter-clockwise in the pipeline); the faces turned away are back.
-  desc.cull = gpu::CullMode::back;
-  gpu::Pipeline culling_pipeline = gpu::Pipeline::create_graphics(context, desc);
+  const auto make_pass = [&](bool clipped, bool culling) {
+    const gpu::GraphicsPipelineDesc desc{
+        .vertex_shader = clipped ? "render/depth_clipped.vert" : "render/depth.vert",
+        .geometry_shader = clipped ? "render/depth_clipped.geom" : "",
+        .fragment_shader = "render/depth.frag",
+        .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer, BindingType::storage_buffer},
+        .push_constant_bytes = sizeof(layout::DrawPush),
+        .vertex_stride_bytes = sizeof(Eigen::Vector3f),
+        .vertex_attributes = {{.location = 0, .format = gpu::VertexFormat::float32x3}},
+        .color_formats = {gpu::ImageFormat::r32_float, gpu::ImageFormat::r32_uint, gpu::ImageFormat::r32_uint},
+        .depth_format = gpu::ImageFormat::depth32_float,
+        // The projection keeps the camera's axes (x right, y down, in the camera and in
+        // the framebuffer), so a triangle counter-clockwise seen from outside stays so on
+        // screen: Vulkan's front face (counter-clockwise in the pipeline); the faces turned
+        // away are back.
+        .cull = culling ? gpu::CullMode::back : gpu::CullMode::none};
+    return Pass{.pipeline = gpu::Pipeline::create_graphics(context, desc), .set = std::nullopt};
+  };
   const layout::RenderUniforms u{
       .camera = camera::to_gpu_params(intrinsics),
       .depth_range = {float(options.near_m), float(options.far_m), float(1.0 / options.far_m), 0.0f}};
@@ -111,8 +122,8 @@ DepthRenderer DepthRenderer::create(const gpu::Context& context,
   auto state = std::make_unique<State>(State{
       .context = context,
       .intrinsics = intrinsics,
-      .pipeline = std::move(pipeline),
-      .culling_pipeline = std::move(culling_pipeline),
+      .options = options,
+      .passes = {{{make_pass(false, false), make_pass(false, true)}, {make_pass(true, false), make_pass(true, true)}}},
       .uniforms = std::move(uniforms),
       .rays = std::move(ray_buffer),
       .depth = gpu::Image::create(context, w, h, gpu::ImageFormat::r32_float),
@@ -144,25 +155,28 @@ std::uint32_t DepthRenderer::add_mesh(std::span<const Eigen::Vector3f> positions
   if (closure == mesh::Closure::closed_inward) {
     for (std::size_t t = 0; t + 2 < indices.size(); t += 3) std::swap(indices[t + 1], indices[t + 2]);
   }
+  ChunkedTriangles chunked = chunk_triangles(positions_m, indices);
   GpuMesh mesh{
       .vertices = gpu::Buffer::create(s.context, positions_m.size_bytes(), gpu::BufferKind::device),
       .indices = gpu::Buffer::create(s.context, triangle_indices.size_bytes(), gpu::BufferKind::device),
-      .index_count = static_cast<std::uint32_t>(triangle_indices.size()),
+      .chunks = std::move(chunked.chunks),
       .first_triangle = static_cast<std::uint32_t>(s.planes.size()),
       .closed = closure != mesh::Closure::open};
   mesh.vertices.upload_span(positions_m);
-  mesh.indices.upload_span(std::span<const std::uint32_t>(indices));
-  const std::vector<layout::vec4> planes = triangle_planes(positions_m, indices);
+  mesh.indices.upload_span(std::span<const std::uint32_t>(chunked.indices));
+  const std::vector<layout::vec4> planes = triangle_planes(positions_m, chunked.indices);
   s.planes.insert(s.planes.end(), planes.begin(), planes.end());
   // The plane buffer holds every mesh's triangles, so it is rebuilt when one is added
   // (set-up time, not per frame).
   s.plane_buffer.emplace(gpu::Buffer::create(s.context, s.planes.size() * sizeof(layout::vec4),
                                              gpu::BufferKind::device));
   s.plane_buffer->upload_span(std::span<const layout::vec4>(s.planes));
-  s.set.emplace(gpu::DescriptorSet::create(s.context, s.pipeline));
-  s.set->bind(0, s.uniforms).bind(1, s.rays).bind(2, *s.plane_buffer);
-  s.culling_set.emplace(gpu::DescriptorSet::create(s.context, s.culling_pipeline));
-  s.culling_set->bind(0, s.uniforms).bind(1, s.rays).bind(2, *s.plane_buffer);
+  for (auto& by_culling : s.passes) {
+    for (Pass& pass : by_culling) {
+      pass.set.emplace(gpu::DescriptorSet::create(s.context, pass.pipeline));
+      pass.set->bind(0, s.uniforms).bind(1, s.rays).bind(2, *s.plane_buffer);
+    }
+  }
   s.meshes.push_back(std::move(mesh));
   return static_cast<std::uint32_t>(s.meshes.size() - 1);
 }
@@ -175,17 +189,37 @@ void DepthRenderer::record(gpu::CommandStream& stream, std::span<const MeshInsta
                           .depth = &s.z_buffer,
                           .clear_depth = 1.0f,
                           .area = area});
+  // Draws grouped by pass, so that each pipeline is bound once.
+  struct Draw {
+    const Pass* pass;
+    const GpuMesh* mesh;
+    const ViewChunk* chunk;
+    layout::DrawPush push;
+  };
+  std::vector<Draw> draws;
   for (const MeshInstance& instance : instances) {
     if (instance.mesh >= s.meshes.size()) {
       throw Error("mesh handle " + std::to_string(instance.mesh) + " was not added to the renderer");
     }
     const GpuMesh& mesh = s.meshes[instance.mesh];
-    const layout::DrawPush push{.c_T_o = render::to_gpu_mat4(instance.c_T_o),
-                                .triangles_object = {mesh.first_triangle, instance.object_id, 0, 0}};
-    const gpu::Pipeline& pipeline = mesh.closed ? s.culling_pipeline : s.pipeline;
-    const gpu::DescriptorSet& set = mesh.closed ? *s.culling_set : *s.set;
-    stream.draw_indexed(pipeline, &set, std::as_bytes(std::span(&push, 1)), mesh.vertices, mesh.indices,
-                        mesh.index_count);
+    const layout::mat4 c_T_o = render::to_gpu_mat4(instance.c_T_o);
+    for (const ViewChunk& chunk : mesh.chunks) {
+      const SphereView view =
+          sphere_view(s.intrinsics, instance.c_T_o * chunk.centre_o, chunk.radius_m, s.options.near_m);
+      if (view == SphereView::outside) continue;
+      // gl_PrimitiveID counts from each draw's first index.
+      draws.push_back({.pass = &s.passes[view == SphereView::straddles][mesh.closed],
+                       .mesh = &mesh,
+                       .chunk = &chunk,
+                       .push = {.c_T_o = c_T_o,
+                                .triangles_object = {mesh.first_triangle + chunk.first_index / 3,
+                                                     instance.object_id, 0, 0}}});
+    }
+  }
+  std::stable_sort(draws.begin(), draws.end(), [](const Draw& a, const Draw& b) { return a.pass < b.pass; });
+  for (const Draw& d : draws) {
+    stream.draw_indexed(d.pass->pipeline, &*d.pass->set, std::as_bytes(std::span(&d.push, 1)), d.mesh->vertices,
+                        d.mesh->indices, d.chunk->index_count, d.chunk->first_index);
   }
   stream.end_rendering();
 }

@@ -1,5 +1,7 @@
 #include "vkloco/sensor/color_renderer.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -9,6 +11,7 @@
 #include "vkloco/error.hpp"
 #include "vkloco/gpu/buffer.hpp"
 #include "vkloco/gpu/pipeline.hpp"
+#include "vkloco/render/view_chunks.hpp"
 
 namespace vkloco::sensor {
 namespace {
@@ -24,11 +27,11 @@ static_assert(sizeof(Vertex) == 32);
 
 struct GpuMesh {
   gpu::Buffer vertices;
-  gpu::Buffer indices;
-  std::uint32_t index_count = 0;
+  gpu::Buffer indices;  // in chunk order
+  std::vector<render::ViewChunk> chunks;
   layout::vec4 base_color{};
   bool textured = false;
-  gpu::DescriptorSet set;
+  std::array<gpu::DescriptorSet, 2> sets;  // for State::pipelines[clipped]
 };
 
 std::vector<Vertex> interleave(const mesh::Mesh& m) {
@@ -47,7 +50,10 @@ std::vector<Vertex> interleave(const mesh::Mesh& m) {
 struct ColorRenderer::State {
   gpu::Context context;
   camera::Intrinsics intrinsics;
-  gpu::Pipeline pipeline;
+  ColorRenderOptions options;
+  // [clipped]: chunks wholly in view are projected per vertex, the others clipped first
+  // (render/view_chunks.hpp).
+  std::array<gpu::Pipeline, 2> pipelines;
   gpu::Buffer uniforms;
   gpu::Image color;
   gpu::Image z_buffer;
@@ -69,18 +75,21 @@ ColorRenderer ColorRenderer::create(const gpu::Context& context, const camera::I
                 std::to_string(options.near_m) + ", far_m " + std::to_string(options.far_m));
   }
   using gpu::BindingType;
-  gpu::Pipeline pipeline = gpu::Pipeline::create_graphics(
-      context, {.vertex_shader = "sensor/color.vert",
-                .fragment_shader = "sensor/color.frag",
-                .bindings = {BindingType::uniform_buffer, BindingType::sampled_image},
-                .push_constant_bytes = sizeof(layout::ColorDrawPush),
-                .vertex_stride_bytes = sizeof(Vertex),
-                .vertex_attributes = {{.location = 0, .format = gpu::VertexFormat::float32x3, .offset_bytes = 0},
-                                      {.location = 1, .format = gpu::VertexFormat::float32x3, .offset_bytes = 12},
-                                      {.location = 2, .format = gpu::VertexFormat::float32x2, .offset_bytes = 24}},
-                .color_formats = {gpu::ImageFormat::rgba8_unorm},
-                .depth_format = gpu::ImageFormat::depth32_float,
-                .cull = gpu::CullMode::back});
+  const auto make_pipeline = [&](bool clipped) {
+    return gpu::Pipeline::create_graphics(
+        context, {.vertex_shader = clipped ? "sensor/color_clipped.vert" : "sensor/color.vert",
+                  .geometry_shader = clipped ? "sensor/color_clipped.geom" : "",
+                  .fragment_shader = "sensor/color.frag",
+                  .bindings = {BindingType::uniform_buffer, BindingType::sampled_image},
+                  .push_constant_bytes = sizeof(layout::ColorDrawPush),
+                  .vertex_stride_bytes = sizeof(Vertex),
+                  .vertex_attributes = {{.location = 0, .format = gpu::VertexFormat::float32x3, .offset_bytes = 0},
+                                        {.location = 1, .format = gpu::VertexFormat::float32x3, .offset_bytes = 12},
+                                        {.location = 2, .format = gpu::VertexFormat::float32x2, .offset_bytes = 24}},
+                  .color_formats = {gpu::ImageFormat::rgba8_unorm},
+                  .depth_format = gpu::ImageFormat::depth32_float,
+                  .cull = gpu::CullMode::back});
+  };
   const layout::ColorUniforms u{
       .camera = camera::to_gpu_params(intrinsics),
       .depth_range = {float(options.near_m), float(options.far_m),
@@ -96,7 +105,8 @@ ColorRenderer ColorRenderer::create(const gpu::Context& context, const camera::I
   auto state = std::make_unique<State>(State{
       .context = context,
       .intrinsics = intrinsics,
-      .pipeline = std::move(pipeline),
+      .options = options,
+      .pipelines = {make_pipeline(false), make_pipeline(true)},
       .uniforms = std::move(uniforms),
       .color = gpu::Image::create(context, w, h, gpu::ImageFormat::rgba8_unorm),
       .z_buffer = gpu::Image::create(context, w, h, gpu::ImageFormat::depth32_float),
@@ -111,15 +121,17 @@ std::uint32_t ColorRenderer::add_model(const mesh::Model& model) {
     mesh::check_mesh(m, "mesh '" + m.name + "'");
     if (m.indices.empty()) continue;
     const std::vector<Vertex> vertices = interleave(m);
+    render::ChunkedTriangles chunked = render::chunk_triangles(m.positions, m.indices);
     GpuMesh g{.vertices = gpu::Buffer::create(s.context, vertices.size() * sizeof(Vertex), gpu::BufferKind::device),
               .indices = gpu::Buffer::create(s.context, m.indices.size() * sizeof(std::uint32_t), gpu::BufferKind::device),
-              .index_count = static_cast<std::uint32_t>(m.indices.size()),
+              .chunks = std::move(chunked.chunks),
               .base_color = {m.material.base_color.x(), m.material.base_color.y(), m.material.base_color.z(),
                              m.material.base_color.w()},
               .textured = m.material.texture != nullptr,
-              .set = gpu::DescriptorSet::create(s.context, s.pipeline)};
+              .sets = {gpu::DescriptorSet::create(s.context, s.pipelines[0]),
+                       gpu::DescriptorSet::create(s.context, s.pipelines[1])}};
     g.vertices.upload_span(std::span<const Vertex>(vertices));
-    g.indices.upload_span(std::span<const std::uint32_t>(m.indices));
+    g.indices.upload_span(std::span<const std::uint32_t>(chunked.indices));
     const gpu::Image* texture = &s.white;
     if (const mesh::Texture* t = m.material.texture.get()) {
       auto found = s.textures.find(t);
@@ -131,7 +143,7 @@ std::uint32_t ColorRenderer::add_model(const mesh::Model& model) {
       }
       texture = &found->second;
     }
-    g.set.bind(0, s.uniforms).bind(1, *texture);
+    for (gpu::DescriptorSet& set : g.sets) set.bind(0, s.uniforms).bind(1, *texture);
     meshes.push_back(std::move(g));
   }
   s.models.push_back(std::move(meshes));
@@ -146,17 +158,37 @@ void ColorRenderer::record(gpu::CommandStream& stream, std::span<const ColorInst
                           .depth = &s.z_buffer,
                           .clear_depth = 1.0f});
   const Eigen::Vector3f light = light_c.normalized().cast<float>();
+  // Draws grouped by pipeline, so that each is bound once.
+  struct Draw {
+    bool clipped;
+    const GpuMesh* mesh;
+    const render::ViewChunk* chunk;
+    layout::ColorDrawPush push;
+  };
+  std::vector<Draw> draws;
   for (const ColorInstance& instance : instances) {
     if (instance.model >= s.models.size()) {
       throw Error("model handle " + std::to_string(instance.model) + " was not added to the colour renderer");
     }
+    const layout::mat4 c_T_o = render::to_gpu_mat4(instance.c_T_o);
     for (const GpuMesh& m : s.models[instance.model]) {
-      const layout::ColorDrawPush push{.c_T_o = render::to_gpu_mat4(instance.c_T_o),
-                                       .base_color = m.base_color,
-                                       .light_c = {light.x(), light.y(), light.z(), m.textured ? 1.0f : 0.0f}};
-      stream.draw_indexed(s.pipeline, &m.set, std::as_bytes(std::span(&push, 1)), m.vertices, m.indices,
-                          m.index_count);
+      for (const render::ViewChunk& chunk : m.chunks) {
+        const render::SphereView view =
+            render::sphere_view(s.intrinsics, instance.c_T_o * chunk.centre_o, chunk.radius_m, s.options.near_m);
+        if (view == render::SphereView::outside) continue;
+        draws.push_back({.clipped = view == render::SphereView::straddles,
+                         .mesh = &m,
+                         .chunk = &chunk,
+                         .push = {.c_T_o = c_T_o,
+                                  .base_color = m.base_color,
+                                  .light_c = {light.x(), light.y(), light.z(), m.textured ? 1.0f : 0.0f}}});
+      }
     }
+  }
+  std::stable_sort(draws.begin(), draws.end(), [](const Draw& a, const Draw& b) { return a.clipped < b.clipped; });
+  for (const Draw& d : draws) {
+    stream.draw_indexed(s.pipelines[d.clipped], &d.mesh->sets[d.clipped], std::as_bytes(std::span(&d.push, 1)),
+                        d.mesh->vertices, d.mesh->indices, d.chunk->index_count, d.chunk->first_index);
   }
   stream.end_rendering();
 }

@@ -10,6 +10,7 @@
 #include "support/shapes.hpp"
 #include "vkloco/camera/camera_model.hpp"
 #include "vkloco/mesh/load_model.hpp"
+#include "vkloco/sensor/scenario.hpp"
 #include "vkloco/sensor/synthetic_kinect.hpp"
 
 namespace vkloco::sensor {
@@ -215,6 +216,44 @@ TEST_P(RayCastSource, AgreesWithTheGpuRenderOfTheSameModelsAwayFromEdges) {
   EXPECT_GT(compared, cpu.size() / 2);
   EXPECT_EQ(validity_differs, 0u);
   EXPECT_LE(worst_m, 1e-5);
+}
+
+// The lab walk where the camera passes close to walls and machines, so that triangles
+// reach behind it (frames 17 and 29 of `vkloco synth --scenario lab-walk`): the GPU
+// render, which clips those triangles before distorting them, shows no surface that the
+// ray caster on the unsubdivided lab does not. Before the clipping, a vertex behind the
+// camera went out of the image on the wrong side, and its triangle's plane covered a
+// third of the image 0.3-1 m in front of the true surfaces.
+TEST_P(RayCastSource, TheGpuRenderShowsNoSurfaceWhereTrianglesReachBehindTheCamera) {
+  const Scenario lab = make_scenario("lab-walk", VKLOCO_ASSETS_DIR "/models");
+  for (const int frame : {17, 29}) {
+    const ScenarioPoses poses = lab.poses_at(frame / 30.0);
+    std::vector<SensorFrame> frames;
+    for (const DepthSource source : {DepthSource::gpu_render, DepthSource::ray_cast}) {
+      SyntheticKinect kinect = make(source);
+      std::vector<Placement> scene;
+      for (std::size_t m = 0; m < lab.models.size(); ++m) {
+        scene.push_back({.model = kinect.add_model(lab.models[m].model, lab.models[m].original), .w_T_o = poses.w_T_o[m]});
+      }
+      frames.push_back(kinect.capture(std::uint64_t(frame), poses.w_T_c, scene));
+    }
+    const std::vector<float>& gpu = frames[0].exact_depth_m;
+    const std::vector<float>& cpu = frames[1].exact_depth_m;
+    const camera::Intrinsics& in = calibration().depth;
+    const std::vector<std::uint8_t> near = near_edges(cpu, in.width, in.height, 2);
+    std::size_t compared = 0, gpu_only = 0, cpu_only = 0, nearer = 0;
+    for (std::size_t i = 0; i < cpu.size(); ++i) {
+      if (near[i]) continue;
+      ++compared;
+      gpu_only += gpu[i] > 0 && cpu[i] == 0;
+      cpu_only += cpu[i] > 0 && gpu[i] == 0;
+      nearer += gpu[i] > 0 && cpu[i] > 0 && gpu[i] < cpu[i] - 0.01f;
+    }
+    EXPECT_GT(compared, cpu.size() / 5) << "frame " << frame;
+    EXPECT_EQ(nearer, 0u) << "frame " << frame;
+    EXPECT_LE(gpu_only + cpu_only, compared / 1000) << "frame " << frame << ": " << gpu_only << " pixels only the GPU has, "
+                                                    << cpu_only << " only the ray caster";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Camera, RayCastSource, ::testing::Values("pinhole", "wfov"),

@@ -83,7 +83,7 @@ class CommandStream {
   void begin_rendering(const RenderTarget& target);
   void draw_indexed(const Pipeline& pipeline, const DescriptorSet* set,
                     std::span<const std::byte> push_constants, const Buffer& vertices,
-                    const Buffer& indices_u32, std::uint32_t index_count);
+                    const Buffer& indices_u32, std::uint32_t index_count, std::uint32_t first_index = 0);
   void end_rendering();
 
   void begin_region(const std::string& name);

@@ -37,8 +37,9 @@ enum class CullMode { none, back, front };
 
 struct GraphicsPipelineDesc {
   std::string vertex_shader;
+  std::string geometry_shader;  // optional
   std::string fragment_shader;
-  std::vector<BindingType> bindings;  // visible to both stages
+  std::vector<BindingType> bindings;  // visible to every stage
   std::uint32_t push_constant_bytes = 0;
   std::uint32_t vertex_stride_bytes = 0;
   std::vector<VertexAttribute> vertex_attributes;
