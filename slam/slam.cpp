@@ -55,6 +55,11 @@ constexpr double kBestToSecondRatio = 0.8;
 constexpr double kGuessRadiusPx = 15.0;
 constexpr double kWideRadiusPx = 40.0;
 constexpr double kRefinedRadiusPx = 5.0;
+// A motion-model guess that moves the camera this far from its last pose is also checked
+// against the last pose; the latter wins with this many times the inliers.
+constexpr double kFastMotionM = 0.02;
+constexpr double kFastMotionRad = 2.0 * M_PI / 180.0;
+constexpr double kBetterGuessRatio = 1.25;
 // A pose needs this many inlier matches to count as tracked, more when it comes from a
 // search that did not start at the motion guess.
 constexpr int kMinTrackedInliers = 20;
@@ -435,6 +440,10 @@ struct Slam::Impl {
   }
   KeyframeId relocalized_reference = 0;
 
+  static bool moves_fast(const Eigen::Isometry3d& motion) {
+    return motion.translation().norm() > kFastMotionM || Eigen::AngleAxisd(motion.linear()).angle() > kFastMotionRad;
+  }
+
   Eigen::Isometry3d motion_guess(const RgbdFrame& frame) const {
     if (frame.odom_T_c && last_odom_T_c) {
       return last_w_T_c * (last_odom_T_c->inverse() * *frame.odom_T_c);
@@ -774,7 +783,16 @@ struct Slam::Impl {
     if (has_pose) {
       const Eigen::Isometry3d guess = motion_guess(frame);
       pose = track_local_map(features, grid, guess, kGuessRadiusPx, kMinTrackedInliers);
-      if (!pose) pose = track_local_map(features, grid, last_w_T_c, kWideRadiusPx, kMinTrackedInliers);
+      // A camera that stops or turns back puts the motion model's guess far from the
+      // truth, where a search can still match enough repeated texture to converge to a
+      // confident wrong pose (ICL-NUIM every 12th frame: 46 cm off with 96 inliers). When
+      // the guess moves far, the last pose is tried too and wins if clearly better.
+      if (!pose || moves_fast(last_w_T_c.inverse() * guess)) {
+        std::optional<Tracked> still = track_local_map(features, grid, last_w_T_c, kWideRadiusPx, kMinTrackedInliers);
+        if (still && (!pose || double(still->inliers.size()) > kBetterGuessRatio * double(pose->inliers.size()))) {
+          pose = std::move(still);
+        }
+      }
       if (!pose) {
         const auto pnp = solve_pnp(features, match_by_descriptor(features, points_of(local_keyframes())));
         if (pnp && pnp->inliers >= kMinTrackedInliers) {

@@ -82,6 +82,18 @@ TEST_F(SlamOnIcl, MapsEveryFrameWithTheCentralThirdOfTheDepthMasked) {
   EXPECT_LT(ate_m(r.slam.trajectory()), 0.015);
 }
 
+// Every 12th frame (0.4 s apart, 2.5 frames/s of the same walk): steps of 6-41 cm (median
+// 21 cm) in which the camera also stops and turns back, where the motion model's guess is
+// far off.
+// Measured 1.14 cm; with the motion model alone, 11.9 cm (the last frame 46 cm off with
+// 96 inliers).
+TEST_F(SlamOnIcl, MapsEveryTwelfthFrameWhereTheMotionModelGuessesWrong) {
+  SlamRun r = run(Slam::create(icl_camera(), deterministic()), 0, 210, 12);
+  EXPECT_EQ(count_state(r.results, TrackingState::lost), 0u);
+  EXPECT_EQ(r.slam.trajectory().size(), 18u);
+  EXPECT_LT(ate_m(r.slam.trajectory()), 0.02);
+}
+
 TEST_F(SlamOnIcl, TwoDeterministicRunsGiveIdenticalPosesAndMaps) {
   SlamRun a = run(Slam::create(icl_camera(), deterministic()), 0, 45);
   SlamRun b = run(Slam::create(icl_camera(), deterministic()), 0, 45);
