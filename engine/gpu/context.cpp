@@ -120,6 +120,7 @@ DeviceInfo describe(const vk::raii::PhysicalDevice& device, std::uint32_t index)
   info.driver_info = driver.driverInfo.data();
   info.api_version = props.apiVersion;
   info.subgroup_size = subgroup.subgroupSize;
+  info.shader_float64 = device.getFeatures().shaderFloat64 == VK_TRUE;
   const auto memory = device.getMemoryProperties();
   for (std::uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
     info.heaps.push_back({memory.memoryHeaps[h].size,
@@ -231,7 +232,8 @@ void create_device(Context::Impl& impl) {
                                          .maintenance4 = VK_TRUE};
   vk::PhysicalDeviceVulkan12Features f12{.pNext = &f13, .hostQueryReset = VK_FALSE};
   const vk::PhysicalDeviceFeatures2 features{.pNext = &f12,
-                                             .features = {.geometryShader = VK_TRUE}};
+                                             .features = {.geometryShader = VK_TRUE,
+                                                          .shaderFloat64 = impl.info.shader_float64 ? VK_TRUE : VK_FALSE}};
   const vk::DeviceCreateInfo info{.pNext = &features,
                                   .queueCreateInfoCount = 1,
                                   .pQueueCreateInfos = &queue_info};

@@ -35,6 +35,11 @@ struct DeviceInfo {
   // to choose could pick another per pipeline or per build (Intel 8-32, AMD 32/64).
   std::uint32_t pinned_subgroup_size = 0;
   std::vector<MemoryHeap> heaps;
+  // 64-bit floats in shaders (shaderFloat64), enabled on the device when it has them:
+  // kernels that must give the bits of a CPU reference computing in double need them
+  // (engine/mask's depth rectification); nothing else does, so a device without them
+  // stays usable.
+  bool shader_float64 = false;
   // Empty when vkloco can run on the device; otherwise why it cannot.
   std::string unsupported_reason;
 };
