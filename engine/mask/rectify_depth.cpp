@@ -107,9 +107,15 @@ RectifiedDepth rectify_depth_to_color(std::span<const float> depth_m,
       const float d = depth_m[static_cast<std::size_t>(v) * depth_rays.width() + u];
       const auto ray = depth_rays.ray(u, v);
       if (!(d > 0.0f) || !ray) continue;
-      const Eigen::Vector2d xy = ray->cast<double>();
-      const Eigen::Vector3d p_d(xy.x() * d, xy.y() * d, d);
-      const Eigen::Vector3d p_c = rotation * p_d + translation;
+      // Spelled out, operation by operation, as shaders/mask/rectify_splat.comp does it:
+      // the GPU twin chooses the same pixel and z only with the same roundings.
+      const double z_d = d;
+      const double x_d = static_cast<double>(ray->x()) * z_d;
+      const double y_d = static_cast<double>(ray->y()) * z_d;
+      const auto row = [&](int i) {
+        return rotation(i, 0) * x_d + rotation(i, 1) * y_d + rotation(i, 2) * z_d + translation(i);
+      };
+      const Eigen::Vector3d p_c(row(0), row(1), row(2));
       if (!(p_c.z() > 0.0)) continue;
       // Pixel centres at integers: the pixel whose centre is nearest owns the point.
       const double uc = std::floor(pinhole.fx * p_c.x() / p_c.z() + pinhole.cx + 0.5);
