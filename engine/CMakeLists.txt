@@ -43,7 +43,10 @@ vkloco_engine_module(sensor
 
 # The object mask and the masked depth and colour in an undistorted colour pinhole, the
 # SLAM's input (DESIGN.md, tracker step 7).
-vkloco_engine_module(mask PUBLIC_DEPS vkloco_camera vkloco_io Eigen3::Eigen)
+# The GPU kernels of the same math (gpu_*.cpp) sit beside their CPU references.
+vkloco_engine_module(mask
+  PUBLIC_DEPS vkloco_camera vkloco_io vkloco_gpu Eigen3::Eigen
+  PRIVATE_DEPS vkloco_shader_layouts)
 
 add_library(vkloco_engine INTERFACE)
 target_link_libraries(vkloco_engine INTERFACE vkloco_files vkloco_camera vkloco_gpu vkloco_render vkloco_track vkloco_mesh vkloco_io vkloco_eval vkloco_sensor vkloco_mask)

@@ -21,4 +21,10 @@ vkloco_add_shaders(vkloco_shaders SOURCES
   track/icp_reduce.comp
   track/compact_model_points.comp
   track/select_object_depth.comp
+  mask/object_mask_rows.comp
+  mask/object_mask_disc.comp
+  mask/rectify_splat.comp
+  mask/rectify_resolve.comp
+  mask/rectify_fill_holes.comp
+  mask/undistort_color.comp
 )

@@ -41,22 +41,27 @@ ColorUndistortion::ColorUndistortion(const camera::Intrinsics& color,
   }
 }
 
-io::ColorImage ColorUndistortion::apply(const io::ColorImage& rgb) const {
-  if (rgb.width != color_.width || rgb.height != color_.height) {
+void check_color_image(const io::ColorImage& rgb, const camera::Intrinsics& color) {
+  if (rgb.width != color.width || rgb.height != color.height) {
     throw Error("undistort colour: the image is " + std::to_string(rgb.width) + "x" +
                 std::to_string(rgb.height) + ", the colour camera " +
-                std::to_string(color_.width) + "x" + std::to_string(color_.height));
+                std::to_string(color.width) + "x" + std::to_string(color.height));
   }
   if (rgb.channels != 3 && rgb.channels != 4) {
     throw Error("undistort colour: the image must have 3 or 4 channels, got " +
                 std::to_string(rgb.channels));
   }
-  const std::size_t channels = static_cast<std::size_t>(rgb.channels);
+  const auto channels = static_cast<std::size_t>(rgb.channels);
   if (rgb.pixels.size() != static_cast<std::size_t>(rgb.width) * rgb.height * channels) {
     throw Error("undistort colour: the image has " + std::to_string(rgb.pixels.size()) +
                 " bytes, expected width * height * channels = " +
                 std::to_string(static_cast<std::size_t>(rgb.width) * rgb.height * channels));
   }
+}
+
+io::ColorImage ColorUndistortion::apply(const io::ColorImage& rgb) const {
+  check_color_image(rgb, color_);
+  const std::size_t channels = static_cast<std::size_t>(rgb.channels);
   io::ColorImage out{pinhole_.width, pinhole_.height, rgb.channels,
                      std::vector<std::uint8_t>(source_px_.size() * channels, 0)};
   const auto sample = [&](int u, int v, std::size_t c) {

@@ -2,6 +2,7 @@
 // The colour image resampled into an undistorted pinhole (mask::undistorted_pinhole), the
 // RGB half of the SLAM's RGB-D input, pixel for pixel with mask::rectify_depth_to_color.
 
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -25,7 +26,11 @@ class ColorUndistortion {
   // does not have the colour camera's size or has other than 3 or 4 channels.
   io::ColorImage apply(const io::ColorImage& rgb) const;
 
+  const camera::Intrinsics& color() const { return color_; }
   const camera::Intrinsics& pinhole() const { return pinhole_; }
+  // Row-major, the colour pixel each pinhole pixel samples (clamped to the border pixels'
+  // centres), NaN where it has none: what GpuColorUndistortion uploads.
+  std::span<const Eigen::Vector2f> source_pixels() const { return source_px_; }
 
  private:
   camera::Intrinsics color_;
@@ -34,6 +39,10 @@ class ColorUndistortion {
   // NaN where the pixel has no source.
   std::vector<Eigen::Vector2f> source_px_;
 };
+
+// Throws ColorUndistortion::apply's vkloco::Error unless `rgb` is a 3- or 4-channel image
+// of `color`'s size with as many bytes.
+void check_color_image(const io::ColorImage& rgb, const camera::Intrinsics& color);
 
 // ColorUndistortion(color, pinhole).apply(rgb): one image, for tests and tools.
 io::ColorImage undistort_color(const io::ColorImage& rgb, const camera::Intrinsics& color,
