@@ -25,6 +25,7 @@ vkloco_add_shaders(vkloco_shaders SOURCES
   mask/object_mask_disc.comp
   mask/rectify_splat.comp
   mask/rectify_resolve.comp
-  mask/rectify_fill_holes.comp
+  mask/rectify_fill_evaluate.comp
+  mask/rectify_fill_apply.comp
   mask/undistort_color.comp
 )

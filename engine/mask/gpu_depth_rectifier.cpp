@@ -21,23 +21,33 @@ using gpu::BufferKind;
 using gpu::Stage;
 
 // Hole-filling passes per submission. The reference repeats passes until one fills
-// nothing; a pass that fills nothing leaves the image as it is, so running a few more than
-// it does gives its result, and the host submits another batch only while the batch's
-// last pass still filled a pixel. The Azure Kinect's WFOV depth into the 640x360 pinhole
-// needs 2 to 3 passes (the third fills nothing), so one batch of 4 is the usual frame.
-// Even, so that every batch ends in the buffer it started from.
-constexpr int kPassesPerBatch = 4;
+// nothing; a pass that fills nothing leaves the image as it is (and, its candidate list
+// then empty, costs two empty dispatches), so running more than it does gives its result,
+// and the host submits another batch only while the batch's last pass still filled a
+// pixel. The Azure Kinect's WFOV depth into the 640x360 pinhole needs tens of passes where
+// the splat lattice runs at an angle to the pixel grid (88 on the wall of
+// vkloco-bench-mask, 51 with noise and missing pixels). Even, so that every batch starts
+// from the same candidate list.
+constexpr int kPassesPerBatch = 16;
 // Enough for any hole pattern of a 4K image, so that a driver bug cannot hang the loop.
 constexpr int kMaxBatches = 1024;
 
 layout::dvec4 row_of(const Eigen::Matrix3d& m, int row) { return {m(row, 0), m(row, 1), m(row, 2), 0.0}; }
 
-void record_fill_passes(gpu::CommandStream& s, const gpu::Pipeline& fill,
-                        const std::array<gpu::DescriptorSet, 2>& sets, std::uint32_t groups) {
+// Pass l reads candidate list l % 2 and its apply step writes the other; the first pass of
+// the first batch looks at every pixel instead.
+void record_fill_passes(gpu::CommandStream& s, const gpu::Pipeline& evaluate, const gpu::Pipeline& apply,
+                        const std::array<gpu::DescriptorSet, 2>& evaluate_sets,
+                        const std::array<gpu::DescriptorSet, 2>& apply_sets, std::uint32_t groups,
+                        bool first_looks_at_every_pixel) {
   for (int pass = 0; pass < kPassesPerBatch; ++pass) {
+    const auto list = std::uint32_t(pass % 2);
+    const layout::FillPush push{
+        .pass = {std::uint32_t(pass), list, pass == 0 && first_looks_at_every_pixel ? 1u : 0u, 0u}};
     s.barrier(Stage::compute, Stage::compute);
-    s.dispatch(fill, sets[std::size_t(pass % 2)], layout::FillPush{.pass = {std::uint32_t(pass), 0u, 0u, 0u}},
-               groups);
+    s.dispatch(evaluate, evaluate_sets[list], push, groups);
+    s.barrier(Stage::compute, Stage::compute);
+    s.dispatch(apply, apply_sets[list], push, groups);
   }
 }
 
@@ -51,16 +61,22 @@ struct GpuDepthRectifier::Resources {
   std::size_t pinhole_pixels;
   gpu::Pipeline splat;
   gpu::Pipeline resolve;
-  gpu::Pipeline fill;
+  gpu::Pipeline evaluate;
+  gpu::Pipeline apply;
   gpu::DescriptorSet splat_set;
   gpu::DescriptorSet resolve_set;
-  std::array<gpu::DescriptorSet, 2> fill_sets;  // [0]: first -> second buffer, [1]: back
+  std::array<gpu::DescriptorSet, 2> evaluate_sets;  // by the candidate list read
+  std::array<gpu::DescriptorSet, 2> apply_sets;
   gpu::Buffer params;
   gpu::Buffer rays;
   gpu::Buffer depth_upload;
   gpu::Buffer depth;
   gpu::Buffer z_bits;
-  std::array<gpu::Buffer, 2> filled;
+  gpu::Buffer rectified;  // the splat, then filled in place pass by pass
+  std::array<gpu::Buffer, 2> candidates;
+  gpu::Buffer list_counts;
+  gpu::Buffer fills;
+  gpu::Buffer listed;
   gpu::Buffer fill_counts;
   gpu::Buffer fill_counts_readback;
   gpu::Buffer result_readback;
@@ -110,11 +126,14 @@ GpuDepthRectifier GpuDepthRectifier::create(const gpu::Context& context, const c
   constexpr auto S = BindingType::storage_buffer;
   gpu::Pipeline splat = pipeline("mask/rectify_splat.comp", {U, S, S, S}, 0);
   gpu::Pipeline resolve = pipeline("mask/rectify_resolve.comp", {S, S}, sizeof(layout::uvec4));
-  gpu::Pipeline fill = pipeline("mask/rectify_fill_holes.comp", {U, S, S, S}, sizeof(layout::FillPush));
+  gpu::Pipeline evaluate = pipeline("mask/rectify_fill_evaluate.comp", {U, S, S, S, S, S, S}, sizeof(layout::FillPush));
+  gpu::Pipeline apply = pipeline("mask/rectify_fill_apply.comp", {U, S, S, S, S, S, S}, sizeof(layout::FillPush));
   gpu::DescriptorSet splat_set = gpu::DescriptorSet::create(context, splat);
   gpu::DescriptorSet resolve_set = gpu::DescriptorSet::create(context, resolve);
-  std::array<gpu::DescriptorSet, 2> fill_sets{gpu::DescriptorSet::create(context, fill),
-                                              gpu::DescriptorSet::create(context, fill)};
+  std::array<gpu::DescriptorSet, 2> evaluate_sets{gpu::DescriptorSet::create(context, evaluate),
+                                                  gpu::DescriptorSet::create(context, evaluate)};
+  std::array<gpu::DescriptorSet, 2> apply_sets{gpu::DescriptorSet::create(context, apply),
+                                               gpu::DescriptorSet::create(context, apply)};
   auto r = std::unique_ptr<Resources>(new Resources{
       .pinhole = pinhole,
       .depth_width = depth_rays.width(),
@@ -123,17 +142,23 @@ GpuDepthRectifier GpuDepthRectifier::create(const gpu::Context& context, const c
       .pinhole_pixels = pinhole_pixels,
       .splat = std::move(splat),
       .resolve = std::move(resolve),
-      .fill = std::move(fill),
+      .evaluate = std::move(evaluate),
+      .apply = std::move(apply),
       .splat_set = std::move(splat_set),
       .resolve_set = std::move(resolve_set),
-      .fill_sets = std::move(fill_sets),
+      .evaluate_sets = std::move(evaluate_sets),
+      .apply_sets = std::move(apply_sets),
       .params = buffer(sizeof(layout::RectifyParams), BufferKind::device),
       .rays = buffer(depth_pixels * sizeof(Eigen::Vector2f), BufferKind::device),
       .depth_upload = buffer(depth_pixels * sizeof(float), BufferKind::upload),
       .depth = buffer(depth_pixels * sizeof(float), BufferKind::device),
       .z_bits = buffer(pinhole_pixels * sizeof(std::uint32_t), BufferKind::device),
-      .filled = {buffer(pinhole_pixels * sizeof(float), BufferKind::device),
-                 buffer(pinhole_pixels * sizeof(float), BufferKind::device)},
+      .rectified = buffer(pinhole_pixels * sizeof(float), BufferKind::device),
+      .candidates = {buffer(pinhole_pixels * sizeof(std::uint32_t), BufferKind::device),
+                     buffer(pinhole_pixels * sizeof(std::uint32_t), BufferKind::device)},
+      .list_counts = buffer(2 * sizeof(std::uint32_t), BufferKind::device),
+      .fills = buffer(pinhole_pixels * 2 * sizeof(std::uint32_t), BufferKind::device),
+      .listed = buffer(pinhole_pixels * sizeof(std::uint32_t), BufferKind::device),
       .fill_counts = buffer(kPassesPerBatch * sizeof(std::uint32_t), BufferKind::device),
       .fill_counts_readback = buffer(kPassesPerBatch * sizeof(std::uint32_t), BufferKind::readback),
       .result_readback = buffer(pinhole_pixels * sizeof(float), BufferKind::readback),
@@ -143,16 +168,20 @@ GpuDepthRectifier GpuDepthRectifier::create(const gpu::Context& context, const c
   const std::vector<Eigen::Vector2f> rays = camera::to_gpu_rays(depth_rays);
   r->rays.upload_span(std::span<const Eigen::Vector2f>(rays));
   r->splat_set.bind(0, r->params).bind(1, r->rays).bind(2, r->depth).bind(3, r->z_bits);
-  r->resolve_set.bind(0, r->z_bits).bind(1, r->filled[0]);
-  for (std::size_t k = 0; k < 2; ++k) {
-    r->fill_sets[k].bind(0, r->params).bind(1, r->filled[k]).bind(2, r->filled[1 - k]).bind(3, r->fill_counts);
+  r->resolve_set.bind(0, r->z_bits).bind(1, r->rectified);
+  for (std::size_t list = 0; list < 2; ++list) {
+    r->evaluate_sets[list].bind(0, r->params).bind(1, r->rectified).bind(2, r->candidates[list]);
+    r->apply_sets[list].bind(0, r->params).bind(1, r->rectified).bind(2, r->candidates[1 - list]);
+    for (gpu::DescriptorSet* set : {&r->evaluate_sets[list], &r->apply_sets[list]}) {
+      set->bind(3, r->list_counts).bind(4, r->fills).bind(5, r->fill_counts).bind(6, r->listed);
+    }
   }
 
   const std::uint32_t depth_groups = context.grid_stride_groups(std::uint32_t(depth_pixels));
   const std::uint32_t pinhole_groups = context.grid_stride_groups(std::uint32_t(pinhole_pixels));
   const auto record_readback = [&](gpu::CommandStream& s) {
     s.barrier(Stage::compute, Stage::transfer);
-    s.copy(r->filled[0], r->result_readback, r->result_readback.size_bytes());
+    s.copy(r->rectified, r->result_readback, r->result_readback.size_bytes());
     s.copy(r->fill_counts, r->fill_counts_readback, r->fill_counts_readback.size_bytes());
     s.end();
   };
@@ -161,18 +190,20 @@ GpuDepthRectifier GpuDepthRectifier::create(const gpu::Context& context, const c
   first.copy(r->depth_upload, r->depth, r->depth.size_bytes());
   first.fill(r->z_bits, RECTIFY_EMPTY_Z);
   first.fill(r->fill_counts, 0u);
+  first.fill(r->list_counts, 0u);
+  first.fill(r->listed, 0u);
   first.barrier(Stage::transfer, Stage::compute);
   first.dispatch(r->splat, r->splat_set, {}, depth_groups);
   first.barrier(Stage::compute, Stage::compute);
   const layout::uvec4 size{std::uint32_t(width), std::uint32_t(height), 0u, 0u};
   first.dispatch(r->resolve, r->resolve_set, size, pinhole_groups);
-  record_fill_passes(first, r->fill, r->fill_sets, pinhole_groups);
+  record_fill_passes(first, r->evaluate, r->apply, r->evaluate_sets, r->apply_sets, pinhole_groups, true);
   record_readback(first);
   gpu::CommandStream& next = r->next_batch;
   next.begin();
   next.fill(r->fill_counts, 0u);
   next.barrier(Stage::transfer, Stage::compute);
-  record_fill_passes(next, r->fill, r->fill_sets, pinhole_groups);
+  record_fill_passes(next, r->evaluate, r->apply, r->evaluate_sets, r->apply_sets, pinhole_groups, false);
   record_readback(next);
   return GpuDepthRectifier(std::move(r));
 }

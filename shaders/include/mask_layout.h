@@ -28,7 +28,9 @@ struct RectifyParams {
 
 // One hole-filling pass (push constants).
 struct FillPush {
-  uvec4 pass;  // this pass's slot in the fill counters, 0, 0, 0
+  // this pass's slot in the fill counters; the candidate list it reads (0 or 1; the apply
+  // step writes the other); 1 if it looks at every pixel instead (the first pass); 0
+  uvec4 pass;
 };
 
 // Colour resampling (push constants).
