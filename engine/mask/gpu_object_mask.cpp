@@ -138,7 +138,7 @@ Mask GpuObjectMask::run(std::span<const std::uint32_t> object_ids, int margin_px
   s.copy(r.ids_upload, r.ids, r.ids.size_bytes());
   if (zero_depth) s.copy(r.depth_upload, r.depth, r.depth.size_bytes());
   s.barrier(gpu::Stage::transfer, gpu::Stage::compute);
-  s.dispatch(r.rows, r.rows_set, push, r.groups);
+  s.dispatch(r.rows, r.rows_set, push, (std::uint32_t(r.height) + kWorkgroupSize - 1) / kWorkgroupSize);
   s.barrier(gpu::Stage::compute, gpu::Stage::compute);
   s.dispatch(r.disc, r.disc_set, push, r.groups);
   s.barrier(gpu::Stage::compute, gpu::Stage::transfer);

@@ -6,14 +6,13 @@
 // offset dy has a row distance d with d^2 + dy^2 <= r^2, the CPU reference's rule
 // (mask::object_mask) in two 1-D scans instead of a 2-D one.
 #extension GL_GOOGLE_include_directive : require
-#include "rect_cursor.glsl"
 #include "mask_layout.h"
 
 layout(local_size_x = 256) in;
 
 layout(std430, set = 0, binding = 0) readonly buffer ObjectIds { uint object_ids[]; };
 layout(std430, set = 0, binding = 1) readonly buffer OnlyIds { uint only_ids[]; };
-layout(std430, set = 0, binding = 2) writeonly buffer RowDistance { uint row_distance[]; };
+layout(std430, set = 0, binding = 2) buffer RowDistance { uint row_distance[]; };
 layout(push_constant) uniform Push { ObjectMaskPush p; };
 
 bool is_masked_id(uint id) {
@@ -26,23 +25,24 @@ bool is_masked_id(uint id) {
   return false;
 }
 
+// One invocation per row, two sweeps: the distance to the nearest object pixel on the left,
+// then the smaller of it and the one on the right. A row costs two reads of each pixel
+// whatever the margin, where a search from every pixel costs up to 2 margin + 2.
 void main() {
   int width = int(p.size_margin_ids.x);
   int height = int(p.size_margin_ids.y);
-  int margin = int(p.size_margin_ids.z);
-  ivec4 rect = ivec4(0, 0, width, height);
-  for (RectCursor c = rect_cursor(rect, gl_WorkGroupSize.x); rect_cursor_inside(c, rect); rect_cursor_advance(c, rect)) {
-    uint row = uint(c.q.y) * uint(width);
-    uint distance = uint(margin) + 1u;
-    for (int dx = 0; dx <= margin; ++dx) {
-      int left = c.q.x - dx;
-      int right = c.q.x + dx;
-      if ((left >= 0 && is_masked_id(object_ids[row + uint(left)])) ||
-          (right < width && is_masked_id(object_ids[row + uint(right)]))) {
-        distance = uint(dx);
-        break;
-      }
-    }
-    row_distance[row + uint(c.q.x)] = distance;
+  uint none = uint(int(p.size_margin_ids.z)) + 1u;
+  int v = int(gl_GlobalInvocationID.x);
+  if (v >= height) return;
+  uint row = uint(v) * uint(width);
+  uint distance = none;
+  for (int u = 0; u < width; ++u) {
+    distance = is_masked_id(object_ids[row + uint(u)]) ? 0u : min(distance + 1u, none);
+    row_distance[row + uint(u)] = distance;
+  }
+  distance = none;
+  for (int u = width - 1; u >= 0; --u) {
+    distance = is_masked_id(object_ids[row + uint(u)]) ? 0u : min(distance + 1u, none);
+    row_distance[row + uint(u)] = min(row_distance[row + uint(u)], distance);
   }
 }
