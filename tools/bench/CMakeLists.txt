@@ -20,3 +20,9 @@ target_compile_definitions(vkloco-bench-place PRIVATE
 # Relocalization in a 1000-keyframe map of ICL-NUIM copies.
 add_executable(vkloco-bench-slam-relocalization slam_relocalization.cpp)
 target_link_libraries(vkloco-bench-slam-relocalization PRIVATE vkloco_slam opencv_imgcodecs opencv_imgproc vkloco_warnings)
+
+# The SLAM input's mask, depth rectification and colour undistortion: CPU references
+# against their GPU kernels.
+add_executable(vkloco-bench-mask mask_benchmark.cpp)
+target_link_libraries(vkloco-bench-mask PRIVATE vkloco_mask vkloco_camera vkloco_gpu benchmark::benchmark vkloco_warnings)
+target_compile_definitions(vkloco-bench-mask PRIVATE VKLOCO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
