@@ -1,7 +1,10 @@
 #pragma once
 // mask::rectify_depth_to_color on the GPU (shaders/mask/rectify_*.comp), set up once per
 // calibration: the same splat, z-buffer and hole fill, with the same double arithmetic, so
-// that the rectified depth is the CPU reference's bit for bit.
+// that the rectified depth is the CPU reference's bit for bit (tests/mask, on lavapipe).
+// That needs IEEE double arithmetic on the device (correctly rounded +, *, /), as lavapipe,
+// NVIDIA and AMD have; Vulkan itself promises doubles only single precision, so on a
+// driver that gives less a rare point near a pixel border may land on its neighbour.
 
 #include <memory>
 #include <span>
