@@ -3,11 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
-#include <cstring>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -18,9 +14,6 @@
 #include "support/gpu_fixture.hpp"
 #include "support/shapes.hpp"
 #include "vkloco/camera/calibration.hpp"
-#include "vkloco/camera/ray_table.hpp"
-#include "vkloco/mask/rectify_depth.hpp"
-#include "vkloco/mask/undistort_color.hpp"
 #include "vkloco/slam_input/object_masker.hpp"
 
 namespace vkloco::slam_input {
@@ -49,7 +42,7 @@ camera::Calibration azure_kinect() {
 
 TEST(SlamInput, RegisteredDataKeepTheCameraTheGreyAndTheDepthPixelForPixel) {
   const camera::Calibration calibration{.depth_scale = 0.0002, .depth = pinhole(8, 6, 10.0)};
-  SlamInput input = SlamInput::create(calibration);
+  const SlamInput input = SlamInput::create(calibration);
   EXPECT_EQ(input.registration(), Registration::registered);
   EXPECT_EQ(input.camera(), calibration.depth);
   EXPECT_TRUE(input.c_T_depth().isApprox(Eigen::Isometry3d::Identity()));
@@ -81,22 +74,19 @@ TEST(SlamInput, SameIntrinsicsAndIdentityExtrinsicAreRegistered) {
   EXPECT_FALSE(is_registered(calibration));
 }
 
-class RectifiedSlamInputTest : public test::GpuTest {};
-
-TEST_F(RectifiedSlamInputTest, AzureKinectIsRectifiedInto640x360ByDefault) {
+TEST(SlamInput, AzureKinectIsRectifiedInto640x360ByDefault) {
   const camera::Calibration calibration = azure_kinect();
   ASSERT_TRUE(calibration.color.has_value());
   EXPECT_FALSE(is_registered(calibration));
   const ImageSize size = default_rectified_size(calibration);
   EXPECT_EQ(size.width, 640);
   EXPECT_EQ(size.height, 360);
-  const SlamInput input = SlamInput::create(calibration, {}, &context());
+  const SlamInput input = SlamInput::create(calibration);
   EXPECT_EQ(input.registration(), Registration::rectified);
   EXPECT_EQ(input.camera().model, camera::LensModel::pinhole);
   EXPECT_EQ(input.camera().width, 640);
   EXPECT_TRUE(input.c_T_depth().isApprox(*calibration.color_T_depth));
-  const SlamInput smaller =
-      SlamInput::create(calibration, {.rectified_width = 320, .rectified_height = 180}, &context());
+  const SlamInput smaller = SlamInput::create(calibration, {.rectified_width = 320, .rectified_height = 180});
   EXPECT_EQ(smaller.camera().width, 320);
   EXPECT_EQ(smaller.camera().height, 180);
 }
@@ -104,9 +94,9 @@ TEST_F(RectifiedSlamInputTest, AzureKinectIsRectifiedInto640x360ByDefault) {
 // A wall 1 m in front of the depth camera, seen by the colour camera a few millimetres away
 // and turned by about 6 deg: the centre of the pinhole sees it near 1 m, and a uniform colour
 // stays uniform.
-TEST_F(RectifiedSlamInputTest, RectifiedWallKeepsItsDepthAtTheCentre) {
+TEST(SlamInput, RectifiedWallKeepsItsDepthAtTheCentre) {
   const camera::Calibration calibration = azure_kinect();
-  SlamInput input = SlamInput::create(calibration, {}, &context());
+  const SlamInput input = SlamInput::create(calibration);
   const slam::RgbdFrame frame = input.make_frame(
       0.0, constant_depth(calibration.depth.width, calibration.depth.height, 1000),
       constant_rgb(calibration.color->width, calibration.color->height, 90, 90, 90));
@@ -116,45 +106,8 @@ TEST_F(RectifiedSlamInputTest, RectifiedWallKeepsItsDepthAtTheCentre) {
   EXPECT_NEAR(frame.gray.at<std::uint8_t>(180, 320), 90, 1);
 }
 
-// The frame the GPU makes is the CPU references' (mask::rectify_depth_to_color,
-// mask::undistort_color) bit for bit, so the SLAM sees what it saw before the tools moved
-// to the GPU: a wall whose depth steps at one column, colour varying along both axes.
-TEST_F(RectifiedSlamInputTest, RectifiedFrameIsTheCpuReferencesBitForBit) {
-  const camera::Calibration calibration = azure_kinect();
-  SlamInput input = SlamInput::create(calibration, {}, &context());
-  io::DepthImage depth = constant_depth(512, 512, 1000);
-  for (int v = 0; v < 512; ++v) {
-    for (int u = 300; u < 512; ++u) depth.pixels[std::size_t(v) * 512 + std::size_t(u)] = std::uint16_t(1400 + v);
-  }
-  const camera::Intrinsics& color = *calibration.color;
-  io::ColorImage rgb{.width = color.width, .height = color.height, .channels = 3, .pixels = {}};
-  for (int v = 0; v < color.height; ++v) {
-    for (int u = 0; u < color.width; ++u) {
-      rgb.pixels.insert(rgb.pixels.end(), {std::uint8_t(u * 7), std::uint8_t(v * 3), std::uint8_t(u + v)});
-    }
-  }
-  const slam::RgbdFrame frame = input.make_frame(1.0, depth, rgb);
-
-  std::vector<float> depth_m(depth.pixels.size());
-  for (std::size_t i = 0; i < depth_m.size(); ++i) depth_m[i] = float(depth.pixels[i]) * 0.001f;
-  const mask::RectifiedDepth expected = mask::rectify_depth_to_color(
-      depth_m, camera::RayTable(calibration.depth), color, *calibration.color_T_depth, 640, 360);
-  ASSERT_EQ(frame.depth_m.total(), expected.depth_m.size());
-  EXPECT_EQ(std::memcmp(frame.depth_m.ptr<float>(0), expected.depth_m.data(), expected.depth_m.size() * 4), 0);
-  const io::ColorImage undistorted = mask::undistort_color(rgb, color, input.camera());
-  cv::Mat expected_gray;
-  cv::cvtColor(cv::Mat(360, 640, CV_8UC3, const_cast<std::uint8_t*>(undistorted.pixels.data())), expected_gray,
-               cv::COLOR_RGB2GRAY);
-  EXPECT_EQ(cv::countNonZero(frame.gray != expected_gray), 0);
-}
-
-TEST(SlamInput, RectifiedDataWithoutAGpuAreRefused) {
-  EXPECT_THAT(test::error_of([&] { SlamInput::create(azure_kinect()); }),
-              HasSubstr("rectified on the GPU, and no GPU context was given"));
-}
-
 TEST(SlamInput, ImagesOfTheWrongSizeAreNamed) {
-  SlamInput input = SlamInput::create({.depth = pinhole(8, 6, 10.0)});
+  const SlamInput input = SlamInput::create({.depth = pinhole(8, 6, 10.0)});
   EXPECT_THAT(test::error_of([&] { input.make_frame(0.0, constant_depth(4, 6, 1), constant_rgb(8, 6, 0, 0, 0)); }),
               HasSubstr("the depth image is 4x6, the depth camera is 8x6"));
   EXPECT_THAT(test::error_of([&] { input.make_frame(0.0, constant_depth(8, 6, 1), constant_rgb(8, 5, 0, 0, 0)); }),
@@ -203,7 +156,7 @@ TEST_F(ObjectMaskerTest, MaskedObjectPixelsAreZeroInTheSlamInput) {
   ObjectMasker masker = ObjectMasker::create(context(), calibration.depth,
                                              {{.model = write_cube(), .c_T_o = {{10.0, c_T_o}}, .name = "cube"}},
                                              {.margin_px = 3});
-  SlamInput input = SlamInput::create(calibration);
+  const SlamInput input = SlamInput::create(calibration);
   io::DepthImage depth = constant_depth(96, 72, 2000);
   const std::size_t zeroed = masker.apply(10.01, depth);
   const slam::RgbdFrame frame = input.make_frame(10.01, depth, constant_rgb(96, 72, 10, 20, 30));

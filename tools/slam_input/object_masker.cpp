@@ -7,7 +7,6 @@
 
 #include "vkloco/camera/ray_table.hpp"
 #include "vkloco/error.hpp"
-#include "vkloco/mask/gpu_object_mask.hpp"
 #include "vkloco/mask/object_mask.hpp"
 #include "vkloco/mesh/load_model.hpp"
 #include "vkloco/render/depth_renderer.hpp"
@@ -22,7 +21,6 @@ struct ObjectMasker::State {
   std::vector<std::uint32_t> meshes;  // renderer handle per object
   std::vector<MaskedObjectCounts> counts;
   render::DepthRenderer renderer;
-  mask::GpuObjectMask object_mask;
 };
 
 ObjectMasker::ObjectMasker(std::unique_ptr<State> state) : state_(std::move(state)) {}
@@ -44,9 +42,7 @@ ObjectMasker ObjectMasker::create(const gpu::Context& context, const camera::Int
                                              .objects = objects,
                                              .meshes = {},
                                              .counts = {},
-                                             .renderer = render::DepthRenderer::create(context, depth_camera, rays),
-                                             .object_mask = mask::GpuObjectMask::create(
-                                                 context, depth_camera.width, depth_camera.height)});
+                                             .renderer = render::DepthRenderer::create(context, depth_camera, rays)});
   for (MaskedObjectSpec& object : state->objects) {
     if (object.name.empty()) object.name = object.model.stem().string();
     if (object.c_T_o.empty()) throw Error(object.name + ": the mask trajectory has no pose");
@@ -81,8 +77,8 @@ std::size_t ObjectMasker::apply(double timestamp_s, io::DepthImage& depth) {
   // One object's mask at a time, for its count; the union is what the depth loses.
   for (const render::MeshInstance& instance : instances) {
     const std::uint32_t id = instance.object_id;
-    const mask::Mask m =
-        s.object_mask.compute(ids.object_id, s.options.margin_px, std::span<const std::uint32_t>(&id, 1));
+    const mask::Mask m = mask::object_mask(ids.object_id, ids.width, ids.height, s.options.margin_px,
+                                           std::span<const std::uint32_t>(&id, 1));
     s.counts[id - 1].masked_pixels += std::size_t(std::count(m.pixels.begin(), m.pixels.end(), std::uint8_t(1)));
     for (std::size_t p = 0; p < m.pixels.size(); ++p) zeroed += (m.pixels[p] != 0 && depth.pixels[p] != 0) ? 1 : 0;
     mask::apply_mask(depth, m);

@@ -6,9 +6,7 @@
 #include <utility>
 
 #include "vkloco/error.hpp"
-#include "vkloco/camera/ray_table.hpp"
 #include "vkloco/mask/rectify_depth.hpp"
-#include "vkloco/mask/undistort_color.hpp"
 
 namespace vkloco::slam_input {
 namespace {
@@ -63,8 +61,7 @@ SlamInput::SlamInput(const camera::Calibration& calibration, Registration regist
                      Eigen::Isometry3d c_T_depth)
     : calibration_(calibration), registration_(registration), camera_(std::move(camera)), c_T_depth_(c_T_depth) {}
 
-SlamInput SlamInput::create(const camera::Calibration& calibration, const SlamInputOptions& options,
-                            const gpu::Context* gpu) {
+SlamInput SlamInput::create(const camera::Calibration& calibration, const SlamInputOptions& options) {
   camera::validate(calibration.depth, "depth");
   if (!(calibration.depth_scale > 0.0)) {
     throw Error("SLAM input: depth_scale must be > 0 metres per unit, got " + std::to_string(calibration.depth_scale));
@@ -74,10 +71,6 @@ SlamInput SlamInput::create(const camera::Calibration& calibration, const SlamIn
                      Eigen::Isometry3d::Identity());
   }
   camera::validate(*calibration.color, "color");
-  if (gpu == nullptr) {
-    throw Error("SLAM input: depth and colour from different cameras are rectified on the GPU, and no GPU "
-                "context was given");
-  }
   ImageSize size{options.rectified_width, options.rectified_height};
   if (size.width == 0 && size.height == 0) size = default_rectified_size(calibration);
   if (size.width <= 0 || size.height <= 0) {
@@ -86,15 +79,13 @@ SlamInput SlamInput::create(const camera::Calibration& calibration, const SlamIn
   const camera::Intrinsics pinhole = mask::undistorted_pinhole(*calibration.color, size.width, size.height);
   SlamInput input(calibration, Registration::rectified, pinhole,
                   calibration.color_T_depth.value_or(Eigen::Isometry3d::Identity()));
-  input.depth_rectifier_.emplace(mask::GpuDepthRectifier::create(
-      *gpu, camera::RayTable(calibration.depth), *calibration.color, input.c_T_depth_, size.width, size.height));
-  input.color_undistortion_.emplace(
-      mask::GpuColorUndistortion::create(*gpu, mask::ColorUndistortion(*calibration.color, pinhole)));
+  input.depth_rays_.emplace(calibration.depth);
+  input.color_undistortion_.emplace(*calibration.color, pinhole);
   return input;
 }
 
 slam::RgbdFrame SlamInput::make_frame(double timestamp_s, const io::DepthImage& depth,
-                                      const io::ColorImage& rgb) {
+                                      const io::ColorImage& rgb) const {
   check_size("depth", depth.width, depth.height, calibration_.depth, "depth");
   const camera::Intrinsics& color = calibration_.color.value_or(calibration_.depth);
   check_size("colour", rgb.width, rgb.height, color, calibration_.color ? "colour" : "depth");
@@ -113,7 +104,8 @@ slam::RgbdFrame SlamInput::make_frame(double timestamp_s, const io::DepthImage& 
   }
   std::vector<float> depth_m(depth.pixels.size());
   for (std::size_t i = 0; i < depth_m.size(); ++i) depth_m[i] = float(depth.pixels[i]) * scale;
-  const mask::RectifiedDepth rectified = depth_rectifier_->rectify(depth_m);
+  const mask::RectifiedDepth rectified = mask::rectify_depth_to_color(
+      depth_m, *depth_rays_, *calibration_.color, c_T_depth_, camera_.width, camera_.height);
   frame.depth_m = cv::Mat(camera_.height, camera_.width, CV_32FC1,
                           const_cast<float*>(rectified.depth_m.data()))
                       .clone();

@@ -27,14 +27,6 @@ slam_input::SlamInputOptions input_options(const SlamSourceOptions& o) {
   return {.rectified_width = o.rgb_size[0], .rectified_height = o.rgb_size[1]};
 }
 
-// The GPU masks objects (ObjectMasker) and rectifies unregistered depth (SlamInput); a
-// registered sequence without masks needs none.
-std::optional<gpu::Context> gpu_for(const SlamSourceOptions& o, const io::Sequence& sequence,
-                                    const GlobalOptions& global) {
-  if (o.mask_models.empty() && slam_input::is_registered(sequence.calibration)) return std::nullopt;
-  return gpu::Context::create({.device_selector = global.device});
-}
-
 }  // namespace
 
 void add_slam_source_options(CLI::App& command, SlamSourceOptions& o) {
@@ -70,8 +62,7 @@ void check_slam_source_options(const SlamSourceOptions& o) {
 
 SlamSource::SlamSource(const SlamSourceOptions& o, const GlobalOptions& global)
     : sequence_(read_slam_sequence(o)),
-      gpu_(gpu_for(o, sequence_, global)),
-      input_(slam_input::SlamInput::create(sequence_.calibration, input_options(o), gpu_ ? &*gpu_ : nullptr)),
+      input_(slam_input::SlamInput::create(sequence_.calibration, input_options(o))),
       frames_(slam_input::slam_frames(sequence_, std::size_t(o.frames))) {
   if (frames_.pairs.empty()) {
     throw Error(o.sequence + ": no depth frame has a colour frame within 20 ms (rgb.txt and depth.txt stamps)");
@@ -81,7 +72,8 @@ SlamSource::SlamSource(const SlamSourceOptions& o, const GlobalOptions& global)
   for (std::size_t i = 0; i < o.mask_models.size(); ++i) {
     objects.push_back({.model = o.mask_models[i], .c_T_o = io::read_tum_trajectory(o.mask_trajectories[i]), .name = {}});
   }
-  masker_.emplace(slam_input::ObjectMasker::create(*gpu_, sequence_.calibration.depth, objects,
+  const gpu::Context context = gpu::Context::create({.device_selector = global.device});
+  masker_.emplace(slam_input::ObjectMasker::create(context, sequence_.calibration.depth, objects,
                                                    {.margin_px = o.mask_margin_px}));
 }
 

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "vkloco/gpu/context.hpp"
 #include "vkloco/io/sequence.hpp"
 #include "vkloco/slam/slam.hpp"
 #include "vkloco/slam_input/object_masker.hpp"
@@ -39,9 +38,8 @@ void check_slam_source_options(const SlamSourceOptions& options);
 
 class SlamSource {
  public:
-  // Reads the sequence (vkloco::Error for a depth-only one), sets up the GPU (the device
-  // `global` names) when masks are asked for or the depth is rectified into the colour
-  // camera, the SLAM input and the object masker.
+  // Reads the sequence (vkloco::Error for a depth-only one), sets up the SLAM input and,
+  // when masks are asked for, the GPU (the device `global` names) and the object masker.
   SlamSource(const SlamSourceOptions& options, const GlobalOptions& global);
 
   const io::Sequence& sequence() const { return sequence_; }
@@ -63,7 +61,6 @@ class SlamSource {
 
  private:
   io::Sequence sequence_;
-  std::optional<gpu::Context> gpu_;
   slam_input::SlamInput input_;
   slam_input::SlamFrames frames_;
   std::optional<slam_input::ObjectMasker> masker_;

@@ -1,10 +1,9 @@
 #pragma once
 // Hides modelled objects from the SLAM (the paper's section III-C): each object's model is
 // rendered at its pose in the depth camera (c_T_o, as `vkloco track` writes it) into an id
-// image with the distorted depth renderer, the ids are dilated by a margin on the GPU
-// (mask::GpuObjectMask, mask::object_mask's twin) and the captured depth is zeroed there
-// (mask::apply_mask), before any rectification, so that masked pixels give the SLAM no 3-D
-// points.
+// image with the distorted depth renderer, the ids are dilated by a margin (mask::
+// object_mask) and the captured depth is zeroed there (mask::apply_mask), before any
+// rectification, so that masked pixels give the SLAM no 3-D points.
 
 #include <cstddef>
 #include <filesystem>

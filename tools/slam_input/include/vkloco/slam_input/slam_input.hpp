@@ -3,9 +3,8 @@
 // depth in metres registered to it pixel for pixel, in the SLAM's camera. Registered data
 // (TUM: one camera for depth and colour) pass as they are, distortion included, since the
 // SLAM undistorts its features itself; a depth camera with a colour camera of its own (the
-// Azure Kinect) is rectified into an undistorted pinhole of the colour camera on the GPU
-// (engine/mask's GpuDepthRectifier and GpuColorUndistortion, bit for bit the CPU
-// references'). `vkloco slam`, `vkloco bench slam` and the mission loop share it.
+// Azure Kinect) is rectified into an undistorted pinhole of the colour camera
+// (engine/mask). CPU only: `vkloco slam`, `vkloco bench slam` and the mission loop share it.
 
 #include <cstddef>
 #include <optional>
@@ -15,11 +14,10 @@
 #include <Eigen/Geometry>
 
 #include "vkloco/camera/calibration.hpp"
-#include "vkloco/gpu/context.hpp"
+#include "vkloco/camera/ray_table.hpp"
 #include "vkloco/io/image.hpp"
 #include "vkloco/io/sequence.hpp"
-#include "vkloco/mask/gpu_color_undistortion.hpp"
-#include "vkloco/mask/gpu_depth_rectifier.hpp"
+#include "vkloco/mask/undistort_color.hpp"
 #include "vkloco/slam/slam.hpp"
 
 namespace vkloco::slam_input {
@@ -56,10 +54,8 @@ ImageSize default_rectified_size(const camera::Calibration& calibration);
 // calibration (ray table, colour resampling).
 class SlamInput {
  public:
-  // Throws vkloco::Error for an invalid calibration or rectified size, and when the
-  // calibration is not registered (rectification runs on the GPU) and `gpu` is null.
-  static SlamInput create(const camera::Calibration& calibration, const SlamInputOptions& options = {},
-                          const gpu::Context* gpu = nullptr);
+  // Throws vkloco::Error for an invalid calibration or rectified size.
+  static SlamInput create(const camera::Calibration& calibration, const SlamInputOptions& options = {});
 
   Registration registration() const { return registration_; }
   // The camera of every frame make_frame() returns, which Slam::create takes.
@@ -73,7 +69,7 @@ class SlamInput {
   // pixels already 0) and colour image `rgb` (RGB or RGBA of the colour camera, or of the
   // depth camera where the calibration has no colour camera). Throws vkloco::Error when a
   // size does not match its camera.
-  slam::RgbdFrame make_frame(double timestamp_s, const io::DepthImage& depth, const io::ColorImage& rgb);
+  slam::RgbdFrame make_frame(double timestamp_s, const io::DepthImage& depth, const io::ColorImage& rgb) const;
 
  private:
   SlamInput(const camera::Calibration& calibration, Registration registration, camera::Intrinsics camera,
@@ -83,8 +79,8 @@ class SlamInput {
   Registration registration_;
   camera::Intrinsics camera_;
   Eigen::Isometry3d c_T_depth_;
-  std::optional<mask::GpuDepthRectifier> depth_rectifier_;        // rectified only
-  std::optional<mask::GpuColorUndistortion> color_undistortion_;  // rectified only
+  std::optional<camera::RayTable> depth_rays_;                // rectified only
+  std::optional<mask::ColorUndistortion> color_undistortion_;  // rectified only
 };
 
 // Throws vkloco::Error naming the folder when `sequence` is depth-only: the SLAM detects
