@@ -157,7 +157,9 @@ int run_slam(const SlamCommandOptions& o, const GlobalOptions& global) {
   top_view::TopViewScene scene{.title = "vkloco slam " + o.mode + ": " + fs::path(o.source.sequence).filename().string()};
   for (const io::StampedPose& p : trajectory) scene.trajectory_w.push_back(p.pose.translation());
   add_keyframes(scene, map, source.input().c_T_depth());
-  std::string ate_text = "no ground truth";
+  std::string ate_text = source.sequence().groundtruth.empty() ? "no ground truth"
+                         : trajectory.size() < 3                ? "too few poses to score against the ground truth"
+                                                                : "no ground truth at the poses' stamps";
   if (const std::optional<double> ate = ate_rmse_m(source.sequence(), trajectory)) {
     summary["ate_m"] = *ate;
     const eval::AteResult result = eval::absolute_trajectory_error(source.sequence().groundtruth, trajectory);
