@@ -9,7 +9,7 @@ namespace vkloco::sensor {
 
 const std::vector<std::string>& scenario_names() {
   static const std::vector<std::string> names{"lab-walk",     "bobbin-handheld", "unwinder-orbit", "fuselage-walkin",
-                                              "bobbin-robot", "blocks-approach", "bobbin-insertion"};
+                                              "bobbin-robot", "robot-route",     "blocks-approach", "bobbin-insertion"};
   return names;
 }
 
@@ -34,6 +34,7 @@ Scenario make_scenario(std::string_view name, const std::filesystem::path& model
   if (name == "unwinder-orbit") return make_unwinder_orbit(models_folder);
   if (name == "fuselage-walkin") return make_fuselage_walkin(models_folder);
   if (name == "bobbin-robot") return make_bobbin_robot(models_folder);
+  if (name == "robot-route") return make_robot_route(models_folder);
   if (name == "blocks-approach") return make_blocks_approach(models_folder);
   if (name == "bobbin-insertion") return make_bobbin_insertion(models_folder);
   std::string known;

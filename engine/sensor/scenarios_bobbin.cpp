@@ -58,11 +58,12 @@ Scenario make_bobbin_handheld(const std::filesystem::path& models_folder) {
   return s;
 }
 
-Scenario make_bobbin_robot(const std::filesystem::path& models_folder) {
-  // A humanoid alternates 4 s pushes (up to 0.2 m/s) and 4 s turns (up to 0.3 rad/s) as
-  // StraightObject / TurnObject do; its head sways with its steps (4 cm sideways at half
-  // the step rate, 1.5 cm up and down, 3 deg of yaw). Grey arms, grippers on the rims.
-  const RollingPath path{
+namespace {
+
+// The humanoid's route in bobbin-robot: 4 s pushes (up to 0.2 m/s) and 4 s turns (up to
+// 0.3 rad/s), as StraightObject / TurnObject do.
+RollingPath robot_route() {
+  return RollingPath{
       .speed_mps = [](double t) {
         const double phase = std::fmod(t, 8.0);
         return phase < 4.0 ? 0.2 * std::pow(std::sin(kPi * phase / 4.0), 2) : 0.03;
@@ -72,6 +73,15 @@ Scenario make_bobbin_robot(const std::filesystem::path& models_folder) {
         return phase < 4.0 ? 0.0 : 0.3 * std::pow(std::sin(kPi * (phase - 4.0) / 4.0), 2);
       },
       .start_w = {-0.5, -1.0}};
+}
+
+}  // namespace
+
+Scenario make_bobbin_robot(const std::filesystem::path& models_folder) {
+  // A humanoid rolls the bobbin along robot_route(); its head sways with its steps (4 cm
+  // sideways at half the step rate, 1.5 cm up and down, 3 deg of yaw). Grey arms,
+  // grippers on the rims.
+  const RollingPath path = robot_route();
   const ArmOptions arms{.grip = {-0.45, 0.18, 0.45}, .shoulder = {-0.80, 0.24, 0.65},
                         .hand_size = {0.12, 0.06, 0.12}, .arm_thickness_m = 0.10, .color = {0.30f, 0.31f, 0.33f, 1.0f}};
   Scenario s{.name = "bobbin-robot", .models = bobbin_scene(models_folder, arms)};
@@ -82,6 +92,24 @@ Scenario make_bobbin_robot(const std::filesystem::path& models_folder) {
     const double yaw = 0.05 * std::sin(0.5 * step);
     return ScenarioPoses{.w_T_c = head_camera(bobbin.w_T_heading, {.behind_m = 0.95, .above_axle_m = 0.85}, sway, yaw),
                          .w_T_o = {Eigen::Isometry3d::Identity(), bobbin.w_T_o, bobbin.w_T_heading}};
+  };
+  return s;
+}
+
+Scenario make_robot_route(const std::filesystem::path& models_folder) {
+  // bobbin-robot's route walked beforehand with a hand-held camera, the lab still empty:
+  // what the map that the robot then localizes in is built from (paper Sec. III-C1). The
+  // head is 10 cm higher and sweeps +-12 deg left and right every 6 s, so the map sees
+  // more than the robot's narrow view ahead, and it bobs 1 cm with the steps.
+  const RollingPath path = robot_route();
+  Scenario s{.name = "robot-route"};
+  s.models.push_back(load_scene_model(models_folder, "lab", kSceneMaxEdgeM));
+  s.poses_at = [path](double t) {
+    const RolledPose route = rolled_pose(path, t);
+    const Eigen::Vector3d bob(0.0, 0.0, 0.01 * std::sin(2.0 * kPi * 1.8 * t));
+    const double yaw = 0.21 * std::sin(2.0 * kPi * t / 6.0);
+    return ScenarioPoses{.w_T_c = head_camera(route.w_T_heading, {.behind_m = 0.95, .above_axle_m = 0.95}, bob, yaw),
+                         .w_T_o = {Eigen::Isometry3d::Identity()}};
   };
   return s;
 }

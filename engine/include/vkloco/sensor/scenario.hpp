@@ -38,6 +38,7 @@ struct Scenario {
 };
 
 // "lab-walk", "bobbin-handheld", "unwinder-orbit", "fuselage-walkin", "bobbin-robot",
+// "robot-route" (bobbin-robot's route walked beforehand in the empty lab, to map it),
 // "blocks-approach", "bobbin-insertion" (the bobbin rolled into the unwinder, both tracked).
 const std::vector<std::string>& scenario_names();
 
