@@ -46,6 +46,29 @@ struct RgbdCost {
   }
 };
 
+// The same residual with the point held fixed, for the pose-only refinement: its
+// derivatives are those of RgbdCost in the pose, without the three of the point that a
+// constant parameter block would still have computed.
+struct RgbdPoseCost {
+  Observation obs;
+  ResidualScale scale;
+  Eigen::Vector3d point_w;
+
+  template <typename T>
+  bool operator()(const T* q_cw, const T* t_cw, T* residual) const {
+    const T p_w[3] = {T(point_w.x()), T(point_w.y()), T(point_w.z())};
+    return rgbd_residual(obs, scale, q_cw, t_cw, p_w, residual);
+  }
+
+  static ceres::CostFunction* create(const Observation& obs, const ResidualScale& scale,
+                                     const Eigen::Vector3d& point_w) {
+    if (obs.depth_m > 0.0) {
+      return new ceres::AutoDiffCostFunction<RgbdPoseCost, 3, 4, 3>(new RgbdPoseCost{obs, scale, point_w});
+    }
+    return new ceres::AutoDiffCostFunction<RgbdPoseCost, 2, 4, 3>(new RgbdPoseCost{obs, scale, point_w});
+  }
+};
+
 ceres::LossFunction* robust_loss(const Observation& obs) {
   return new ceres::HuberLoss(std::sqrt(chi2_threshold(obs)));
 }
@@ -87,9 +110,8 @@ PoseEstimate refine_pose(const Eigen::Isometry3d& w_T_c_guess, const std::vector
       const Observation& obs = matches[i].observation;
       // The last round has only inliers left and refines them without the robust loss.
       ceres::LossFunction* loss = round + 1 < kRounds ? robust_loss(obs) : nullptr;
-      problem.AddResidualBlock(RgbdCost::create(obs, scale), loss, pose.q_cw.data(),
-                               pose.t_cw.data(), points[i].data());
-      problem.SetParameterBlockConstant(points[i].data());
+      problem.AddResidualBlock(RgbdPoseCost::create(obs, scale, points[i]), loss, pose.q_cw.data(),
+                               pose.t_cw.data());
       ++used;
     }
     if (used < 3) break;
