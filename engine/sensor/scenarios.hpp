@@ -31,6 +31,7 @@ Scenario make_lab_walk(const std::filesystem::path& models_folder);
 Scenario make_unwinder_orbit(const std::filesystem::path& models_folder);
 Scenario make_fuselage_walkin(const std::filesystem::path& models_folder);
 Scenario make_bobbin_handheld(const std::filesystem::path& models_folder);
+Scenario make_lab_turn(const std::filesystem::path& models_folder);
 Scenario make_bobbin_robot(const std::filesystem::path& models_folder);
 Scenario make_robot_route(const std::filesystem::path& models_folder);
 Scenario make_blocks_approach(const std::filesystem::path& models_folder);

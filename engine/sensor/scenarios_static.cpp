@@ -35,6 +35,24 @@ Scenario make_lab_walk(const std::filesystem::path& models_folder) {
   return s;
 }
 
+Scenario make_lab_turn(const std::filesystem::path& models_folder) {
+  Scenario s{.name = "lab-turn"};
+  s.models.push_back(load_scene_model(models_folder, "lab", kSceneMaxEdgeM));
+  s.models.push_back(load_scene_model(models_folder, "unwinder", kObjectMaxEdgeM, true));
+  // A head turning fast, as the hand-held sequences that break SLAMs do (TUM fr1's turns
+  // reach about 170 deg/s): yaw swings +-108 deg with a 4 s period (170 deg/s at the
+  // centre of each swing, 5.7 deg per frame), pitch +-12 deg every 3 s, the head drifting
+  // 10 cm around its spot.
+  s.poses_at = [](double t) {
+    const double yaw = 1.885 * std::sin(2.0 * kPi * t / 4.0);
+    const double pitch = 0.21 * std::sin(2.0 * kPi * t / 3.0);
+    const Eigen::Vector3d eye(0.1 * std::sin(2.0 * kPi * t / 7.0), 0.1 * std::sin(2.0 * kPi * t / 5.0), 1.5 + gait_bob_m(t));
+    const Eigen::Vector3d ahead(std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch), std::sin(pitch) - 0.25);
+    return ScenarioPoses{.w_T_c = look_at(eye, eye + ahead), .w_T_o = {Eigen::Isometry3d::Identity(), lab_T_unwinder()}};
+  };
+  return s;
+}
+
 Scenario make_unwinder_orbit(const std::filesystem::path& models_folder) {
   Scenario s{.name = "unwinder-orbit"};
   s.models.push_back(load_scene_model(models_folder, "lab", kSceneMaxEdgeM));

@@ -1,5 +1,6 @@
 // The scripted scenarios stay within what the brief and the tracker expect: smooth motion
-// (about 2 cm and 2 deg per 30 Hz frame at most) and the bobbin 0.6-2 m from the camera.
+// (about 2 cm and 2 deg per 30 Hz frame at most; lab-turn, made to turn fast, 6 deg) and
+// the bobbin 0.6-2 m from the camera.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -27,14 +28,14 @@ TEST_P(EveryScenario, MovesSmoothlyAndKeepsTheBobbinInRange) {
   for (std::size_t m = 0; m < s.models.size(); ++m) {
     if (s.models[m].name == "bobbin") bobbin = int(m);
   }
-  ScenarioPoses previous = s.poses_at(0.0);
+  const double max_turn_deg = GetParam() == "lab-turn" ? 6.0 : 2.0;
   // 60 s, every third frame checked against the frame before it.
   for (int frame = 1; frame < 1800; frame += 3) {
     const ScenarioPoses before = s.poses_at((frame - 1) / 30.0);
     const ScenarioPoses now = s.poses_at(frame / 30.0);
     ASSERT_EQ(now.w_T_o.size(), s.models.size());
     EXPECT_LE((now.w_T_c.translation() - before.w_T_c.translation()).norm(), 0.021) << "frame " << frame;
-    EXPECT_LE(angle_deg(now.w_T_c, before.w_T_c), 2.0) << "frame " << frame;
+    EXPECT_LE(angle_deg(now.w_T_c, before.w_T_c), max_turn_deg) << "frame " << frame;
     if (bobbin < 0) continue;
     const Eigen::Isometry3d c_T_b = now.w_T_c.inverse() * now.w_T_o[std::size_t(bobbin)];
     const Eigen::Isometry3d w_T_b_before = before.w_T_o[std::size_t(bobbin)];

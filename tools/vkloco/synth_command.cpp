@@ -9,6 +9,7 @@
 #include <future>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "commands.hpp"
 #include "progress.hpp"
@@ -33,6 +34,7 @@ struct SynthOptions {
   // assets/models, beside the default calibration's assets/calibrations.
   std::string models = (std::filesystem::path(VKLOCO_DEFAULT_CALIBRATION).parent_path().parent_path() / "models").string();
   double noise_at_1m_mm = 1.5;
+  std::vector<double> depth_range_m;  // min, max; empty: the Azure Kinect WFOV's
   bool noise_free = false;
   std::string depth_source = "render";
   std::optional<double> depth_scale;
@@ -61,8 +63,17 @@ camera::Calibration read_synth_calibration(const SynthOptions& o) {
 }
 
 sensor::SensorOptions sensor_options(const SynthOptions& o) {
-  const sensor::DepthNoiseOptions noisy{.sigma_at_1m_m = o.noise_at_1m_mm / 1000.0};
-  return {.noise = o.noise_free ? sensor::noise_free() : noisy,
+  sensor::DepthNoiseOptions noisy{.sigma_at_1m_m = o.noise_at_1m_mm / 1000.0};
+  if (!o.depth_range_m.empty()) {
+    if (!(o.depth_range_m[0] > 0.0 && o.depth_range_m[1] > o.depth_range_m[0])) {
+      char got[64];
+      std::snprintf(got, sizeof got, "%g %g", o.depth_range_m[0], o.depth_range_m[1]);
+      throw Error(std::string("--depth-range must be MIN MAX metres with 0 < MIN < MAX, got ") + got);
+    }
+    noisy.min_depth_m = o.depth_range_m[0];
+    noisy.max_depth_m = o.depth_range_m[1];
+  }
+  return {.noise = o.noise_free ? sensor::noise_free(noisy) : noisy,
           .seed = o.seed,
           .depth_source = parse_depth_source(o.depth_source),
           .color = !o.depth_only};
@@ -170,6 +181,10 @@ void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run) {
                 "the exact depth in the sensor's range: no noise, dropouts or mixed edge pixels (only the "
                 "quantization to depth_scale remains)")
       ->excludes(noise);
+  cmd->add_option("--depth-range", o->depth_range_m,
+                  "MIN MAX: the sensor's working range in metres, no depth outside it (default: the Azure Kinect "
+                  "WFOV 2x2 binned's 0.25 2.88; e.g. 0.5 4.5 for a Kinect v1 as in TUM RGB-D)")
+      ->expected(2);
   cmd->add_option("--depth-source", o->depth_source,
                   "render: the GPU depth renderer on the models subdivided for the lens (fast); raycast: CPU rays "
                   "through the exact camera model on the models as in their files, independent of the tracker's "

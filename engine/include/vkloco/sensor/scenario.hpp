@@ -39,6 +39,7 @@ struct Scenario {
 
 // "lab-walk", "bobbin-handheld", "unwinder-orbit", "fuselage-walkin", "bobbin-robot",
 // "robot-route" (bobbin-robot's route walked beforehand in the empty lab, to map it),
+// "lab-turn" (a head turning at up to 170 deg/s),
 // "blocks-approach", "bobbin-insertion" (the bobbin rolled into the unwinder, both tracked).
 const std::vector<std::string>& scenario_names();
 
