@@ -8,7 +8,6 @@
 // VKLOCO_DEVICE's (lavapipe on a machine without a GPU), whose timestamps can be wrong
 // (shared/reference/lavapipe.md, pitfall 6), so the wall clock is the measure.
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +18,7 @@
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/camera/ray_table.hpp"
 #include "vkloco/gpu/context.hpp"
+#include "vkloco/gpu/driver_memory.hpp"
 #include "vkloco/mask/gpu_color_undistortion.hpp"
 #include "vkloco/mask/gpu_depth_rectifier.hpp"
 #include "vkloco/mask/gpu_object_mask.hpp"
@@ -198,9 +198,7 @@ void gpu_all(benchmark::State& state) {
 }  // namespace vkloco
 
 int main(int argc, char** argv) {
-  // lavapipe.md pitfall 1: keep llvmpipe's working memory mapped between submissions.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  vkloco::gpu::keep_driver_memory_mapped();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::AddCustomContext("device", vkloco::setup().context.device().name);

@@ -6,7 +6,6 @@
 // per frame; lavapipe's timestamps can be wrong (shared/reference/lavapipe.md, pitfall 6),
 // so the wall clock is the measure.
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -19,6 +18,7 @@
 #include "vkloco/camera/ray_table.hpp"
 #include "vkloco/gpu/command_stream.hpp"
 #include "vkloco/gpu/context.hpp"
+#include "vkloco/gpu/driver_memory.hpp"
 #include "vkloco/mesh/load_model.hpp"
 #include "vkloco/mesh/subdivide.hpp"
 #include "vkloco/render/depth_renderer.hpp"
@@ -127,11 +127,7 @@ void render_bobbin(benchmark::State& state, const mesh::Mesh& mesh, double z_m) 
 }  // namespace vkloco
 
 int main(int argc, char** argv) {
-  // lavapipe.md pitfall 1: without these, llvmpipe returns its per-frame working memory to
-  // the system and faults it back in every render (3-4x slower from ~50k triangles,
-  // depending on the process's allocation history).
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  vkloco::gpu::keep_driver_memory_mapped();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   using vkloco::Variant;

@@ -1,5 +1,4 @@
 // vkloco: perception for humanoid loco-manipulation of large objects.
-#include <malloc.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -8,15 +7,9 @@
 
 #include "commands.hpp"
 #include "vkloco/error.hpp"
+#include "vkloco/gpu/driver_memory.hpp"
 
 namespace {
-
-// llvmpipe frees and re-maps its per-frame raster memory unless these are raised; without
-// them rendering is 3-4x slower and not repeatable (reference/lavapipe.md, pitfall 1).
-void keep_driver_memory_mapped() {
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-}
 
 void set_up_logging(const std::string& level) {
   auto logger = spdlog::stderr_color_mt("vkloco");
@@ -36,7 +29,7 @@ void allow_global_options_anywhere(CLI::App& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  keep_driver_memory_mapped();
+  vkloco::gpu::keep_driver_memory_mapped();
   CLI::App app{"vkloco: dense wide-angle model tracking on Vulkan, object masking for RGB-D "
                "SLAM and task-level control for humanoid loco-manipulation"};
   vkloco::cli::GlobalOptions global;
