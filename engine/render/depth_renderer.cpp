@@ -193,7 +193,7 @@ void DepthRenderer::record(gpu::CommandStream& stream, std::span<const MeshInsta
   struct Draw {
     const Pass* pass;
     const GpuMesh* mesh;
-    const ViewChunk* chunk;
+    ChunkRun run;
     layout::DrawPush push;
   };
   std::vector<Draw> draws;
@@ -203,23 +203,20 @@ void DepthRenderer::record(gpu::CommandStream& stream, std::span<const MeshInsta
     }
     const GpuMesh& mesh = s.meshes[instance.mesh];
     const layout::mat4 c_T_o = render::to_gpu_mat4(instance.c_T_o);
-    for (const ViewChunk& chunk : mesh.chunks) {
-      const SphereView view =
-          sphere_view(s.intrinsics, instance.c_T_o * chunk.centre_o, chunk.radius_m, s.options.near_m);
-      if (view == SphereView::outside) continue;
+    for (const ChunkRun& run : chunk_runs(s.intrinsics, mesh.chunks, instance.c_T_o, s.options.near_m)) {
       // gl_PrimitiveID counts from each draw's first index.
-      draws.push_back({.pass = &s.passes[view == SphereView::straddles][mesh.closed],
+      draws.push_back({.pass = &s.passes[run.clipped][mesh.closed],
                        .mesh = &mesh,
-                       .chunk = &chunk,
+                       .run = run,
                        .push = {.c_T_o = c_T_o,
-                                .triangles_object = {mesh.first_triangle + chunk.first_index / 3,
+                                .triangles_object = {mesh.first_triangle + run.first_index / 3,
                                                      instance.object_id, 0, 0}}});
     }
   }
   std::stable_sort(draws.begin(), draws.end(), [](const Draw& a, const Draw& b) { return a.pass < b.pass; });
   for (const Draw& d : draws) {
     stream.draw_indexed(d.pass->pipeline, &*d.pass->set, std::as_bytes(std::span(&d.push, 1)), d.mesh->vertices,
-                        d.mesh->indices, d.chunk->index_count, d.chunk->first_index);
+                        d.mesh->indices, d.run.index_count, d.run.first_index);
   }
   stream.end_rendering();
 }

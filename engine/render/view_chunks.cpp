@@ -91,4 +91,21 @@ SphereView sphere_view(const camera::Intrinsics& camera, const Eigen::Vector3d& 
   return SphereView::straddles;
 }
 
+std::vector<ChunkRun> chunk_runs(const camera::Intrinsics& camera, std::span<const ViewChunk> chunks,
+                                 const Eigen::Isometry3d& c_T_o, double near_m) {
+  std::vector<ChunkRun> runs;
+  for (const ViewChunk& chunk : chunks) {
+    const SphereView view = sphere_view(camera, c_T_o * chunk.centre_o, chunk.radius_m, near_m);
+    if (view == SphereView::outside) continue;
+    const bool clipped = view == SphereView::straddles;
+    if (!runs.empty() && runs.back().clipped == clipped &&
+        runs.back().first_index + runs.back().index_count == chunk.first_index) {
+      runs.back().index_count += chunk.index_count;
+    } else {
+      runs.push_back({.clipped = clipped, .first_index = chunk.first_index, .index_count = chunk.index_count});
+    }
+  }
+  return runs;
+}
+
 }  // namespace vkloco::render

@@ -160,9 +160,8 @@ void ColorRenderer::record(gpu::CommandStream& stream, std::span<const ColorInst
   const Eigen::Vector3f light = light_c.normalized().cast<float>();
   // Draws grouped by pipeline, so that each is bound once.
   struct Draw {
-    bool clipped;
     const GpuMesh* mesh;
-    const render::ViewChunk* chunk;
+    render::ChunkRun run;
     layout::ColorDrawPush push;
   };
   std::vector<Draw> draws;
@@ -172,23 +171,21 @@ void ColorRenderer::record(gpu::CommandStream& stream, std::span<const ColorInst
     }
     const layout::mat4 c_T_o = render::to_gpu_mat4(instance.c_T_o);
     for (const GpuMesh& m : s.models[instance.model]) {
-      for (const render::ViewChunk& chunk : m.chunks) {
-        const render::SphereView view =
-            render::sphere_view(s.intrinsics, instance.c_T_o * chunk.centre_o, chunk.radius_m, s.options.near_m);
-        if (view == render::SphereView::outside) continue;
-        draws.push_back({.clipped = view == render::SphereView::straddles,
-                         .mesh = &m,
-                         .chunk = &chunk,
+      for (const render::ChunkRun& run : render::chunk_runs(s.intrinsics, m.chunks, instance.c_T_o, s.options.near_m)) {
+        draws.push_back({.mesh = &m,
+                         .run = run,
                          .push = {.c_T_o = c_T_o,
                                   .base_color = m.base_color,
                                   .light_c = {light.x(), light.y(), light.z(), m.textured ? 1.0f : 0.0f}}});
       }
     }
   }
-  std::stable_sort(draws.begin(), draws.end(), [](const Draw& a, const Draw& b) { return a.clipped < b.clipped; });
+  std::stable_sort(draws.begin(), draws.end(),
+                   [](const Draw& a, const Draw& b) { return a.run.clipped < b.run.clipped; });
   for (const Draw& d : draws) {
-    stream.draw_indexed(s.pipelines[d.clipped], &d.mesh->sets[d.clipped], std::as_bytes(std::span(&d.push, 1)),
-                        d.mesh->vertices, d.mesh->indices, d.chunk->index_count, d.chunk->first_index);
+    stream.draw_indexed(s.pipelines[d.run.clipped], &d.mesh->sets[d.run.clipped],
+                        std::as_bytes(std::span(&d.push, 1)), d.mesh->vertices, d.mesh->indices,
+                        d.run.index_count, d.run.first_index);
   }
   stream.end_rendering();
 }

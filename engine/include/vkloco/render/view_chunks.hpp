@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "vkloco/camera/intrinsics.hpp"
 
@@ -44,5 +44,18 @@ enum class SphereView {
 // `outside` are only said when certain, so a sphere near the rim may straddle.
 SphereView sphere_view(const camera::Intrinsics& camera, const Eigen::Vector3d& centre_c, double radius_m,
                        double near_m);
+
+// Consecutive chunks of a mesh that the camera sees the same way, as one index range: a
+// mesh wholly in view is one draw, whatever its chunk count (one draw per chunk made
+// lavapipe's bobbin render 8.2 -> 11.4 ms, at 320 chunks).
+struct ChunkRun {
+  bool clipped = false;  // straddles: drawn through the clipping pipeline
+  std::uint32_t first_index = 0;
+  std::uint32_t index_count = 0;
+};
+
+// The runs of `chunks` (in index order) placed at c_T_o, without the chunks outside.
+std::vector<ChunkRun> chunk_runs(const camera::Intrinsics& camera, std::span<const ViewChunk> chunks,
+                                 const Eigen::Isometry3d& c_T_o, double near_m);
 
 }  // namespace vkloco::render
