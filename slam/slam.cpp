@@ -73,7 +73,6 @@ constexpr int kMinCovisibility = 15;
 // keyframe's, or below an absolute count.
 constexpr double kThinTrackingRatio = 0.6;
 constexpr int kThinTrackingInliers = 100;
-constexpr std::size_t kThinTrackingFrames = 5;
 // Loop closure: candidates per keyframe, verified matches needed, keyframes between.
 constexpr std::size_t kLoopCandidates = 3;
 constexpr int kMinLoopInliers = 60;
@@ -161,7 +160,6 @@ struct Slam::Impl {
   std::optional<Eigen::Isometry3d> last_odom_T_c;
   KeyframeId reference = 0;
   KeyframeId last_keyframe = -1;
-  std::size_t last_keyframe_frame = 0;  // counts.frames when it was inserted
   std::vector<PointId> last_points;  // inlier points of the last tracked frame
   std::size_t keyframes_since_loop = 0;
 
@@ -464,11 +462,8 @@ struct Slam::Impl {
     if (moved.translation().norm() > options.keyframe_translation_m) return true;
     if (rotation_angle_rad(moved.linear()) > options.keyframe_rotation_rad) return true;
     const KeyframeState& tracked_ref = keyframes.at(reference);
-    if (inliers < kThinTrackingRatio * tracked_ref.tracked_points) return true;
-    // Where few points can be tracked at all (a mask over a third of the image, a dull
-    // wall), a keyframe cannot raise the count, and one per frame would only flood the
-    // map: thin tracking alone makes one at most every few frames.
-    return inliers < kThinTrackingInliers && counts.frames - last_keyframe_frame >= kThinTrackingFrames;
+    return inliers < kThinTrackingInliers ||
+           inliers < kThinTrackingRatio * tracked_ref.tracked_points;
   }
 
   KeyframeId insert_keyframe(double timestamp_s, std::vector<Feature> features,
@@ -510,7 +505,6 @@ struct Slam::Impl {
     for (const Feature& f : kf.keyframe.features) descriptors.push_back(f.descriptor);
     places.add(id, descriptors);
     last_keyframe = id;
-    last_keyframe_frame = counts.frames;
     ++keyframes_since_loop;
     return id;
   }

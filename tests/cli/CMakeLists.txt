@@ -373,8 +373,8 @@ set_tests_properties(cli.SlamMapsTheSyntheticLabWithinTwoCentimetres PROPERTIES 
 # (robot-route), then a humanoid rolls the bobbin along it (bobbin-robot, the bobbin about
 # a tenth of the depth image, the arms in view) while the SLAM localizes in that map and
 # maps what is new (map-localize), with the bobbin masked from vkloco track's poses, and
-# without. 150 frames, 2026-12-16: map 0.28 cm; map-localize masked 0.37 cm (35 temporary
-# keyframes), largest frame-to-frame error 1.5 cm; unmasked 0.45 cm and 2.1 cm.
+# without. 150 frames, 2026-12-16: map 0.28 cm; map-localize masked 0.41 cm (97 temporary
+# keyframes: thin tracking), largest frame-to-frame error 2.4 cm; unmasked 0.49 cm and 2.2 cm.
 # The paper's unmasked failure does not happen here: the bobbin's features are a minority
 # that the robust pose refinement rejects. The prior map stays byte for byte as it was.
 add_test(NAME cli.SynthRobotRouteForSlam
