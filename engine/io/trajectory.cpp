@@ -1,6 +1,8 @@
 #include "vkloco/io/trajectory.hpp"
 
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 
 #include "vkloco/files/files.hpp"
 #include "text_lines.hpp"
@@ -110,6 +112,50 @@ void write_pose_file(const std::filesystem::path& path, const Eigen::Isometry3d&
     text += line;
   }
   files::write_file_atomically(path, text);
+}
+
+std::vector<Eigen::Isometry3d> read_redwood_log(const std::filesystem::path& file) {
+  const std::string path = file.string();
+  std::ifstream in(file);
+  if (!in) throw Error(path + ": no such trajectory file");
+  std::vector<Eigen::Isometry3d> poses;
+  std::string line;
+  int line_number = 0;
+  const auto next_line = [&]() -> bool {
+    while (std::getline(in, line)) {
+      ++line_number;
+      if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
+    }
+    return false;
+  };
+  while (next_line()) {
+    std::istringstream header(line);
+    long frame = 0, again = 0, next = 0;
+    if (!(header >> frame >> again >> next)) {
+      throw Error(path + ":" + std::to_string(line_number) + ": expected a header of three integers, got '" + line + "'");
+    }
+    if (frame != long(poses.size())) {
+      throw Error(path + ":" + std::to_string(line_number) + ": expected frame " + std::to_string(poses.size()) +
+                  ", got " + std::to_string(frame));
+    }
+    Eigen::Matrix4d m;
+    for (int r = 0; r < 4; ++r) {
+      if (!next_line()) throw Error(path + ": the file ends inside the matrix of frame " + std::to_string(frame));
+      std::istringstream row(line);
+      for (int c = 0; c < 4; ++c) {
+        if (!(row >> m(r, c))) {
+          throw Error(path + ":" + std::to_string(line_number) + ": expected 4 numbers of a matrix row, got '" + line + "'");
+        }
+      }
+    }
+    // The rotation as written (8 decimals) is orthonormal to about 1e-8; the nearest rotation.
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = Eigen::Quaterniond(Eigen::Matrix3d(m.topLeftCorner<3, 3>())).normalized().toRotationMatrix();
+    pose.translation() = m.topRightCorner<3, 1>();
+    poses.push_back(pose);
+  }
+  if (poses.empty()) throw Error(path + ": no poses in the trajectory file");
+  return poses;
 }
 
 }  // namespace vkloco::io

@@ -53,17 +53,11 @@ inline RgbdFrame icl_frame(int index, bool band = false) {
   return frame;
 }
 
-// Open3D's trajectory, Redwood .log: per frame "i i i+1" and the 4 rows of w_T_c.
+// Open3D's trajectory (a Redwood .log), stamped as the frames are.
 inline std::vector<io::StampedPose> icl_reference() {
-  std::ifstream log(icl_folder() / "open3d_trajectory.log");
   std::vector<io::StampedPose> poses;
-  int index = 0, unused_a = 0, unused_b = 0;
-  while (log >> index >> unused_a >> unused_b) {
-    Eigen::Matrix4d m;
-    for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c) log >> m(r, c);
-    }
-    poses.push_back({icl_stamp(index), Eigen::Isometry3d(m)});
+  for (const Eigen::Isometry3d& w_T_c : io::read_redwood_log(icl_folder() / "open3d_trajectory.log")) {
+    poses.push_back({icl_stamp(int(poses.size())), w_T_c});
   }
   return poses;
 }

@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vkloco/error.hpp"
+#include "vkloco/io/trajectory.hpp"
 #include "vkloco/slam/place_recognition.hpp"
 
 namespace vkloco::slam {
@@ -43,21 +44,6 @@ std::vector<Descriptor> orb_descriptors(const cv::Mat& grey) {
   return out;
 }
 
-// Redwood .log: per frame a line "i i i+1", then the 4 rows of world_T_camera.
-std::vector<Eigen::Isometry3d> read_poses() {
-  std::ifstream in(kIcl / "open3d_trajectory.log");
-  std::vector<Eigen::Isometry3d> poses;
-  int a = 0, b = 0, c = 0;
-  while (in >> a >> b >> c) {
-    Eigen::Matrix4d m;
-    for (int r = 0; r < 4; ++r) {
-      for (int col = 0; col < 4; ++col) in >> m(r, col);
-    }
-    poses.emplace_back(m);
-  }
-  return poses;
-}
-
 bool same_place(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   const Eigen::Isometry3d delta = a.inverse() * b;
   return delta.translation().norm() <= 0.3 &&
@@ -81,7 +67,7 @@ class IclPlaces : public ::testing::Test {
   static void SetUpTestSuite() {
     if (!std::filesystem::is_directory(kIcl)) return;
     for (int f = 0; f < kFrames; f += kKeyframeStride) descriptors_[f] = orb_descriptors(read_grey(f));
-    poses_ = read_poses();
+    poses_ = io::read_redwood_log(kIcl / "open3d_trajectory.log");
     shared_ = std::make_unique<PlaceIndex>(keyframe_index());
   }
   static void TearDownTestSuite() { shared_.reset(); }

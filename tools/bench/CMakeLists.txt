@@ -11,7 +11,7 @@ target_link_libraries(vkloco-bench-mapfile PRIVATE vkloco_slam SQLite::SQLite3 b
 
 # Place recognition: the library's vocabulary tree against FLANN LSH voting on ICL-NUIM.
 add_executable(vkloco-bench-place place_recognition_benchmark.cpp)
-target_link_libraries(vkloco-bench-place PRIVATE vkloco_slam nlohmann_json::nlohmann_json opencv_core
+target_link_libraries(vkloco-bench-place PRIVATE vkloco_slam vkloco_io nlohmann_json::nlohmann_json opencv_core
                                                  opencv_features2d opencv_flann opencv_imgproc
                                                  opencv_imgcodecs vkloco_warnings)
 target_compile_definitions(vkloco-bench-place PRIVATE

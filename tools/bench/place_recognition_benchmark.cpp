@@ -30,6 +30,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vkloco/error.hpp"
+#include "vkloco/io/trajectory.hpp"
 #include "vkloco/slam/place_recognition.hpp"
 
 namespace {
@@ -54,22 +55,6 @@ double mean(const std::vector<double>& values) {
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-// Redwood .log: per frame a line "i i i+1", then the 4 rows of world_T_camera.
-std::vector<Eigen::Isometry3d> read_redwood_log(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw vkloco::Error("cannot open " + path.string());
-  std::vector<Eigen::Isometry3d> poses;
-  int a = 0, b = 0, c = 0;
-  while (in >> a >> b >> c) {
-    Eigen::Matrix4d m;
-    for (int r = 0; r < 4; ++r) {
-      for (int col = 0; col < 4; ++col) in >> m(r, col);
-    }
-    poses.emplace_back(m);
-  }
-  return poses;
 }
 
 std::vector<Descriptor> orb_descriptors(const cv::Mat& grey) {
@@ -223,7 +208,7 @@ struct Data {
 
 Data load(const std::filesystem::path& folder) {
   Data data;
-  data.w_T_c = read_redwood_log(folder / "open3d_trajectory.log");
+  data.w_T_c = vkloco::io::read_redwood_log(folder / "open3d_trajectory.log");
   if (data.w_T_c.size() != kFrames) {
     throw vkloco::Error(folder.string() + ": expected 211 poses, got " + std::to_string(data.w_T_c.size()));
   }

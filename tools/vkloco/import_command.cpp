@@ -25,6 +25,7 @@
 #include "vkloco/error.hpp"
 #include "vkloco/io/image.hpp"
 #include "vkloco/io/sequence.hpp"
+#include "vkloco/io/trajectory.hpp"
 
 namespace vkloco::cli {
 namespace {
@@ -96,51 +97,6 @@ camera::Intrinsics read_open3d_intrinsics(const std::string& path) {
   return intrinsics;
 }
 
-// A Redwood .log: per frame a line of three integers (frame, frame, next) and the 4x4
-// world_T_camera, row by row.
-std::vector<Eigen::Isometry3d> read_redwood_log(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": no such trajectory file");
-  std::vector<Eigen::Isometry3d> poses;
-  std::string line;
-  int line_number = 0;
-  const auto next_line = [&]() -> bool {
-    while (std::getline(in, line)) {
-      ++line_number;
-      if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
-    }
-    return false;
-  };
-  while (next_line()) {
-    std::istringstream header(line);
-    long frame = 0, again = 0, next = 0;
-    if (!(header >> frame >> again >> next)) {
-      throw Error(path + ":" + std::to_string(line_number) + ": expected a header of three integers, got '" + line + "'");
-    }
-    if (frame != long(poses.size())) {
-      throw Error(path + ":" + std::to_string(line_number) + ": expected frame " + std::to_string(poses.size()) +
-                  ", got " + std::to_string(frame));
-    }
-    Eigen::Matrix4d m;
-    for (int r = 0; r < 4; ++r) {
-      if (!next_line()) throw Error(path + ": the file ends inside the matrix of frame " + std::to_string(frame));
-      std::istringstream row(line);
-      for (int c = 0; c < 4; ++c) {
-        if (!(row >> m(r, c))) {
-          throw Error(path + ":" + std::to_string(line_number) + ": expected 4 numbers of a matrix row, got '" + line + "'");
-        }
-      }
-    }
-    // The rotation as written (8 decimals) is orthonormal to about 1e-8; the nearest rotation.
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.linear() = Eigen::Quaterniond(Eigen::Matrix3d(m.topLeftCorner<3, 3>())).normalized().toRotationMatrix();
-    pose.translation() = m.topRightCorner<3, 1>();
-    poses.push_back(pose);
-  }
-  if (poses.empty()) throw Error(path + ": no poses in the trajectory file");
-  return poses;
-}
-
 io::ColorImage read_color_image(const fs::path& path) {
   const cv::Mat bgr = cv::imread(path.string(), cv::IMREAD_COLOR);
   if (bgr.empty()) throw Error(path.string() + ": cannot read the colour image");
@@ -161,7 +117,7 @@ int run_import_redwood(const RedwoodOptions& o) {
     throw Error("--images " + o.images + " has " + std::to_string(images.size()) + " images, --depth " + o.depth +
                 " has " + std::to_string(depths.size()) + "; Redwood pairs them by order");
   }
-  const std::vector<Eigen::Isometry3d> poses = read_redwood_log(o.log);
+  const std::vector<Eigen::Isometry3d> poses = io::read_redwood_log(o.log);
   if (poses.size() < images.size()) {
     throw Error(o.log + ": " + std::to_string(poses.size()) + " poses for " + std::to_string(images.size()) + " frames");
   }

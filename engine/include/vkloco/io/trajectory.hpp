@@ -42,4 +42,10 @@ void write_object_poses(const std::filesystem::path& path, std::span<const Stamp
 Eigen::Isometry3d read_pose_file(const std::filesystem::path& path);
 void write_pose_file(const std::filesystem::path& path, const Eigen::Isometry3d& pose);
 
+// A Redwood / Open3D .log trajectory: per frame a line of three integers (frame, frame,
+// next) and the 4x4 world_T_camera, row by row; rotations made orthonormal. Throws
+// vkloco::Error naming the file and line for a missing file, a frame out of order, a
+// short matrix, a non-number or no poses at all.
+std::vector<Eigen::Isometry3d> read_redwood_log(const std::filesystem::path& path);
+
 }  // namespace vkloco::io
