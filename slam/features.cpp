@@ -65,6 +65,28 @@ float depth_at(const cv::Mat& depth_m, const cv::Point2f& pt, double min_m, doub
   return z;
 }
 
+// z in the grey image's camera of the point seen along `ray` (x/z, y/z, 1), from depth
+// taken after the camera moved by depth_T_gray: the point is found by the fixed point
+// z -> depth at the pixel of depth_T_gray * (ray z), which one step past the rotation-only
+// start reaches to well under a millimetre for the millimetres a camera moves in 20 ms.
+float depth_moved(const camera::CameraModel<double>& model, const cv::Mat& depth_m, const Eigen::Vector3d& ray,
+                  const Eigen::Isometry3d& depth_T_gray, double min_m, double max_m) {
+  const Eigen::Vector3d turned = depth_T_gray.linear() * ray;
+  if (!(turned.z() > 0.0)) return 0.0f;
+  const auto start_px = model.project(turned);
+  if (!start_px) return 0.0f;
+  double z = depth_at(depth_m, cv::Point2f(float(start_px->x()), float(start_px->y())), 0.0, 1e9);
+  if (z <= 0.0) return 0.0f;
+  // The depth at the pixel is z of the point at the depth's instant: turned.z() z + t.z().
+  z = (z - depth_T_gray.translation().z()) / turned.z();
+  const auto px = model.project(turned * z + depth_T_gray.translation());
+  if (!px) return 0.0f;
+  const double observed = depth_at(depth_m, cv::Point2f(float(px->x()), float(px->y())), 0.0, 1e9);
+  if (observed <= 0.0) return 0.0f;
+  z = (observed - depth_T_gray.translation().z()) / turned.z();
+  return z >= min_m && z <= max_m ? float(z) : 0.0f;
+}
+
 }  // namespace
 
 FeatureExtractor::FeatureExtractor(const camera::Intrinsics& camera, const FeatureOptions& options)
@@ -79,7 +101,9 @@ FeatureExtractor::FeatureExtractor(const camera::Intrinsics& camera, const Featu
   }
 }
 
-std::vector<Feature> FeatureExtractor::extract(const cv::Mat& gray, const cv::Mat& depth_m) const {
+std::vector<Feature> FeatureExtractor::extract(const cv::Mat& gray, const cv::Mat& depth_m,
+                                               const Eigen::Isometry3d& depth_T_gray) const {
+  const bool moved = depth_T_gray.matrix() != Eigen::Matrix4d::Identity();
   std::vector<cv::KeyPoint> keypoints;
   orb_->detect(gray, keypoints);
   // A dull image (a white wall, a dark room) still needs its features: fall back to the
@@ -101,7 +125,9 @@ std::vector<Feature> FeatureExtractor::extract(const cv::Mat& gray, const cv::Ma
     Feature f;
     f.uv_px = Eigen::Vector2f(k.pt.x, k.pt.y);
     f.xy = ray->cast<float>();
-    f.depth_m = depth_at(depth_m, k.pt, options_.min_depth_m, options_.max_depth_m);
+    f.depth_m = moved ? depth_moved(model_, depth_m, Eigen::Vector3d(ray->x(), ray->y(), 1.0), depth_T_gray,
+                                    options_.min_depth_m, options_.max_depth_m)
+                      : depth_at(depth_m, k.pt, options_.min_depth_m, options_.max_depth_m);
     f.octave = k.octave;
     f.angle_deg = k.angle;
     std::memcpy(f.descriptor.data(), descriptors.ptr<std::uint8_t>(static_cast<int>(i)),

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <opencv2/core/mat.hpp>
 #include <opencv2/features2d.hpp>
 
@@ -33,8 +34,12 @@ class FeatureExtractor {
   FeatureExtractor(const camera::Intrinsics& camera, const FeatureOptions& options);
 
   // Features of `gray` (CV_8UC1) with the depth of `depth_m` (CV_32FC1, same size) at their
-  // pixel, 0 where it is missing or outside the options' range.
-  std::vector<Feature> extract(const cv::Mat& gray, const cv::Mat& depth_m) const;
+  // pixel, 0 where it is missing or outside the options' range. When the depth was taken
+  // at another instant, `depth_T_gray` is the camera's motion from the grey image's
+  // instant to the depth's: each feature's depth is read where its point is at the depth's
+  // instant, and given as z in the grey image's camera.
+  std::vector<Feature> extract(const cv::Mat& gray, const cv::Mat& depth_m,
+                               const Eigen::Isometry3d& depth_T_gray = Eigen::Isometry3d::Identity()) const;
 
   const camera::CameraModel<double>& model() const { return model_; }
 

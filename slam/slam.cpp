@@ -157,6 +157,8 @@ struct Slam::Impl {
   bool has_pose = false;
   Eigen::Isometry3d last_w_T_c = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d velocity = Eigen::Isometry3d::Identity();  // last motion, c_prev_T_c
+  double velocity_s = 0.0;  // the time that motion took; 0: no motion known
+  double last_timestamp_s = 0.0;
   std::optional<Eigen::Isometry3d> last_odom_T_c;
   KeyframeId reference = 0;
   KeyframeId last_keyframe = -1;
@@ -442,6 +444,18 @@ struct Slam::Impl {
 
   static bool moves_fast(const Eigen::Isometry3d& motion) {
     return motion.translation().norm() > kFastMotionM || Eigen::AngleAxisd(motion.linear()).angle() > kFastMotionRad;
+  }
+
+  // depth_T_gray of the extractor: the camera's motion over the frame's depth_offset_s, a
+  // part of the last motion (the rotation by its angle, the translation linearly).
+  Eigen::Isometry3d depth_T_gray(const RgbdFrame& frame) const {
+    if (frame.depth_offset_s == 0.0 || !has_pose || velocity_s <= 0.0) return Eigen::Isometry3d::Identity();
+    const double part = frame.depth_offset_s / velocity_s;
+    const Eigen::AngleAxisd turn(velocity.linear());
+    Eigen::Isometry3d gray_T_depth = Eigen::Isometry3d::Identity();
+    gray_T_depth.linear() = Eigen::AngleAxisd(part * turn.angle(), turn.axis()).toRotationMatrix();
+    gray_T_depth.translation() = part * velocity.translation();
+    return gray_T_depth.inverse();
   }
 
   Eigen::Isometry3d motion_guess(const RgbdFrame& frame) const {
@@ -763,7 +777,7 @@ struct Slam::Impl {
     check_frame(frame, camera);
     ++counts.frames;
     poll_background();
-    std::vector<Feature> features = extractor.extract(frame.gray, frame.depth_m);
+    std::vector<Feature> features = extractor.extract(frame.gray, frame.depth_m, depth_T_gray(frame));
     const FeatureGrid grid(features, camera.fx, camera.fy, camera.cx, camera.cy);
     TrackResult result;
 
@@ -844,7 +858,12 @@ struct Slam::Impl {
   TrackResult tracked(const RgbdFrame& frame, TrackResult result, const Eigen::Isometry3d& w_T_c,
                       const std::vector<Match>& inliers, TrackingState state) {
     velocity = has_pose ? last_w_T_c.inverse() * w_T_c : Eigen::Isometry3d::Identity();
-    if (state == TrackingState::relocalized) velocity = Eigen::Isometry3d::Identity();
+    velocity_s = has_pose ? frame.timestamp_s - last_timestamp_s : 0.0;
+    if (state == TrackingState::relocalized) {
+      velocity = Eigen::Isometry3d::Identity();
+      velocity_s = 0.0;
+    }
+    last_timestamp_s = frame.timestamp_s;
     last_w_T_c = w_T_c;
     has_pose = true;
     last_odom_T_c = frame.odom_T_c;

@@ -36,6 +36,8 @@ vkloco_test_suite(slam LIBS vkloco_slam vkloco_io vkloco_eval SQLite::SQLite3 op
                              opencv_features2d opencv_imgproc opencv_imgcodecs)
 # The SLAM and its place recognition are tested on public data that the repository does not
 # carry: ICL-NUIM next to it, in ../shared/data (those tests skip when it is absent).
+# The SLAM's internal parts (its feature extractor) are tested through its own headers.
+target_include_directories(vkloco_slam_tests PRIVATE ${PROJECT_SOURCE_DIR}/slam)
 target_compile_definitions(vkloco_slam_tests PRIVATE
   VKLOCO_SHARED_DATA_DIR="${VKLOCO_SHARED_DATA_DIR}"
   VKLOCO_ICL_DIR="${VKLOCO_SHARED_DATA_DIR}/icl_livingroom1_micro")

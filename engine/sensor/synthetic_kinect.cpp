@@ -1,6 +1,8 @@
 #include "vkloco/sensor/synthetic_kinect.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <thread>
 
 #include "vkloco/camera/ray_table.hpp"
@@ -82,6 +84,38 @@ std::vector<PosedModel> posed_models(std::span<const Placement> scene, std::size
   return posed;
 }
 
+// sRGB-encoded 8-bit value -> linear light, and back (the colour shader's formulas).
+double srgb_to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+double linear_to_srgb(double c) { return c <= 0.0031308 ? c * 12.92 : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055; }
+
+// Sums RGBA8 renders in linear light and gives their mean, sRGB-encoded, as RGB8: a
+// camera integrates light, not encoded values.
+class ExposureMean {
+ public:
+  explicit ExposureMean(std::size_t pixels) : sum_(pixels * 3, 0.0f) {
+    for (int v = 0; v < 256; ++v) linear_[std::size_t(v)] = float(srgb_to_linear(v / 255.0));
+  }
+  void add(std::span<const std::uint8_t> rgba) {
+    for (std::size_t i = 0, n = sum_.size() / 3; i < n; ++i) {
+      for (std::size_t k = 0; k < 3; ++k) sum_[3 * i + k] += linear_[rgba[4 * i + k]];
+    }
+    ++count_;
+  }
+  std::vector<std::uint8_t> rgb() const {
+    std::vector<std::uint8_t> out(sum_.size());
+    for (std::size_t i = 0; i < sum_.size(); ++i) {
+      const double encoded = linear_to_srgb(std::clamp(double(sum_[i]) / count_, 0.0, 1.0));
+      out[i] = std::uint8_t(std::lround(255.0 * encoded));
+    }
+    return out;
+  }
+
+ private:
+  std::array<float, 256> linear_{};
+  std::vector<float> sum_;
+  int count_ = 0;
+};
+
 bool has_triangles(const mesh::Model& model) {
   return std::any_of(model.meshes.begin(), model.meshes.end(), [](const mesh::Mesh& m) { return !m.indices.empty(); });
 }
@@ -98,9 +132,12 @@ struct SyntheticKinect::State {
   gpu::CommandStream stream;
   std::vector<SensorModel> models;
 
-  // Records the depth render (gpu_render source) and the colour render of one frame,
-  // with their copies to the readback buffers.
-  void record_gpu_frame(std::span<const PosedModel> posed, const Eigen::Isometry3d& c_T_w);
+  // Records the depth render (gpu_render source) and, with `with_color`, the colour render
+  // of one instant, with their copies to the readback buffers.
+  void record_gpu_frame(std::span<const PosedModel> posed, const Eigen::Isometry3d& c_T_w, bool with_depth,
+                        bool with_color);
+  // The colour image of an exposure (SyntheticKinect::capture).
+  io::ColorImage capture_exposure(std::span<const ColorInstant> exposure);
   // The exact depth of the ray_cast source.
   std::vector<float> ray_cast_depth(std::span<const PosedModel> posed) const;
 };
@@ -164,16 +201,20 @@ std::vector<float> SyntheticKinect::State::ray_cast_depth(std::span<const PosedM
 }
 
 SensorFrame SyntheticKinect::capture(std::uint64_t index, const Eigen::Isometry3d& w_T_c,
-                                     std::span<const Placement> scene) {
+                                     std::span<const Placement> scene, std::span<const ColorInstant> color_exposure) {
   State& s = *state_;
+  if (!color_exposure.empty() && !s.color) {
+    throw Error("a colour exposure was given to a synthetic Kinect without a colour camera");
+  }
+  const bool color_now = s.color && color_exposure.empty();
   const Eigen::Isometry3d c_T_w = w_T_c.inverse();
   const auto posed = posed_models(scene, s.models.size(), c_T_w);
   SensorFrame frame{.index = index, .w_T_c = w_T_c};
   for (std::size_t p = 0; p < scene.size(); ++p) {
     if (!scene[p].name.empty()) frame.objects.push_back({scene[p].name, posed[p].c_T_o});
   }
-  if (s.gpu_depth || s.color) {
-    s.record_gpu_frame(posed, c_T_w);
+  if (s.gpu_depth || color_now) {
+    s.record_gpu_frame(posed, c_T_w, s.gpu_depth.has_value(), color_now);
     s.stream.submit_and_wait();
   }
   if (s.gpu_depth) {
@@ -185,16 +226,33 @@ SensorFrame SyntheticKinect::capture(std::uint64_t index, const Eigen::Isometry3
   frame.depth = {.width = s.calibration.depth.width, .height = s.calibration.depth.height,
                  .pixels = measure_depth({.exact_depth_m = frame.exact_depth_m, .seed = s.options.seed, .frame = index},
                                          s.rays, s.options.noise, s.calibration.depth_scale)};
-  if (s.color) {
+  if (color_now) {
     const camera::Intrinsics& in = *s.calibration.color;
     std::vector<std::uint8_t> rgba(pixel_count(in) * 4);
     s.color->readback.download_span(std::span(rgba));
     frame.rgb = ColorRenderer::to_rgb(rgba, in.width, in.height);
+  } else if (s.color) {
+    frame.rgb = s.capture_exposure(color_exposure);
   }
   return frame;
 }
 
-void SyntheticKinect::State::record_gpu_frame(std::span<const PosedModel> posed, const Eigen::Isometry3d& c_T_w) {
+io::ColorImage SyntheticKinect::State::capture_exposure(std::span<const ColorInstant> exposure) {
+  const camera::Intrinsics& in = *calibration.color;
+  ExposureMean mean(pixel_count(in));
+  std::vector<std::uint8_t> rgba(pixel_count(in) * 4);
+  for (const ColorInstant& instant : exposure) {
+    const Eigen::Isometry3d c_T_w = instant.w_T_c.inverse();
+    record_gpu_frame(posed_models(instant.scene, models.size(), c_T_w), c_T_w, false, true);
+    stream.submit_and_wait();
+    color->readback.download_span(std::span(rgba));
+    mean.add(rgba);
+  }
+  return {.width = in.width, .height = in.height, .channels = 3, .pixels = mean.rgb()};
+}
+
+void SyntheticKinect::State::record_gpu_frame(std::span<const PosedModel> posed, const Eigen::Isometry3d& c_T_w,
+                                              bool with_depth, bool with_color) {
   std::vector<render::MeshInstance> depth_instances;
   std::vector<ColorInstance> color_instances;
   for (std::size_t p = 0; p < posed.size(); ++p) {
@@ -202,17 +260,17 @@ void SyntheticKinect::State::record_gpu_frame(std::span<const PosedModel> posed,
     for (std::uint32_t mesh : model.depth_meshes) {
       depth_instances.push_back({.mesh = mesh, .c_T_o = posed[p].c_T_o, .object_id = std::uint32_t(p + 1)});
     }
-    if (color) color_instances.push_back({model.color_model, color->color_T_depth * posed[p].c_T_o});
+    if (with_color) color_instances.push_back({model.color_model, color->color_T_depth * posed[p].c_T_o});
   }
   stream.begin();
-  if (gpu_depth) gpu_depth->renderer.record(stream, depth_instances);
-  if (color) {
+  if (with_depth) gpu_depth->renderer.record(stream, depth_instances);
+  if (with_color) {
     const Eigen::Vector3d light_c = (color->color_T_depth.linear() * c_T_w.linear() * options.light_w).normalized();
     color->renderer.record(stream, color_instances, light_c);
   }
   stream.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
-  if (gpu_depth) stream.copy(gpu_depth->renderer.depth_image(), gpu_depth->readback);
-  if (color) stream.copy(color->renderer.image(), color->readback);
+  if (with_depth) stream.copy(gpu_depth->renderer.depth_image(), gpu_depth->readback);
+  if (with_color) stream.copy(color->renderer.image(), color->readback);
 }
 
 const camera::Calibration& SyntheticKinect::calibration() const { return state_->calibration; }

@@ -414,18 +414,31 @@ set_tests_properties(cli.SlamMapLocalizesWhileTheMaskedBobbinIsRolledInView
 # A head turning at up to 170 deg/s (lab-turn, 5.7 deg per frame at the centre of each
 # swing), seen through TUM fr1's camera (its published plumb-bob intrinsics, depth
 # registered to colour, tests/data/calibrations/tum_fr1_registered.json) with a Kinect v1's
-# 0.5-4.5 m range: every frame tracked and the rotation drift (RPE over 1 s) far under the
-# issue's 1.5 deg/s. Measured 2026-12-16: 150/150 frames, 0.44 deg/s, ATE 1.6 cm. With the
-# Azure Kinect's 2.88 m range the lab's walls give no depth from there and 77 frames are
-# lost: the depth range, not the turn, decides.
+# 0.5-4.5 m range and, as a Kinect v1's unsynchronized streams, colour 15 ms after depth:
+# every frame tracked and the rotation drift (RPE over 1 s) far under the issue's 1.5 deg/s.
+# The trajectory is stamped with the colour's instants, whose poses the features give; with
+# the depth's stamps the 15 ms lag alone reads 2.5 deg/s. Measured 2026-12-16: 150/150
+# frames, 0.38 deg/s, ATE 1.5 cm (0.45 deg/s and 2.1 cm with each feature's depth read at
+# its own pixel, not where the turn had taken it by the depth's instant). With the Azure
+# Kinect's 2.88 m range the lab's walls give no depth from there and 77 frames are lost:
+# the depth range, not the turn, decides.
 add_test(NAME cli.SynthFastTurnThroughTumsCamera
-         COMMAND sh -c "$<TARGET_FILE:vkloco> synth --scenario lab-turn --frames 150 --depth-range 0.5 4.5 --calibration ${PROJECT_SOURCE_DIR}/tests/data/calibrations/tum_fr1_registered.json --out ${slam_out}/turn --overwrite >/dev/null")
+         COMMAND sh -c "$<TARGET_FILE:vkloco> synth --scenario lab-turn --frames 150 --depth-range 0.5 4.5 --color-delay-ms 15 --calibration ${PROJECT_SOURCE_DIR}/tests/data/calibrations/tum_fr1_registered.json --out ${slam_out}/turn --overwrite >/dev/null")
 set_tests_properties(cli.SynthFastTurnThroughTumsCamera PROPERTIES FIXTURES_SETUP slam_turn_seq
                      ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
 add_test(NAME cli.SlamTracksEveryFrameOfAFastTurn
          COMMAND sh -c "$<TARGET_FILE:vkloco> slam --sequence ${slam_out}/turn --deterministic --out ${slam_out}/turn_slam --overwrite | grep -E '150 frames of .*, 150 tracked, 0 lost' && $<TARGET_FILE:vkloco> --json eval rpe ${slam_out}/turn/groundtruth.txt ${slam_out}/turn_slam/trajectory.txt | grep -E '\"rpe_r_rmse_deg_per_s\": (0|1)[.][0-4][0-9]*,'")
 set_tests_properties(cli.SlamTracksEveryFrameOfAFastTurn PROPERTIES FIXTURES_REQUIRED slam_turn_seq
                      ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+vkloco_cli_test(SynthColourDelayWithinHalfAFrame
+                ARGS synth --scenario lab-turn --frames 1 --color-delay-ms 20 --out ${slam_out}/never_turn
+                EXPECT_RC 1 EXPECT_OUTPUT "--color-delay-ms must be within [+]-16.7 ms [(]half a frame at 30 Hz[)], got 20")
+vkloco_cli_test(SynthColourExposureWithinAFrame
+                ARGS synth --scenario lab-turn --frames 1 --color-exposure-ms 40 --out ${slam_out}/never_turn
+                EXPECT_RC 1 EXPECT_OUTPUT "--color-exposure-ms must be in [[]0, 33.3[]] ms .*got 40")
+vkloco_cli_test(SynthColourTimingNeedsColour
+                ARGS synth --scenario lab-turn --frames 1 --depth-only --color-delay-ms 5 --out ${slam_out}/never_turn
+                EXPECT_RC 1 EXPECT_OUTPUT "--color-delay-ms and --color-exposure-ms need colour images; drop --depth-only")
 vkloco_cli_test(SynthDepthRangeMustBeOrdered
                 ARGS synth --scenario lab-turn --frames 1 --depth-range 3 1 --out ${slam_out}/never_turn
                 EXPECT_RC 1 EXPECT_OUTPUT "--depth-range must be MIN MAX metres with 0 < MIN < MAX, got 3 1")

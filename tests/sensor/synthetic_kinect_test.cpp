@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "support/error_of.hpp"
 #include "support/gpu_fixture.hpp"
 #include "support/shapes.hpp"
 #include "vkloco/camera/camera_model.hpp"
@@ -147,6 +150,52 @@ TEST_F(SyntheticKinectTest, ColourCameraSeesTheObjectWhereTheExtrinsicSays) {
   EXPECT_NEAR(centroid.y(), expected->y(), 3.0);
   // Without the extrinsic the cube would appear about 16 px (32 mm at 1.1 m) further left
   // and 60 px lower; the tolerance above tells the two apart.
+}
+
+TEST_F(SyntheticKinectTest, AnExposureOfOneInstantIsThatInstantsColourImage) {
+  SyntheticKinect kinect = make();
+  const auto cube = scene(translation(0.1, 0.0, 1.0));
+  const SensorFrame instant = kinect.capture(0, Eigen::Isometry3d::Identity(), cube);
+  const std::vector<ColorInstant> exposure{{.w_T_c = Eigen::Isometry3d::Identity(), .scene = cube}};
+  const SensorFrame exposed = kinect.capture(0, Eigen::Isometry3d::Identity(), cube, exposure);
+  ASSERT_TRUE(instant.rgb && exposed.rgb);
+  EXPECT_EQ(instant.rgb->pixels, exposed.rgb->pixels);
+  EXPECT_EQ(instant.depth.pixels, exposed.depth.pixels);
+}
+
+double srgb_to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+double linear_to_srgb(double c) { return c <= 0.0031308 ? c * 12.92 : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055; }
+
+TEST_F(SyntheticKinectTest, AnExposureIsTheMeanInLinearLightOfItsInstantsAndLeavesTheDepthAlone) {
+  SyntheticKinect kinect = make();
+  // The cube moves 10 cm during the exposure: pixels it covers at one end only are its
+  // white and the dark wall half each, in light (an 8-bit mean would be much darker).
+  const auto start = scene(translation(0.0, 0.0, 1.0));
+  const auto end = scene(translation(0.1, 0.0, 1.0));
+  const SensorFrame a = kinect.capture(0, Eigen::Isometry3d::Identity(), start);
+  const SensorFrame b = kinect.capture(0, Eigen::Isometry3d::Identity(), end);
+  const std::vector<ColorInstant> exposure{{.w_T_c = Eigen::Isometry3d::Identity(), .scene = start},
+                                           {.w_T_c = Eigen::Isometry3d::Identity(), .scene = end}};
+  const SensorFrame blurred = kinect.capture(0, Eigen::Isometry3d::Identity(), start, exposure);
+  EXPECT_EQ(blurred.depth.pixels, a.depth.pixels);
+  ASSERT_TRUE(a.rgb && b.rgb && blurred.rgb);
+  std::size_t differing = 0, worst = 0;
+  for (std::size_t i = 0; i < blurred.rgb->pixels.size(); ++i) {
+    const double mean = 0.5 * (srgb_to_linear(a.rgb->pixels[i] / 255.0) + srgb_to_linear(b.rgb->pixels[i] / 255.0));
+    const auto expected = std::size_t(std::lround(255.0 * linear_to_srgb(mean)));
+    worst = std::max(worst, std::size_t(std::abs(int(expected) - int(blurred.rgb->pixels[i]))));
+    differing += a.rgb->pixels[i] != b.rgb->pixels[i] ? 1 : 0;
+  }
+  EXPECT_GT(differing, 10000u);  // the cube did move in the image
+  EXPECT_LE(worst, 1u);
+}
+
+TEST_F(SyntheticKinectTest, AnExposureNeedsTheColourCamera) {
+  SyntheticKinect kinect = make({.color = false});
+  const auto cube = scene(translation(0.0, 0.0, 1.0));
+  const std::vector<ColorInstant> exposure{{.w_T_c = Eigen::Isometry3d::Identity(), .scene = cube}};
+  EXPECT_THAT(test::error_of([&] { kinect.capture(0, Eigen::Isometry3d::Identity(), cube, exposure); }),
+              HasSubstr("a colour exposure was given to a synthetic Kinect without a colour camera"));
 }
 
 TEST_F(SyntheticKinectTest, ColourNeedsAColourCalibration) {

@@ -48,8 +48,10 @@ TEST(SlamInput, RegisteredDataKeepTheCameraTheGreyAndTheDepthPixelForPixel) {
   EXPECT_TRUE(input.c_T_depth().isApprox(Eigen::Isometry3d::Identity()));
   io::DepthImage depth = constant_depth(8, 6, 5000);
   depth.pixels[7] = 0;
-  const slam::RgbdFrame frame = input.make_frame(2.5, depth, constant_rgb(8, 6, 200, 100, 50));
-  EXPECT_DOUBLE_EQ(frame.timestamp_s, 2.5);
+  const slam::RgbdFrame frame = input.make_frame(2.5, depth, 2.51, constant_rgb(8, 6, 200, 100, 50));
+  // The frame is of the colour's instant; the depth was taken 10 ms before it.
+  EXPECT_DOUBLE_EQ(frame.timestamp_s, 2.51);
+  EXPECT_NEAR(frame.depth_offset_s, -0.01, 1e-12);
   ASSERT_EQ(frame.gray.type(), CV_8UC1);
   ASSERT_EQ(frame.depth_m.type(), CV_32FC1);
   EXPECT_EQ(frame.gray.cols, 8);
@@ -98,7 +100,7 @@ TEST(SlamInput, RectifiedWallKeepsItsDepthAtTheCentre) {
   const camera::Calibration calibration = azure_kinect();
   const SlamInput input = SlamInput::create(calibration);
   const slam::RgbdFrame frame = input.make_frame(
-      0.0, constant_depth(calibration.depth.width, calibration.depth.height, 1000),
+      0.0, constant_depth(calibration.depth.width, calibration.depth.height, 1000), 0.0,
       constant_rgb(calibration.color->width, calibration.color->height, 90, 90, 90));
   ASSERT_EQ(frame.depth_m.cols, 640);
   ASSERT_EQ(frame.depth_m.rows, 360);
@@ -108,9 +110,9 @@ TEST(SlamInput, RectifiedWallKeepsItsDepthAtTheCentre) {
 
 TEST(SlamInput, ImagesOfTheWrongSizeAreNamed) {
   const SlamInput input = SlamInput::create({.depth = pinhole(8, 6, 10.0)});
-  EXPECT_THAT(test::error_of([&] { input.make_frame(0.0, constant_depth(4, 6, 1), constant_rgb(8, 6, 0, 0, 0)); }),
+  EXPECT_THAT(test::error_of([&] { input.make_frame(0.0, constant_depth(4, 6, 1), 0.0, constant_rgb(8, 6, 0, 0, 0)); }),
               HasSubstr("the depth image is 4x6, the depth camera is 8x6"));
-  EXPECT_THAT(test::error_of([&] { input.make_frame(0.0, constant_depth(8, 6, 1), constant_rgb(8, 5, 0, 0, 0)); }),
+  EXPECT_THAT(test::error_of([&] { input.make_frame(0.0, constant_depth(8, 6, 1), 0.0, constant_rgb(8, 5, 0, 0, 0)); }),
               HasSubstr("the colour image is 8x5"));
 }
 
@@ -159,7 +161,7 @@ TEST_F(ObjectMaskerTest, MaskedObjectPixelsAreZeroInTheSlamInput) {
   const SlamInput input = SlamInput::create(calibration);
   io::DepthImage depth = constant_depth(96, 72, 2000);
   const std::size_t zeroed = masker.apply(10.01, depth);
-  const slam::RgbdFrame frame = input.make_frame(10.01, depth, constant_rgb(96, 72, 10, 20, 30));
+  const slam::RgbdFrame frame = input.make_frame(10.01, depth, 10.01, constant_rgb(96, 72, 10, 20, 30));
   // The cube's front face at 0.9 m spans 100 * 0.1 / 0.9 = 11.1 px either side of the
   // principal point (47.5, 35.5); with the margin, 13 px either side of pixel (48, 36).
   const int cx = 48, cy = 36;

@@ -84,13 +84,14 @@ SlamInput SlamInput::create(const camera::Calibration& calibration, const SlamIn
   return input;
 }
 
-slam::RgbdFrame SlamInput::make_frame(double timestamp_s, const io::DepthImage& depth,
+slam::RgbdFrame SlamInput::make_frame(double depth_timestamp_s, const io::DepthImage& depth, double rgb_timestamp_s,
                                       const io::ColorImage& rgb) const {
   check_size("depth", depth.width, depth.height, calibration_.depth, "depth");
   const camera::Intrinsics& color = calibration_.color.value_or(calibration_.depth);
   check_size("colour", rgb.width, rgb.height, color, calibration_.color ? "colour" : "depth");
   slam::RgbdFrame frame;
-  frame.timestamp_s = timestamp_s;
+  frame.timestamp_s = rgb_timestamp_s;
+  frame.depth_offset_s = depth_timestamp_s - rgb_timestamp_s;
   const auto scale = float(calibration_.depth_scale);
   if (registration_ == Registration::registered) {
     frame.gray = gray_of(rgb);

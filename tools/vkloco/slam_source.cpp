@@ -82,7 +82,7 @@ slam::RgbdFrame SlamSource::frame(std::size_t index) {
   const double timestamp = sequence_.depth[pair.depth].timestamp_s;
   io::DepthImage depth = io::read_depth(sequence_, pair.depth);
   if (masker_) masked_pixels_ += masker_->apply(timestamp, depth);
-  return input_.make_frame(timestamp, depth, io::read_rgb(sequence_, *pair.rgb));
+  return input_.make_frame(timestamp, depth, sequence_.rgb[*pair.rgb].timestamp_s, io::read_rgb(sequence_, *pair.rgb));
 }
 
 std::vector<slam_input::MaskedObjectCounts> SlamSource::mask_counts() const {

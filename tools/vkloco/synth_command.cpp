@@ -2,6 +2,7 @@
 // truth for one of the scripted scenarios (engine/sensor/scenario.hpp), at 30 Hz.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -39,8 +40,14 @@ struct SynthOptions {
   std::string depth_source = "render";
   std::optional<double> depth_scale;
   bool depth_only = false;
+  double color_delay_ms = 0.0;
+  double color_exposure_ms = 0.0;
   bool overwrite = false;
 };
+
+// Instants per millisecond of a colour exposure: at 170 deg/s, a turn moves the image of a
+// 525 px focal length about 1.6 px per millisecond, so the blur is drawn without gaps.
+constexpr double kExposureInstantsPerMs = 1.0;
 
 sensor::DepthSource parse_depth_source(const std::string& name) {
   if (name == "render") return sensor::DepthSource::gpu_render;
@@ -87,11 +94,44 @@ void check_output_folder(const SynthOptions& o) {
   }
 }
 
-void write_frame(io::SequenceWriter& writer, const sensor::SensorFrame& frame, double timestamp_s) {
-  writer.add_depth(timestamp_s, frame.depth);
-  if (frame.rgb) writer.add_rgb(timestamp_s, *frame.rgb);
-  writer.add_groundtruth(timestamp_s, frame.w_T_c);
-  for (const sensor::ObjectTruth& object : frame.objects) writer.add_object(timestamp_s, object.name, object.c_T_o);
+void check_color_timing(const SynthOptions& o) {
+  const double period_ms = 1000.0 / kFrameRateHz;
+  // Pairs more than half a period apart would pair with the neighbouring frame instead.
+  const double max_delay_ms = 0.5 * period_ms;
+  char message[160];
+  if (o.depth_only && (o.color_delay_ms != 0.0 || o.color_exposure_ms != 0.0)) {
+    throw Error("--color-delay-ms and --color-exposure-ms need colour images; drop --depth-only");
+  }
+  if (!(std::abs(o.color_delay_ms) <= max_delay_ms)) {
+    std::snprintf(message, sizeof message, "--color-delay-ms must be within +-%.1f ms (half a frame at 30 Hz), got %g",
+                  max_delay_ms, o.color_delay_ms);
+    throw Error(message);
+  }
+  if (!(o.color_exposure_ms >= 0.0 && o.color_exposure_ms <= period_ms)) {
+    std::snprintf(message, sizeof message,
+                  "--color-exposure-ms must be in [0, %.1f] ms (a 30 Hz camera exposes at most one frame period), "
+                  "got %g",
+                  period_ms, o.color_exposure_ms);
+    throw Error(message);
+  }
+}
+
+// The ground truth of a frame is at the depth's instant and, when the colour is delayed,
+// at the colour's too (in time order), as TUM's 100 Hz motion capture has a pose near
+// every image: an estimate stamped with either instant then has its own truth.
+struct FrameTimes {
+  double depth_s = 0.0;
+  double color_s = 0.0;
+  Eigen::Isometry3d color_w_T_c = Eigen::Isometry3d::Identity();
+};
+
+void write_frame(io::SequenceWriter& writer, const sensor::SensorFrame& frame, const FrameTimes& times) {
+  writer.add_depth(times.depth_s, frame.depth);
+  if (frame.rgb) writer.add_rgb(times.color_s, *frame.rgb);
+  if (times.color_s < times.depth_s) writer.add_groundtruth(times.color_s, times.color_w_T_c);
+  writer.add_groundtruth(times.depth_s, frame.w_T_c);
+  if (times.color_s > times.depth_s) writer.add_groundtruth(times.color_s, times.color_w_T_c);
+  for (const sensor::ObjectTruth& object : frame.objects) writer.add_object(times.depth_s, object.name, object.c_T_o);
 }
 
 std::vector<sensor::Placement> placements(const sensor::Scenario& scenario, const std::vector<std::uint32_t>& handles,
@@ -102,6 +142,22 @@ std::vector<sensor::Placement> placements(const sensor::Scenario& scenario, cons
     scene.push_back({.model = handles[m], .w_T_o = poses.w_T_o[m], .name = model.ground_truth ? model.name : ""});
   }
   return scene;
+}
+
+// The colour camera's exposure centred on time `t_s`, or nothing when it is an instant
+// taken with the depth (no delay, no exposure).
+std::vector<sensor::ColorInstant> color_exposure(const SynthOptions& o, const sensor::Scenario& scenario,
+                                                 const std::vector<std::uint32_t>& handles, double t_s) {
+  if (o.color_delay_ms == 0.0 && o.color_exposure_ms == 0.0) return {};
+  const int instants = std::max(1, int(std::ceil(o.color_exposure_ms * kExposureInstantsPerMs)));
+  std::vector<sensor::ColorInstant> exposure;
+  for (int k = 0; k < instants; ++k) {
+    // Instants at the middles of equal parts of the exposure.
+    const double t = t_s + 1e-3 * o.color_exposure_ms * ((k + 0.5) / instants - 0.5);
+    const sensor::ScenarioPoses poses = scenario.poses_at(t);
+    exposure.push_back({.w_T_c = poses.w_T_c, .scene = placements(scenario, handles, poses)});
+  }
+  return exposure;
 }
 
 void print_summary(const SynthOptions& o, const GlobalOptions& global, double depth_scale, double seconds,
@@ -122,6 +178,7 @@ void print_summary(const SynthOptions& o, const GlobalOptions& global, double de
 
 int run_synth(const SynthOptions& o, const GlobalOptions& global) {
   if (o.frames < 1) throw Error("--frames must be at least 1, got " + std::to_string(o.frames));
+  check_color_timing(o);
   const sensor::SensorOptions options = sensor_options(o);
   const sensor::Scenario scenario = sensor::make_scenario(o.scenario, o.models);
   const camera::Calibration calibration = read_synth_calibration(o);
@@ -142,14 +199,18 @@ int run_synth(const SynthOptions& o, const GlobalOptions& global) {
   std::future<void> writing;
   for (int i = 0; i < o.frames; ++i) {
     const double t = i / kFrameRateHz;
+    const FrameTimes times{.depth_s = t,
+                           .color_s = t + 1e-3 * o.color_delay_ms,
+                           .color_w_T_c = scenario.poses_at(t + 1e-3 * o.color_delay_ms).w_T_c};
     const sensor::ScenarioPoses poses = scenario.poses_at(t);
-    auto frame = std::make_shared<sensor::SensorFrame>(
-        kinect.capture(std::uint64_t(i), poses.w_T_c, placements(scenario, handles, poses)));
+    auto frame = std::make_shared<sensor::SensorFrame>(kinect.capture(std::uint64_t(i), poses.w_T_c,
+                                                                      placements(scenario, handles, poses),
+                                                                      color_exposure(o, scenario, handles, times.color_s)));
     if (writing.valid()) {
       writing.get();
       progress.frame_done(i, elapsed_s());
     }
-    writing = std::async(std::launch::async, [&writer, frame, t] { write_frame(writer, *frame, t); });
+    writing = std::async(std::launch::async, [&writer, frame, times] { write_frame(writer, *frame, times); });
   }
   writing.get();
   progress.frame_done(o.frames, elapsed_s());
@@ -194,6 +255,14 @@ void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run) {
                   "metres per depth unit in the written PNGs and calibration.json (default: the calibration's; "
                   "e.g. 0.0001 for 0.1 mm units up to 6.5 m)");
   cmd->add_flag("--depth-only", o->depth_only, "render no colour images (no rgb.txt)");
+  cmd->add_option("--color-delay-ms", o->color_delay_ms,
+                  "the colour camera's mid-exposure after the depth's, in ms (rgb.txt's stamps move with it): a Kinect "
+                  "v1's streams are not synchronized, and TUM RGB-D pairs them up to 20 ms apart")
+      ->capture_default_str();
+  cmd->add_option("--color-exposure-ms", o->color_exposure_ms,
+                  "the colour camera's exposure in ms: each image is the mean in linear light of renders over it, "
+                  "the motion blur of fast turns (0: an instant)")
+      ->capture_default_str();
   cmd->add_flag("--overwrite", o->overwrite, "replace the sequence in a non-empty output folder");
   cmd->callback([&global, &run, o] { run = [&global, o] { return run_synth(*o, global); }; });
 }

@@ -57,6 +57,12 @@ struct Placement {
   std::string name;
 };
 
+// One instant of the colour camera's exposure: where the depth camera and the scene are.
+struct ColorInstant {
+  Eigen::Isometry3d w_T_c = Eigen::Isometry3d::Identity();  // depth camera in world
+  std::vector<Placement> scene;
+};
+
 struct ObjectTruth {
   std::string name;
   Eigen::Isometry3d c_T_o;  // in the depth camera
@@ -87,9 +93,13 @@ class SyntheticKinect {
   std::uint32_t add_model(const mesh::Model& rendered, const mesh::Model& exact);
 
   // Renders (or ray-casts) frame `index` with the depth camera at w_T_c; the same index,
-  // poses and seed always give the same bytes.
-  SensorFrame capture(std::uint64_t index, const Eigen::Isometry3d& w_T_c,
-                      std::span<const Placement> scene);
+  // poses and seed always give the same bytes. The colour image is taken at the same
+  // instant, or, when `color_exposure` is given, is the mean in linear light of colour
+  // renders at each of its instants: the motion blur of a colour camera whose exposure
+  // those instants sample, at a time of its own (a Kinect v1's colour and depth are not
+  // synchronized). vkloco::Error for an exposure given without a colour camera.
+  SensorFrame capture(std::uint64_t index, const Eigen::Isometry3d& w_T_c, std::span<const Placement> scene,
+                      std::span<const ColorInstant> color_exposure = {});
 
   const camera::Calibration& calibration() const;
   const SensorOptions& options() const;

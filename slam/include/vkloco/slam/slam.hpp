@@ -49,9 +49,14 @@ struct SlamOptions {
 // One RGB-D frame in the SLAM's camera (Slam::create's `camera`): the grey image the
 // features are detected in and the depth registered to it pixel for pixel.
 struct RgbdFrame {
-  double timestamp_s = 0.0;
+  double timestamp_s = 0.0;  // the grey image's time: the instant the frame's pose is of
   cv::Mat gray;     // CV_8UC1, camera.width x camera.height
   cv::Mat depth_m;  // CV_32FC1, same size; z in metres, 0 = none (masked pixels are 0)
+  // The depth image's time minus the grey image's. A Kinect v1's streams are not
+  // synchronized (TUM RGB-D pairs them up to 20 ms apart): in a 170 deg/s turn, 15 ms move
+  // the image 25 px. Each feature's depth is then read where the motion guess puts the
+  // feature at the depth's time, and carried back to the grey image's.
+  double depth_offset_s = 0.0;
   // Optional priors: the direction of gravity in the camera frame (unit vector, from an
   // IMU), and the camera's pose in the robot's odometry frame (its motion since the last
   // frame is the motion guess instead of the constant-velocity one).

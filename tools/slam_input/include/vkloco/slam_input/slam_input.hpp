@@ -67,9 +67,11 @@ class SlamInput {
 
   // The frame of depth image `depth` (units of the calibration's depth_scale; masked
   // pixels already 0) and colour image `rgb` (RGB or RGBA of the colour camera, or of the
-  // depth camera where the calibration has no colour camera). Throws vkloco::Error when a
-  // size does not match its camera.
-  slam::RgbdFrame make_frame(double timestamp_s, const io::DepthImage& depth, const io::ColorImage& rgb) const;
+  // depth camera where the calibration has no colour camera), each at its own time: the
+  // frame is of the colour's instant, with the depth's offset from it. Throws
+  // vkloco::Error when a size does not match its camera.
+  slam::RgbdFrame make_frame(double depth_timestamp_s, const io::DepthImage& depth, double rgb_timestamp_s,
+                             const io::ColorImage& rgb) const;
 
  private:
   SlamInput(const camera::Calibration& calibration, Registration registration, camera::Intrinsics camera,
