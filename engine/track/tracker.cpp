@@ -179,6 +179,12 @@ struct Tracker::State {
   std::vector<float> depth_m;  // conversion scratch
   PixelRect captured_rect;     // level 0 captured pixels computed this frame
   FrameTimings timings;        // of the last frame
+  // The pixels the last frame's render cleared and drew; nullopt when it drew nothing.
+  // Outside them the renderer's images keep older frames' contents.
+  std::optional<PixelRect> drawn_rect;
+  // rendered_ids()'s copy of the id image, made on its first call.
+  std::optional<gpu::Buffer> ids_readback;
+  std::optional<gpu::CommandStream> ids_stream;
 
   std::optional<Eigen::Vector3d> gravity_c;  // unit
 
@@ -201,6 +207,7 @@ struct Tracker::State {
     // Per frame:
     bool active = false;
     Eigen::Isometry3d rendered_c_T_o = Eigen::Isometry3d::Identity();  // the predicted pose
+    bool rendered = false;  // drawn at rendered_c_T_o in this frame's render
     PixelRect rect;  // level 0 pixels the model can cover
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // rendered camera into captured
     bool failed = false;
@@ -270,12 +277,15 @@ void Tracker::State::record_prepare() {
   std::vector<render::MeshInstance> instances;
   PixelRect drawn{intrinsics.width, intrinsics.height, 0, 0};
   for (std::size_t i = 0; i < objects.size(); ++i) {
-    const Object& o = objects[i];
-    if (!o.active || o.rect.area() <= 0) continue;
+    Object& o = objects[i];
+    o.rendered = o.active && o.rect.area() > 0;
+    if (!o.rendered) continue;
     instances.push_back({.mesh = std::uint32_t(i), .c_T_o = o.rendered_c_T_o, .object_id = std::uint32_t(i + 1)});
     drawn = united(drawn, o.rect);
   }
+  drawn_rect.reset();
   if (!instances.empty()) {
+    drawn_rect = drawn;
     begin_region(s, "render");
     renderer.record(s, instances, to_gpu_rect(drawn));
     s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
@@ -557,6 +567,39 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
   timings.icp_ms = ms_since(icp_start);
   timings.total_ms = ms_since(start);
   return timings;
+}
+
+std::vector<std::uint32_t> Tracker::rendered_ids() const {
+  State& s = *state_;
+  const auto width = std::size_t(s.intrinsics.width);
+  std::vector<std::uint32_t> ids(width * std::size_t(s.intrinsics.height), 0u);
+  if (!s.drawn_rect) return ids;
+  const PixelRect& r = *s.drawn_rect;
+  if (!s.ids_readback) {
+    s.ids_readback = gpu::Buffer::create(s.context, ids.size() * sizeof(std::uint32_t), gpu::BufferKind::readback);
+    s.ids_stream = gpu::CommandStream::create(s.context, 0);
+  }
+  // The renderer's image, not the tracker's buffer copy of it: the image is left alone
+  // until the next frame's render, and the copy costs the frame nothing when no one asks.
+  gpu::CommandStream& stream = *s.ids_stream;
+  stream.begin();
+  stream.copy(s.renderer.id_image(), *s.ids_readback, to_gpu_rect(r));
+  stream.submit_and_wait();
+  // Only the drawn rows come back; outside the rectangle the readback holds older copies.
+  const std::size_t first = std::size_t(r.y0) * width, count = std::size_t(r.y1 - r.y0) * width;
+  s.ids_readback->download_span(std::span<std::uint32_t>(ids).subspan(first, count), first * sizeof(std::uint32_t));
+  for (int y = r.y0; y < r.y1; ++y) {
+    std::uint32_t* row = ids.data() + std::size_t(y) * width;
+    std::fill(row, row + r.x0, 0u);
+    std::fill(row + r.x1, row + width, 0u);
+  }
+  return ids;
+}
+
+std::optional<Eigen::Isometry3d> Tracker::rendered_pose(ObjectId object) const {
+  const State::Object& o = state_->objects.at(object);
+  if (!o.rendered) return std::nullopt;
+  return o.rendered_c_T_o;
 }
 
 std::size_t Tracker::object_count() const { return state_->objects.size(); }

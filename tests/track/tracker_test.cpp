@@ -312,6 +312,34 @@ TEST_F(TrackerTest, ReportsEachObjectsGpuStageTimesOnlyWhenAsked) {
   }
 }
 
+TEST_F(TrackerTest, GivesItsRenderOfTheFrameAtTheRenderedPosesAndNothingOfOlderFrames) {
+  const Scene scene(context());
+  const mesh::Mesh bobbin = load("bobbin.glb");
+  Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);
+  const ObjectId id = tracker.add_object(bobbin, "bobbin");
+  const ObjectId idle = tracker.add_object(bobbin, "never initialized");
+  EXPECT_FALSE(tracker.rendered_pose(id));
+  const std::vector<std::uint32_t> none = tracker.rendered_ids();
+  ASSERT_EQ(none.size(), std::size_t(scene.scene().intrinsics.width * scene.scene().intrinsics.height));
+  EXPECT_TRUE(std::all_of(none.begin(), none.end(), [](std::uint32_t i) { return i == 0; }));
+  render::DepthRenderer renderer = render::DepthRenderer::create(context(), scene.scene().intrinsics,
+                                                                 scene.scene().cameras.rays(0), {.near_m = 0.25, .far_m = 2.88});
+  renderer.add_mesh(bobbin.positions, bobbin.indices);
+  // Two frames far apart in the image: the second frame's render does not reach the
+  // first one's pixels, which the renderer's image still holds.
+  const Eigen::Isometry3d left = bobbin_in_camera(-0.9, 0.0, 2.0, 60, 0), right = bobbin_in_camera(0.9, 0.0, 2.0, 60, 0);
+  for (const Eigen::Isometry3d& c_T_o : {left, right}) {
+    tracker.initialize(id, c_T_o);
+    tracker.track(scene.capture({{&bobbin, c_T_o}}), 0.001);
+    ASSERT_TRUE(tracker.rendered_pose(id));
+    EXPECT_TRUE(tracker.rendered_pose(id)->isApprox(c_T_o));
+    EXPECT_FALSE(tracker.rendered_pose(idle));
+    // Drawn with id ObjectId + 1, bit for bit as a render of the object alone.
+    const std::vector<render::MeshInstance> instances{{.mesh = 0, .c_T_o = c_T_o, .object_id = id + 1}};
+    EXPECT_EQ(tracker.rendered_ids(), renderer.render(instances).object_id);
+  }
+}
+
 TEST_F(TrackerTest, BadInputIsAnError) {
   const Scene scene(context());
   Tracker tracker = Tracker::create(context(), scene.scene().intrinsics);

@@ -161,6 +161,17 @@ class Tracker {
   const std::string& name(ObjectId object) const;
   const ObjectEstimate& estimate(ObjectId object) const;
 
+  // The last track()'s render of every object at once, for a mask at the final poses
+  // without a second render (mask::RenderReuse). The id image: row-major, the camera's
+  // size, ObjectId + 1 where an object was drawn (within the sensor's range), 0
+  // elsewhere. Each call copies the drawn rectangle of the GPU's id image back and waits
+  // for it; track() itself does no work for it.
+  std::vector<std::uint32_t> rendered_ids() const;
+  // The pose `object` was drawn at in that render (its prediction, before ICP moved it to
+  // estimate().c_T_o); nullopt when it was not drawn (not initialized, or nowhere near
+  // the image) or before the first track().
+  std::optional<Eigen::Isometry3d> rendered_pose(ObjectId object) const;
+
   ~Tracker();
   Tracker(Tracker&&) noexcept;
   Tracker& operator=(Tracker&&) noexcept;
