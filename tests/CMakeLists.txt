@@ -22,7 +22,7 @@ endfunction()
 
 vkloco_test_suite(gpu LIBS vkloco_gpu vkloco_camera)
 vkloco_test_suite(render LIBS vkloco_render vkloco_mesh)
-vkloco_test_suite(track LIBS vkloco_track vkloco_sensor)
+vkloco_test_suite(track LIBS vkloco_track vkloco_sensor vkloco_mask)
 # The tracker's internals (engine/track/*.hpp: pyramids, ICP steps and their CPU
 # references), which the tests hold the GPU kernels to; the API is vkloco/track/tracker.hpp.
 target_include_directories(vkloco_track_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine)
