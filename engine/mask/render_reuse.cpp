@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
+#include <utility>
 
 #include "vkloco/error.hpp"
 
@@ -20,10 +22,10 @@ namespace {
 //    the two poses: at most |d3 pi| m + 2 |d2 pi| theta for a 3-D motion m of the cell and
 //    a rotation theta between the poses. With the pinhole's |d2 pi| ~ 2 J / z and
 //    |d3 pi| ~ 6 J / z^2 (J the projection's px per metre at the cell, z its depth), the
-//    remainder is about h^2 J (3 m / z^2 + 2 theta / z): for 2 cm cells at 0.4 m with
-//    8 px of motion (13 mm) and a turn of 0.1 rad 0.19 px, at the sensor's 0.25 m
-//    0.5 px, from 1 m on below 0.05 px. interpolation_px() adds this estimate, from the
-//    frame's own m, theta, z and J, to the corners' largest motion.
+//    remainder is about h^2 J (3 m / z^2 + 2 theta / z): for 4 cm cells, 0.05 px after a
+//    correction of 2 px at 0.6 m (5 mm, 0.01 rad), 0.7 px after the margin's 8 px at 0.4 m
+//    (13 mm, 0.1 rad). interpolation_px() adds this estimate, from the frame's own m,
+//    theta and z and J at the nearest corner, to the corners' largest motion.
 // 2. Pixel centres. Silhouettes are sampled at pixel centres. A final silhouette pixel x
 //    lies within d of a point y of the drawn silhouette; where that silhouette is locally
 //    a half-plane at the scale of a pixel, some drawn pixel centre lies within d + the
@@ -71,45 +73,56 @@ std::uint32_t RenderReuse::add_model(std::span<const Eigen::Vector3f> positions_
                 std::to_string(positions_m.size()) + " positions and " + std::to_string(triangle_indices.size()) +
                 " indices");
   }
+  for (std::uint32_t i : triangle_indices) {
+    if (i >= positions_m.size()) {
+      throw Error("render reuse: index " + std::to_string(i) + " out of range (" + std::to_string(positions_m.size()) +
+                  " positions)");
+    }
+  }
+  // Meshes repeat a position for each normal or texture coordinate it has; each is
+  // projected once.
   Surface surface;
-  surface.points_o.reserve(positions_m.size());
-  for (const Eigen::Vector3f& p : positions_m) surface.points_o.push_back(p.cast<double>());
+  std::vector<std::uint32_t> point_of(positions_m.size());
+  {
+    std::map<std::array<float, 3>, std::uint32_t> seen;
+    for (std::size_t i = 0; i < positions_m.size(); ++i) {
+      const Eigen::Vector3f& p = positions_m[i];
+      const auto [at, added] = seen.try_emplace({p.x(), p.y(), p.z()}, std::uint32_t(surface.points_o.size()));
+      if (added) surface.points_o.push_back(p.cast<double>());
+      point_of[i] = at->second;
+    }
+  }
+  // Cells longer than max_cell_m are halved across their longest side until none is; a
+  // side's midpoint is shared by the cells on both sides of it, so that a long thin
+  // triangle costs a row of cells, not a grid.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoints;
+  const auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
+    const auto [at, added] = midpoints.try_emplace({std::min(a, b), std::max(a, b)}, std::uint32_t(surface.points_o.size()));
+    if (added) surface.points_o.push_back(0.5 * (surface.points_o[a] + surface.points_o[b]));
+    return at->second;
+  };
+  std::vector<std::array<std::uint32_t, 3>> pending;
   for (std::size_t t = 0; t < triangle_indices.size(); t += 3) {
-    const std::array<std::uint32_t, 3> corner{triangle_indices[t], triangle_indices[t + 1], triangle_indices[t + 2]};
-    for (std::uint32_t i : corner) {
-      if (i >= positions_m.size()) {
-        throw Error("render reuse: index " + std::to_string(i) + " out of range (" + std::to_string(positions_m.size()) +
-                    " positions)");
+    pending.push_back({point_of[triangle_indices[t]], point_of[triangle_indices[t + 1]], point_of[triangle_indices[t + 2]]});
+    while (!pending.empty()) {
+      const std::array<std::uint32_t, 3> cell = pending.back();
+      pending.pop_back();
+      int longest = 0;
+      double longest_m = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const double side_m = (surface.points_o[cell[std::size_t(k)]] - surface.points_o[cell[std::size_t((k + 1) % 3)]]).norm();
+        if (side_m > longest_m) longest = k, longest_m = side_m;
       }
-    }
-    const Eigen::Vector3d a = surface.points_o[corner[0]], b = surface.points_o[corner[1]], c = surface.points_o[corner[2]];
-    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    // A triangle longer than a cell becomes a grid of n x n similar ones: (i, j) is
-    // a + (i / n)(b - a) + (j / n)(c - a), its three corners the triangle's own points.
-    const int n = std::max(1, int(std::ceil(longest / options_.max_cell_m)));
-    surface.cell_m = std::max(surface.cell_m, longest / n);
-    if (n == 1) {
-      surface.cells.push_back(corner);
-      continue;
-    }
-    std::vector<std::uint32_t> grid(std::size_t((n + 1) * (n + 2) / 2));
-    const auto at = [&](int i, int j) -> std::uint32_t& { return grid[std::size_t(j * (n + 1) - j * (j - 1) / 2 + i)]; };
-    for (int j = 0; j <= n; ++j) {
-      for (int i = 0; i + j <= n; ++i) {
-        if (i == 0 && j == 0) at(i, j) = corner[0];
-        else if (i == n) at(i, j) = corner[1];
-        else if (j == n) at(i, j) = corner[2];
-        else {
-          at(i, j) = std::uint32_t(surface.points_o.size());
-          surface.points_o.push_back(a + (double(i) / n) * (b - a) + (double(j) / n) * (c - a));
-        }
+      if (longest_m <= options_.max_cell_m) {
+        surface.cells.push_back(cell);
+        surface.cell_m = std::max(surface.cell_m, longest_m);
+        continue;
       }
-    }
-    for (int j = 0; j < n; ++j) {
-      for (int i = 0; i + j < n; ++i) {
-        surface.cells.push_back({at(i, j), at(i + 1, j), at(i, j + 1)});
-        if (i + j + 1 < n) surface.cells.push_back({at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
-      }
+      const std::uint32_t a = cell[std::size_t(longest)], b = cell[std::size_t((longest + 1) % 3)],
+                          c = cell[std::size_t((longest + 2) % 3)];
+      const std::uint32_t m = midpoint(a, b);
+      pending.push_back({a, m, c});
+      pending.push_back({m, b, c});
     }
   }
   surfaces_.push_back(std::move(surface));
@@ -124,7 +137,6 @@ ObjectDisplacement RenderReuse::displacement(std::uint32_t model, const std::opt
   struct Projected {
     Eigen::Vector3d p_c;
     std::optional<Eigen::Vector2d> uv;
-    double px_per_m = 0.0;  // |d(u, v) / d(p_c)|, at the rendered pose only
   };
   const std::size_t points = surface.points_o.size();
   std::vector<Projected> at_final(points), at_rendered(rendered_c_T_o ? points : 0);
@@ -135,10 +147,7 @@ ObjectDisplacement RenderReuse::displacement(std::uint32_t model, const std::opt
     if (!rendered_c_T_o) continue;
     Projected& r = at_rendered[i];
     r.p_c = *rendered_c_T_o * surface.points_o[i];
-    if (const auto projected = camera_.project_with_jacobian(r.p_c)) {
-      r.uv = projected->uv_px;
-      r.px_per_m = projected->d_uv.norm();
-    }
+    r.uv = camera_.project(r.p_c);
   }
   const auto in_range = [&](const Projected& p) { return p.p_c.z() > options_.near_m && p.p_c.z() < options_.far_m; };
   // Pixel centres are at integers: the image covers [-0.5, size - 0.5).
@@ -147,7 +156,8 @@ ObjectDisplacement RenderReuse::displacement(std::uint32_t model, const std::opt
   };
 
   ObjectDisplacement out{.drawn = true, .max_corner_px = 0.0};
-  double motion_m = 0.0, z_min_m = options_.far_m, px_per_m = 0.0;
+  double motion_m = 0.0, z_min_m = options_.far_m;
+  std::optional<std::uint32_t> nearest;  // the rendered corner nearest the camera
   bool any_shown = false;
   for (const std::array<std::uint32_t, 3>& cell : surface.cells) {
     const Projected* f[3] = {&at_final[cell[0]], &at_final[cell[1]], &at_final[cell[2]]};
@@ -157,7 +167,7 @@ ObjectDisplacement RenderReuse::displacement(std::uint32_t model, const std::opt
     const bool all_far = std::all_of(f, f + 3, [&](const Projected* p) { return p->p_c.z() >= options_.far_m; });
     if (all_near || all_far) continue;
     const int projected = int(std::count_if(f, f + 3, [](const Projected* p) { return p->uv.has_value(); }));
-    // All corners beyond the metric radius: a 2 cm cell cannot reach back inside it but
+    // All corners beyond the metric radius: a 4 cm cell cannot reach back inside it but
     // by a sliver far below a pixel.
     if (projected == 0) continue;
     if (projected == 3) {
@@ -186,13 +196,16 @@ ObjectDisplacement RenderReuse::displacement(std::uint32_t model, const std::opt
       out.max_corner_px = std::max(out.max_corner_px, (*f[k]->uv - *r.uv).norm());
       motion_m = std::max(motion_m, (f[k]->p_c - r.p_c).norm());
       z_min_m = std::min({z_min_m, r.p_c.z(), f[k]->p_c.z()});
-      px_per_m = std::max(px_per_m, r.px_per_m);
+      if (!nearest || r.p_c.z() < at_rendered[*nearest].p_c.z()) nearest = cell[std::size_t(k)];
     }
   }
   if (!out.drawn) out.max_corner_px = std::numeric_limits<double>::infinity();
   if (out.drawn && any_shown && out.max_corner_px > 0.0) {
     const Eigen::Isometry3d delta = final_c_T_o * rendered_c_T_o->inverse();
     const double rotation_rad = Eigen::AngleAxisd(delta.linear()).angle();
+    // The projection's scale (px per metre) where it is largest, nearest the camera.
+    const auto projected = camera_.project_with_jacobian(at_rendered[*nearest].p_c);
+    const double px_per_m = projected ? projected->d_uv.norm() : 0.0;
     out.interpolation_px =
         interpolation_px(surface.cell_m, px_per_m, motion_m, rotation_rad, std::max(z_min_m, options_.near_m));
   }

@@ -173,7 +173,9 @@ TEST_F(MaskReuse, TheBoundIsTightWhereTheSilhouetteMovesAsFarAsTheSurface) {
   const test::Shape box = test::make_box({0.2f, 0.1f, 0.15f}, 4);
   render::DepthRenderer renderer = render::DepthRenderer::create(context(), camera, rays, kRange);
   renderer.add_mesh(box.positions, box.indices);
-  mask::RenderReuse reuse = mask::RenderReuse::create(camera, {.margin_px = kMarginPx});
+  // Cells of 1 cm keep the estimate for their insides below the 0.03 px that would round
+  // the corners' 3.97 px up by themselves.
+  mask::RenderReuse reuse = mask::RenderReuse::create(camera, {.margin_px = kMarginPx, .max_cell_m = 0.01});
   const std::uint32_t model = reuse.add_model(box.positions, box.indices);
   Eigen::Isometry3d rendered = Eigen::Isometry3d::Identity();
   rendered.translation() = Eigen::Vector3d(0.03 * std::sin(23.4), 0.02 * std::cos(12.6), 0.8);
@@ -185,6 +187,8 @@ TEST_F(MaskReuse, TheBoundIsTightWhereTheSilhouetteMovesAsFarAsTheSurface) {
   const mask::ReuseDecision decision = reuse.decide(objects);
   ASSERT_TRUE(decision.reuse);
   const int corners_px = int(std::ceil(decision.objects[0].max_corner_px));
+  EXPECT_EQ(corners_px, int(std::ceil(decision.objects[0].max_corner_px + decision.objects[0].interpolation_px)))
+      << decision.objects[0].max_corner_px << " + " << decision.objects[0].interpolation_px << " px";
   EXPECT_EQ(decision.extra_px, corners_px + 1) << decision.objects[0].max_corner_px << " px at the corners";
   const std::vector<render::MeshInstance> rendered_box{{.mesh = 0, .c_T_o = rendered, .object_id = 1}};
   const std::vector<render::MeshInstance> final_box{{.mesh = 0, .c_T_o = final_c_T_o, .object_id = 1}};

@@ -31,10 +31,13 @@ struct RenderReuseOptions {
   // sensor_max_m): parts outside it are not in the ids.
   double near_m = 0.25;
   double far_m = 2.88;
-  // The surface is tiled into triangles no longer than this, whose corners are projected:
-  // 2 cm keeps a cell's inside within 0.2 px of its corners' motion from 0.4 m on, 0.05 px
-  // from 1 m (render_reuse.cpp).
-  double max_cell_m = 0.02;
+  // The surface is cut into triangles no longer than this, whose corners are projected.
+  // The bound adds an estimate for their insides that grows with their size squared
+  // (render_reuse.cpp): with 4 cm, 0.05 px for a correction of 2 px at 0.6 m, 0.7 px for
+  // the margin's 8 px at 0.4 m. The bobbin, 10260 points and 20444 triangles up to 11.5 cm
+  // as the tracker draws it, becomes 16562 points and 33048 cells, projected in about
+  // 1 ms per frame on this machine's CPU (2 cm: 105232 cells, 3 ms).
+  double max_cell_m = 0.04;
 };
 
 // One object of the id render: its model (RenderReuse::add_model) and its poses.
