@@ -26,3 +26,10 @@ target_link_libraries(vkloco-bench-slam-relocalization PRIVATE vkloco_slam openc
 add_executable(vkloco-bench-mask mask_benchmark.cpp)
 target_link_libraries(vkloco-bench-mask PRIVATE vkloco_mask vkloco_camera vkloco_gpu benchmark::benchmark vkloco_warnings)
 target_compile_definitions(vkloco-bench-mask PRIVATE VKLOCO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+# The mask at the tracked objects' final poses from the tracker's own id render against a
+# second render, and how often the first applies while the bobbin is rolled.
+add_executable(vkloco-bench-mask-reuse mask_reuse_benchmark.cpp)
+target_link_libraries(vkloco-bench-mask-reuse PRIVATE vkloco_track vkloco_sensor vkloco_mask vkloco_render vkloco_camera
+                                                      vkloco_gpu benchmark::benchmark vkloco_warnings)
+target_compile_definitions(vkloco-bench-mask-reuse PRIVATE VKLOCO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
