@@ -85,16 +85,22 @@ void check_calibration(const Calibration& calibration) {
     checked_rigid_transform(calibration.color_T_depth->linear(),
                             calibration.color_T_depth->translation(), "color_T_depth");
   }
+  if (calibration.imu_T_depth) {
+    checked_rigid_transform(calibration.imu_T_depth->linear(), calibration.imu_T_depth->translation(),
+                            "imu_T_depth");
+  }
 }
 
 Calibration read_document(const JsonField& root) {
-  root.require_known_members({"depth_scale", "depth", "color", "color_T_depth"});
+  root.require_known_members({"depth_scale", "depth", "color", "color_T_depth", "imu_T_depth"});
   Calibration calibration;
   calibration.depth_scale = root.member("depth_scale").number();
   calibration.depth = read_intrinsics(root.member("depth"));
   if (const auto color = root.optional_member("color")) calibration.color = read_intrinsics(*color);
   if (const auto transform = root.optional_member("color_T_depth"))
     calibration.color_T_depth = read_rigid_transform(*transform);
+  if (const auto transform = root.optional_member("imu_T_depth"))
+    calibration.imu_T_depth = read_rigid_transform(*transform);
   check_calibration(calibration);
   return calibration;
 }
@@ -120,18 +126,20 @@ ordered_json intrinsics_json(const Intrinsics& intrinsics) {
   return json;
 }
 
+ordered_json rigid_transform_json(const Eigen::Isometry3d& transform) {
+  const Eigen::Matrix4d& matrix = transform.matrix();
+  ordered_json rows = ordered_json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({matrix(r, 0), matrix(r, 1), matrix(r, 2), matrix(r, 3)});
+  return rows;
+}
+
 ordered_json calibration_json(const Calibration& calibration) {
   ordered_json json;
   json["depth_scale"] = calibration.depth_scale;
   json["depth"] = intrinsics_json(calibration.depth);
   if (calibration.color) json["color"] = intrinsics_json(*calibration.color);
-  if (calibration.color_T_depth) {
-    const Eigen::Matrix4d& matrix = calibration.color_T_depth->matrix();
-    ordered_json rows = ordered_json::array();
-    for (int r = 0; r < 4; ++r)
-      rows.push_back({matrix(r, 0), matrix(r, 1), matrix(r, 2), matrix(r, 3)});
-    json["color_T_depth"] = rows;
-  }
+  if (calibration.color_T_depth) json["color_T_depth"] = rigid_transform_json(*calibration.color_T_depth);
+  if (calibration.imu_T_depth) json["imu_T_depth"] = rigid_transform_json(*calibration.imu_T_depth);
   return json;
 }
 

@@ -66,6 +66,48 @@ TEST_F(CalibrationFile, WriteThenReadGivesTheSameCalibration) {
             1);
 }
 
+TEST_F(CalibrationFile, ImuPoseRoundTripsWithOrWithoutColour) {
+  Calibration written = depth_and_color();
+  Eigen::Isometry3d imu_T_depth = Eigen::Isometry3d::Identity();
+  imu_T_depth.linear() = Eigen::AngleAxisd(2.03, Eigen::Vector3d(-0.58, 0.61, -0.54).normalized()).toRotationMatrix();
+  imu_T_depth.translation() = Eigen::Vector3d(-0.0511, 0.0035, 0.0014);
+  written.imu_T_depth = imu_T_depth;
+  const std::filesystem::path path = folder_ / "calibration.json";
+  write_calibration(written, path);
+  Calibration read = read_calibration(path);
+  ASSERT_TRUE(read.imu_T_depth);
+  EXPECT_EQ(read.imu_T_depth->matrix(), imu_T_depth.matrix());
+  EXPECT_EQ(read.color_T_depth->matrix(), written.color_T_depth->matrix());
+  // An IMU needs no colour camera.
+  written.color.reset();
+  written.color_T_depth.reset();
+  write_calibration(written, path);
+  read = read_calibration(path);
+  EXPECT_FALSE(read.color);
+  ASSERT_TRUE(read.imu_T_depth);
+  EXPECT_EQ(read.imu_T_depth->matrix(), imu_T_depth.matrix());
+  // Without one, the file has none.
+  written.imu_T_depth.reset();
+  write_calibration(written, path);
+  EXPECT_FALSE(read_calibration(path).imu_T_depth);
+}
+
+TEST_F(CalibrationFile, WriteRejectsAMirroredImuFrame) {
+  Calibration calibration;
+  calibration.depth = test::vga_pinhole();
+  Eigen::Isometry3d mirrored = Eigen::Isometry3d::Identity();
+  mirrored.linear().diagonal() = Eigen::Vector3d(1, -1, 1);
+  calibration.imu_T_depth = mirrored;
+  try {
+    write_calibration(calibration, folder_ / "calibration.json");
+    FAIL() << "no error";
+  } catch (const Error& error) {
+    EXPECT_THAT(error.what(), HasSubstr("calibration.json: imu_T_depth must have an orthonormal rotation R with "
+                                        "det R = +1"));
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(folder_));
+}
+
 TEST_F(CalibrationFile, WriteReplacesAnExistingFile) {
   const std::filesystem::path path = folder_ / "calibration.json";
   write_calibration(depth_and_color(), path);
@@ -208,7 +250,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "cx, cy, k, p, cod, metric_radius"},
         BadFile{"unknown_top_level_field.json",
                 "notes is not a known field; expected only: depth_scale, depth, color, "
-                "color_T_depth"},
+                "color_T_depth, imu_T_depth"},
         BadFile{"width_not_integer.json", "depth.width must be an integer, got 512.5"},
         BadFile{"duplicate_field.json", "depth.fx appears twice"},
         BadFile{"depth_scale_zero.json", "depth_scale must be > 0, got 0"},
@@ -223,7 +265,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"color_T_depth_not_a_rotation.json",
                 "color_T_depth must have an orthonormal rotation R with det R = +1"},
         BadFile{"color_T_depth_three_rows.json", "color_T_depth must have 4 rows, got 3"},
-        BadFile{"color_T_depth_without_color.json", "color_T_depth is given but color is not"}),
+        BadFile{"color_T_depth_without_color.json", "color_T_depth is given but color is not"},
+        // A mirrored IMU frame (one axis's sign wrong) is not a rigid transform.
+        BadFile{"imu_T_depth_not_a_rotation.json",
+                "imu_T_depth must have an orthonormal rotation R with det R = +1 (|R^T R - I| <= "
+                "1e-05), got |R^T R - I| = 0 and det R = -1"},
+        BadFile{"imu_T_depth_bad_last_row.json", "imu_T_depth[3] must be [0, 0, 0, 1], got [0,0,0.5,1]"}),
     [](const auto& bad) {
       const std::string file = bad.param.file;
       return file.substr(0, file.size() - 5);

@@ -1,7 +1,8 @@
 #pragma once
 // A depth camera's calibration (plus an optional colour camera and the rigid transform
-// between them): our calibration.json (DESIGN.md, "Data formats") and the import of the
-// Azure Kinect's own calibration JSON, as k4arecorder stores it in its MKV files.
+// between them, and the optional pose of an IMU): our calibration.json (DESIGN.md, "Data
+// formats") and the import of the Azure Kinect's own calibration JSON, as k4arecorder
+// stores it in its MKV files.
 
 #include <filesystem>
 #include <optional>
@@ -18,6 +19,8 @@ struct Calibration {
   Intrinsics depth;
   std::optional<Intrinsics> color;
   std::optional<Eigen::Isometry3d> color_T_depth;  // depth-camera points into colour, metres
+  // Depth-camera points into the frame of imu.txt's samples (io/imu.hpp), metres.
+  std::optional<Eigen::Isometry3d> imu_T_depth;
 };
 
 // Reads calibration.json. Throws vkloco::Error naming the file, the JSON path of the
