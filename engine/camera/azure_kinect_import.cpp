@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "json_fields.hpp"
+#include "number_text.hpp"
 #include "rigid_transform.hpp"
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/error.hpp"
@@ -163,14 +165,74 @@ Intrinsics intrinsics_in_mode(const FactoryCamera& camera, const ModeGeometry& m
   return intrinsics;
 }
 
+// Factory files store the IMU's rotations to four decimals (|R^T R - I| about 2e-4), far
+// more coarsely than the cameras'.
+constexpr double kImuRotationTolerance = 1e-3;
+// The gyroscope and the accelerometer are one LSM6DSM package (the hardware
+// specification's "LSM6DSMUS"), and factory files give both the same axes; imu.txt has one
+// IMU frame, so a gyroscope turned further from the accelerometer than this is refused.
+constexpr double kGyroAxesToleranceRad = 1e-3;
+
+std::optional<JsonField> find_inertial_sensor(const JsonField& sensors, std::string_view type) {
+  for (const JsonField& sensor : sensors.elements())
+    if (sensor.member("SensorType").string() == type) return sensor;
+  return std::nullopt;
+}
+
+// An IMU's Rt as the file stores it, its rotation checked to kImuRotationTolerance.
+Eigen::Affine3d read_imu_rt(const JsonField& rt) {
+  const std::vector<double> r = rt.member("Rotation").numbers(9);
+  const std::vector<double> t = rt.member("Translation").numbers(3);  // metres
+  Eigen::Affine3d transform = Eigen::Affine3d::Identity();
+  transform.linear() << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
+  transform.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+  checked_rigid_transform(transform.linear(), transform.translation(), rt.path(), kImuRotationTolerance);
+  return transform;
+}
+
+// The accelerometer's Rt (reference-frame points into the IMU frame), if the file has an
+// IMU. The gyroscope's translation does not matter: angular velocity is the same all over a
+// rigid body.
+std::optional<Eigen::Affine3d> read_imu_T_reference(const JsonField& information) {
+  const std::optional<JsonField> sensors = information.optional_member("InertialSensors");
+  if (!sensors) return std::nullopt;
+  const std::optional<JsonField> accelerometer =
+      find_inertial_sensor(*sensors, "CALIBRATION_InertialSensorType_Accelerometer");
+  if (!accelerometer) {
+    throw Error(sensors->path() +
+                " has no sensor with SensorType \"CALIBRATION_InertialSensorType_Accelerometer\"");
+  }
+  const Eigen::Affine3d imu_T_reference = read_imu_rt(accelerometer->member("Rt"));
+  if (const auto gyroscope = find_inertial_sensor(*sensors, "CALIBRATION_InertialSensorType_Gyro")) {
+    const JsonField rt = gyroscope->member("Rt");
+    const Eigen::Matrix3d gyro_R_imu =
+        nearest_rotation(read_imu_rt(rt).linear()) * nearest_rotation(imu_T_reference.linear()).transpose();
+    const double angle_rad = Eigen::AngleAxisd(gyro_R_imu).angle();
+    if (angle_rad > kGyroAxesToleranceRad) {
+      throw Error(rt.path() + ".Rotation must be the accelerometer's (one IMU frame), got one " +
+                  number_text(angle_rad * 180.0 / std::numbers::pi) + " deg from it");
+    }
+  }
+  return imu_T_reference;
+}
+
 Calibration read_factory_calibration(const JsonField& root, DepthMode depth_mode,
                                      std::optional<ColorResolution> color_resolution) {
-  const JsonField cameras = root.member("CalibrationInformation").member("Cameras");
+  const JsonField information = root.member("CalibrationInformation");
+  const JsonField cameras = information.member("Cameras");
   const FactoryCamera depth =
       find_camera(cameras, "CALIBRATION_CameraLocationD0", "CALIBRATION_CameraPurposeDepth");
   Calibration calibration;
   calibration.depth_scale = 0.001;  // the Azure Kinect's depth is in millimetres
   calibration.depth = intrinsics_in_mode(depth, geometry_of(depth_mode), to_string(depth_mode));
+  // Every Rt, the IMU's too, maps points of the device's reference frame into its sensor.
+  // Composed as stored, then made a rotation once, so that the result does not depend on
+  // the reference frame.
+  if (const auto imu_T_reference = read_imu_T_reference(information)) {
+    const Eigen::Affine3d imu_T_depth = *imu_T_reference * depth.camera_T_reference.inverse();
+    calibration.imu_T_depth = checked_rigid_transform(nearest_rotation(imu_T_depth.linear()),
+                                                      imu_T_depth.translation(), "the IMU's Rt");
+  }
   if (!color_resolution) return calibration;
 
   const FactoryCamera color = find_camera(cameras, "CALIBRATION_CameraLocationPV0",

@@ -13,9 +13,14 @@ namespace vkloco::camera {
 inline constexpr double kRotationTolerance = 1e-5;
 
 // The transform (rotation, translation); throws vkloco::Error naming `name` when the
-// rotation is not orthonormal with determinant +1.
+// rotation is not orthonormal with determinant +1 to within `tolerance`.
 Eigen::Isometry3d checked_rigid_transform(const Eigen::Matrix3d& rotation,
                                           const Eigen::Vector3d& translation,
-                                          std::string_view name);
+                                          std::string_view name,
+                                          double tolerance = kRotationTolerance);
+
+// The rotation nearest to `matrix` (its orthogonal polar factor), for one stored more
+// coarsely than kRotationTolerance: a rotation when det matrix > 0.
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& matrix);
 
 }  // namespace vkloco::camera

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -156,7 +157,38 @@ TEST(AzureKinectImport, ComposesTheExtrinsicsThroughTheReferenceFrame) {
       ColorResolution::res_720p);
   ASSERT_TRUE(rotated.color_T_depth && reference.color_T_depth);
   EXPECT_LE((rotated.color_T_depth->matrix() - reference.color_T_depth->matrix()).norm(), 1e-9);
+  ASSERT_TRUE(rotated.imu_T_depth && reference.imu_T_depth);
+  EXPECT_LE((rotated.imu_T_depth->matrix() - reference.imu_T_depth->matrix()).norm(), 1e-9);
 }
+
+// The SDK test unit's accelerometer Rt (azure_kinect_sdk_test_unit.json, to four decimals):
+// x back, y left, z down along the depth camera's y, which is tilted about 6 deg from it
+// (the depth camera looks 6 deg down in the housing), and the IMU 51 mm behind the depth
+// camera.
+TEST(AzureKinectImport, ImuFrameIsTheAccelerometersMadeARotation) {
+  const Calibration calibration = import_sdk_unit(DepthMode::wfov_2x2_binned);
+  ASSERT_TRUE(calibration.imu_T_depth);
+  const Eigen::Isometry3d& imu_T_depth = *calibration.imu_T_depth;
+  EXPECT_LE((imu_T_depth.translation() - Eigen::Vector3d(-0.0511, 0.0035, 0.0014)).norm(), 1e-9);
+  Eigen::Matrix3d file_rotation;
+  file_rotation << 0.0018, 0.1098, -0.9940, -0.9999, -0.0016, -0.0020, -0.0018, 0.9940, 0.1098;
+  const Eigen::Matrix3d& rotation = imu_T_depth.linear();
+  EXPECT_LE((rotation - file_rotation).cwiseAbs().maxCoeff(), 2e-4);
+  EXPECT_LE((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(rotation.determinant(), 1.0, 1e-12);
+  const double tilt_deg = std::acos(rotation(2, 1)) * 180.0 / M_PI;  // IMU z against the depth camera's y
+  EXPECT_NEAR(tilt_deg, 6.3, 0.2);
+  const Eigen::Vector3d imu_in_depth = imu_T_depth.inverse().translation();
+  EXPECT_NEAR(imu_in_depth.z(), -0.051, 0.001);
+  EXPECT_LT(imu_in_depth.head<2>().norm(), 0.006);
+  // A calibration.json takes it as it is.
+  const std::filesystem::path path = std::filesystem::path(testing::TempDir()) / "vkloco_imported_imu.json";
+  write_calibration(calibration, path);
+  ASSERT_TRUE(read_calibration(path).imu_T_depth);
+  EXPECT_EQ(read_calibration(path).imu_T_depth->matrix(), imu_T_depth.matrix());
+  std::filesystem::remove(path);
+}
+
 
 TEST(AzureKinectImport, DepthOnlyNeedsNoColourCamera) {
   const std::filesystem::path path = calibration_file("azure_kinect_depth_camera_only.json");
@@ -181,6 +213,12 @@ std::string import_error(const std::string& file) {
     return error.what();
   }
   return "no error";
+}
+
+TEST(AzureKinectImport, GyroscopeTurnedFromTheAccelerometerIsAnError) {
+  EXPECT_THAT(import_error("azure_gyro_axes_not_the_accelerometers.json"),
+              HasSubstr("azure_gyro_axes_not_the_accelerometers.json: CalibrationInformation.InertialSensors[0]"
+                        ".Rt.Rotation must be the accelerometer's (one IMU frame), got one 2"));
 }
 
 TEST(AzureKinectImport, ErrorsNameTheFileAndTheField) {

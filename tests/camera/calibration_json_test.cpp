@@ -207,6 +207,8 @@ TEST(Calibration, DefaultAssetIsTheSdkTestUnitImportedForWfovBinnedAnd720p) {
   EXPECT_EQ(asset.color, imported.color);
   ASSERT_TRUE(asset.color_T_depth && imported.color_T_depth);
   EXPECT_EQ(asset.color_T_depth->matrix(), imported.color_T_depth->matrix());
+  ASSERT_TRUE(asset.imu_T_depth && imported.imu_T_depth);
+  EXPECT_EQ(asset.imu_T_depth->matrix(), imported.imu_T_depth->matrix());
 }
 
 std::string read_error(const std::filesystem::path& path) {

@@ -50,8 +50,10 @@ ColorResolution parse_color_resolution(std::string_view name);
 // Imports an Azure Kinect calibration JSON (CalibrationInformation with cameras D0 and,
 // when `color_resolution` is given, PV0) for one depth mode and colour resolution, as the
 // SDK's mode-specific calibration does: fx = fx_norm * binned width,
-// cx = cx_norm * binned width - crop x - 0.5 (same for y). depth_scale is 0.001.
-// Throws vkloco::Error naming the file and the field.
+// cx = cx_norm * binned width - crop x - 0.5 (same for y). depth_scale is 0.001. When the
+// file has InertialSensors, imu_T_depth is the accelerometer's extrinsic (the gyroscope,
+// in the same LSM6DSM package, must share its axes). Throws vkloco::Error naming the file
+// and the field.
 Calibration import_azure_kinect_calibration(
     const std::filesystem::path& path, DepthMode depth_mode,
     std::optional<ColorResolution> color_resolution = std::nullopt);
