@@ -65,6 +65,7 @@ Sequence read_sequence(const fs::path& folder, const SequenceReadOptions& option
     sequence.groundtruth = read_tum_trajectory(folder / "groundtruth.txt");
   }
   if (fs::exists(folder / "objects.txt", error)) sequence.objects = read_object_poses(folder / "objects.txt");
+  if (fs::exists(folder / "imu.txt", error)) sequence.imu = read_imu_samples(folder / "imu.txt");
   return sequence;
 }
 

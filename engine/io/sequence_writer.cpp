@@ -13,7 +13,8 @@ namespace fs = std::filesystem;
 // What a sequence folder consists of: the only entries that overwriting removes.
 const std::vector<std::string>& sequence_entries() {
   static const std::vector<std::string> entries{"calibration.json", "depth.txt", "rgb.txt",
-                                                "groundtruth.txt", "objects.txt", "depth", "rgb"};
+                                                "groundtruth.txt", "objects.txt", "imu.txt", "depth",
+                                                "rgb"};
   return entries;
 }
 
@@ -104,6 +105,8 @@ void SequenceWriter::add_object(double timestamp_s, const std::string& name, con
   objects_.push_back({timestamp_s, name, c_T_o});
 }
 
+void SequenceWriter::add_imu(const ImuSample& sample) { imu_.push_back(sample); }
+
 void SequenceWriter::finish() {
   write_file("depth.txt", image_list_text(depth_, "depth maps"));
   if (!rgb_.empty()) write_file("rgb.txt", image_list_text(rgb_, "color images"));
@@ -115,6 +118,10 @@ void SequenceWriter::finish() {
   if (!objects_.empty()) {
     write_object_poses(folder_ / "objects.txt", objects_);
     bytes_written_ += fs::file_size(folder_ / "objects.txt", error);
+  }
+  if (!imu_.empty()) {
+    write_imu_samples(folder_ / "imu.txt", imu_);
+    bytes_written_ += fs::file_size(folder_ / "imu.txt", error);
   }
 }
 

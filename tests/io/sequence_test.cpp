@@ -60,6 +60,37 @@ TEST_F(SequenceFolder, WrittenSequenceReadsBack) {
   EXPECT_EQ(pairs[1].rgb, std::optional<std::size_t>(1));
 }
 
+TEST_F(SequenceFolder, ImuSamplesAndTheirFrameLoadWithTheSequence) {
+  camera::Calibration calibration = small_calibration();
+  Eigen::Isometry3d imu_T_depth = Eigen::Isometry3d::Identity();
+  imu_T_depth.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d(0.2, 1, 0).normalized()).toRotationMatrix();
+  imu_T_depth.translation() = Eigen::Vector3d(-0.0511, 0.0035, 0.0014);
+  calibration.imu_T_depth = imu_T_depth;
+  SequenceWriter writer = SequenceWriter::create(out(), calibration);
+  writer.add_depth(0.0, depth_image(1));
+  for (int k = 0; k < 8; ++k) {
+    writer.add_imu({.timestamp_s = k / 200.0, .accel_mps2 = {0.1 * k, -9.8, 0.2}, .gyro_radps = {0.0, 0.01 * k, -0.5}});
+  }
+  writer.finish();
+  const Sequence s = read_sequence(out());
+  ASSERT_EQ(s.imu.size(), 8u);
+  EXPECT_EQ(s.imu[5].timestamp_s, 0.025);
+  EXPECT_EQ(s.imu[5].accel_mps2, Eigen::Vector3d(0.5, -9.8, 0.2));
+  EXPECT_EQ(s.imu[5].gyro_radps, Eigen::Vector3d(0.0, 0.05, -0.5));
+  ASSERT_TRUE(s.calibration.imu_T_depth);
+  EXPECT_TRUE(s.calibration.imu_T_depth->isApprox(imu_T_depth, 1e-12));
+  // Overwriting with a sequence that has no IMU leaves no stale imu.txt behind.
+  write_two_frames({.overwrite = true});
+  EXPECT_FALSE(std::filesystem::exists(out() / "imu.txt"));
+  EXPECT_TRUE(read_sequence(out()).imu.empty());
+}
+
+TEST_F(SequenceFolder, ImuErrorsNameFileAndLine) {
+  write_two_frames();
+  write_text("seq/imu.txt", "0 0 0 9.81 0 0 0\n0.005 0 0 9.81 0 0 nan\n");
+  EXPECT_THAT(error_of([&] { read_sequence(out()); }), HasSubstr("imu.txt:2: field 7 must be a finite number, got 'nan'"));
+}
+
 TEST_F(SequenceFolder, DepthOnlySequenceHasNoRgb) {
   SequenceWriter writer = SequenceWriter::create(out(), small_calibration());
   writer.add_depth(0.5, depth_image(7));

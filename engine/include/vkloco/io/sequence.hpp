@@ -1,9 +1,9 @@
 #pragma once
 // RGB-D sequence folders (DESIGN.md, "Data formats"; TUM RGB-D compatible): calibration.json,
 // depth.txt and rgb.txt (`timestamp path`), depth/*.png (16-bit), rgb/*.png, and optional
-// groundtruth.txt (camera in world) and objects.txt (each object in the depth camera). A
-// folder without rgb.txt is a depth-only sequence; a plain TUM dataset, which has no
-// calibration.json, loads with the calibration given by the caller.
+// groundtruth.txt (camera in world), objects.txt (each object in the depth camera) and
+// imu.txt (io/imu.hpp). A folder without rgb.txt is a depth-only sequence; a plain TUM
+// dataset, which has no calibration.json, loads with the calibration given by the caller.
 
 #include <cstddef>
 #include <cstdint>
@@ -14,6 +14,7 @@
 
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/io/image.hpp"
+#include "vkloco/io/imu.hpp"
 #include "vkloco/io/trajectory.hpp"
 
 namespace vkloco::io {
@@ -31,6 +32,7 @@ struct Sequence {
   std::vector<ImageEntry> rgb;  // empty for a depth-only sequence
   std::vector<StampedPose> groundtruth;  // w_T_c, empty without groundtruth.txt
   std::vector<StampedObjectPose> objects;  // c_T_o, empty without objects.txt
+  std::vector<ImuSample> imu;  // in the frame of calibration.imu_T_depth, empty without imu.txt
 };
 
 struct SequenceReadOptions {
@@ -41,8 +43,8 @@ struct SequenceReadOptions {
 
 // Reads the lists and trajectories and checks that every listed image exists. Throws
 // vkloco::Error naming the file (and line) for a missing folder, depth.txt or calibration,
-// a malformed line, a listed image that does not exist, or a timestamp that does not
-// increase.
+// a malformed line (NaN included), a listed image that does not exist, or a timestamp that
+// does not increase.
 Sequence read_sequence(const std::filesystem::path& folder, const SequenceReadOptions& options = {});
 
 // The depth or colour image of entry `index`; vkloco::Error naming the file when it cannot
@@ -61,15 +63,15 @@ struct FramePair {
 std::vector<FramePair> associate_frames(const Sequence& sequence, double max_difference_s = 0.02);
 
 struct SequenceWriterOptions {
-  // Replace the sequence in a non-empty folder: its calibration.json, lists, trajectories
-  // and depth/ and rgb/ folders are removed first; other files stay. Without it a
+  // Replace the sequence in a non-empty folder: its calibration.json, lists, trajectories,
+  // imu.txt and depth/ and rgb/ folders are removed first; other files stay. Without it a
   // non-empty folder is an error.
   bool overwrite = false;
   int png_compression_level = kFastPngCompression;
 };
 
 // Writes a sequence folder frame by frame: images go to their files at once (atomically),
-// the lists and trajectories on finish(). Not thread-safe; one frame at a time.
+// the lists, trajectories and IMU samples on finish(). Not thread-safe; one frame at a time.
 class SequenceWriter {
  public:
   // Creates the folder (and depth/, rgb/) and writes calibration.json. Throws vkloco::Error
@@ -84,9 +86,11 @@ class SequenceWriter {
   void add_rgb(double timestamp_s, const ColorImage& image);
   void add_groundtruth(double timestamp_s, const Eigen::Isometry3d& w_T_c);
   void add_object(double timestamp_s, const std::string& name, const Eigen::Isometry3d& c_T_o);
+  // A sample of the IMU whose pose is the calibration's imu_T_depth.
+  void add_imu(const ImuSample& sample);
 
   // Writes depth.txt, rgb.txt (when colour was added), groundtruth.txt and objects.txt
-  // (when poses were added), each atomically.
+  // (when poses were added) and imu.txt (when samples were added), each atomically.
   void finish();
 
   const std::filesystem::path& folder() const { return folder_; }
@@ -105,6 +109,7 @@ class SequenceWriter {
   std::vector<ImageEntry> rgb_;
   std::vector<StampedPose> groundtruth_;
   std::vector<StampedObjectPose> objects_;
+  std::vector<ImuSample> imu_;
   std::uintmax_t bytes_written_ = 0;
 };
 
