@@ -24,21 +24,27 @@ Eigen::Isometry3d yawed(const Eigen::Vector3d& position_w, double yaw_rad) {
 }
 
 RolledPose rolled_pose(const RollingPath& path, double t_s) {
-  // Midpoint steps of 1/300 s: far below a frame, and a pure function of t.
+  // Midpoint steps of 1/300 s, far below a frame, on a grid fixed at t = 0; the last step
+  // ends at t. The pose is then a pure and smooth function of t, smooth enough for the
+  // IMU's derivatives (synthetic_imu.hpp). Steps of t / ceil(t / step) instead moved the
+  // whole grid with t, which across a jump of the speed (bobbin-robot's) made the position
+  // jitter by up to the jump times a step.
   constexpr double kStep = 1.0 / 300.0;
   Eigen::Vector2d p = path.start_w;
   double heading = path.start_heading_rad;
   double distance = 0.0;
-  const int steps = static_cast<int>(std::ceil(t_s / kStep));
-  const double dt = steps > 0 ? t_s / steps : 0.0;
-  for (int k = 0; k < steps; ++k) {
-    const double t = (k + 0.5) * dt;
+  const auto step = [&](double from_s, double dt) {
+    const double t = from_s + 0.5 * dt;
     const double v = path.speed_mps(t);
     const double mid_heading = heading + 0.5 * dt * path.turn_rate_radps(t);
     p += v * dt * Eigen::Vector2d(std::cos(mid_heading), std::sin(mid_heading));
     heading += dt * path.turn_rate_radps(t);
     distance += v * dt;
-  }
+  };
+  const long full_steps = t_s > 0.0 ? static_cast<long>(std::floor(t_s / kStep)) : 0;
+  for (long k = 0; k < full_steps; ++k) step(double(k) * kStep, kStep);
+  const double last_from_s = double(full_steps) * kStep;
+  if (t_s > last_from_s) step(last_from_s, t_s - last_from_s);
   RolledPose pose;
   pose.w_T_heading = yawed(Eigen::Vector3d(p.x(), p.y(), path.wheel_radius_m), heading);
   // Rolling forward (+x) turns the top forward: a positive rotation about +y.
