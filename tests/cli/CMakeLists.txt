@@ -90,6 +90,11 @@ vkloco_cli_test(SynthRayCastBlocksThroughThePinhole
                 ARGS synth --calibration ${pinhole} --scenario blocks-approach --depth-source raycast --frames 2
                      --out ${synth_out}/blocks_raycast --overwrite
                 EXPECT_RC 0 EXPECT_OUTPUT "synth blocks-approach: 2 frames .*depth by CPU ray-cast, noisy")
+# Every sequence has its IMU: 3 frames (0 .. 2/30 s) give 15 samples at 200 Hz, and
+# calibration.json places the IMU, also where the --calibration (the pinhole's) has none.
+add_test(NAME cli.SynthWritesTheImuAndItsPose
+         COMMAND sh -c "$<TARGET_FILE:vkloco> synth --calibration ${pinhole} --scenario lab-turn --frames 3 --depth-only --out ${synth_out}/imu --overwrite | grep -q '15 IMU samples at 200 Hz' && test $(grep -vc '^#' ${synth_out}/imu/imu.txt) -eq 15 && grep -q imu_T_depth ${synth_out}/imu/calibration.json && $<TARGET_FILE:vkloco> calibration show ${synth_out}/imu/calibration.json | grep -q 'IMU 51.2 mm from the depth camera'")
+set_tests_properties(cli.SynthWritesTheImuAndItsPose PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
 vkloco_cli_test(SynthNoiseFreeRayCastJson
                 ARGS --json synth --scenario bobbin-handheld --depth-source raycast --noise-free --depth-scale 0.0001
                      --depth-only --frames 1 --out ${synth_out}/bobbin_noise_free --overwrite

@@ -61,6 +61,7 @@ int show_calibration(const ShowOptions& o, const GlobalOptions& global) {
   nlohmann::json out{{"file", o.file}, {"depth_scale", c.depth_scale}, {"depth", describe(c.depth)}};
   if (c.color) out["color"] = describe(*c.color);
   if (c.color_T_depth) out["baseline_m"] = c.color_T_depth->translation().norm();
+  if (c.imu_T_depth) out["imu_offset_m"] = c.imu_T_depth->translation().norm();
   if (global.json) {
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
@@ -76,6 +77,7 @@ int show_calibration(const ShowOptions& o, const GlobalOptions& global) {
                 d["half_fov_x_deg"].get<double>());
   }
   if (c.color_T_depth) std::printf("  colour-depth baseline %.1f mm\n", 1000.0 * out["baseline_m"].get<double>());
+  if (c.imu_T_depth) std::printf("  IMU %.1f mm from the depth camera\n", 1000.0 * out["imu_offset_m"].get<double>());
   return 0;
 }
 

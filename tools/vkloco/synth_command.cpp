@@ -1,5 +1,6 @@
 // `vkloco synth`: writes a sequence folder of synthetic Azure Kinect frames with ground
-// truth for one of the scripted scenarios (engine/sensor/scenario.hpp), at 30 Hz.
+// truth for one of the scripted scenarios (engine/sensor/scenario.hpp), at 30 Hz, and the
+// samples of its IMU (engine/sensor/synthetic_imu.hpp) at 200 Hz.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include "vkloco/gpu/context.hpp"
 #include "vkloco/io/sequence.hpp"
 #include "vkloco/sensor/scenario.hpp"
+#include "vkloco/sensor/synthetic_imu.hpp"
 #include "vkloco/sensor/synthetic_kinect.hpp"
 
 namespace vkloco::cli {
@@ -58,6 +60,15 @@ sensor::DepthSource parse_depth_source(const std::string& name) {
 
 camera::Calibration read_synth_calibration(const SynthOptions& o) {
   camera::Calibration calibration = camera::read_calibration(o.calibration);
+  // The synthetic sensor is an Azure Kinect, whose IMU sits in its body: where a calibration
+  // places none (a pinhole's, TUM's), it is where the default calibration, the Azure Kinect
+  // SDK test unit's, places it.
+  if (!calibration.imu_T_depth) {
+    calibration.imu_T_depth = camera::read_calibration(VKLOCO_DEFAULT_CALIBRATION).imu_T_depth;
+    if (!calibration.imu_T_depth) {
+      throw Error(std::string(VKLOCO_DEFAULT_CALIBRATION) + ": the default calibration has no imu_T_depth");
+    }
+  }
   if (o.depth_scale) {
     if (!(std::isfinite(*o.depth_scale) && *o.depth_scale > 0.0)) {
       char got[32];
@@ -67,6 +78,10 @@ camera::Calibration read_synth_calibration(const SynthOptions& o) {
     calibration.depth_scale = *o.depth_scale;
   }
   return calibration;
+}
+
+sensor::ImuOptions imu_options(const SynthOptions& o) {
+  return {.noise = o.noise_free ? sensor::imu_noise_free() : sensor::ImuNoiseOptions{}, .seed = o.seed};
 }
 
 sensor::SensorOptions sensor_options(const SynthOptions& o) {
@@ -160,19 +175,21 @@ std::vector<sensor::ColorInstant> color_exposure(const SynthOptions& o, const se
   return exposure;
 }
 
-void print_summary(const SynthOptions& o, const GlobalOptions& global, double depth_scale, double seconds,
-                   std::uintmax_t bytes) {
+void print_summary(const SynthOptions& o, const GlobalOptions& global, double depth_scale, std::size_t imu_samples,
+                   double seconds, std::uintmax_t bytes) {
   const double fps = o.frames / seconds;
   if (global.json) {
     const nlohmann::json summary{{"scenario", o.scenario}, {"frames", o.frames},       {"out", o.out},
                                  {"seed", o.seed},         {"seconds", seconds},       {"fps", fps},
                                  {"bytes", bytes},         {"depth_source", o.depth_source},
-                                 {"noise_free", o.noise_free}, {"depth_scale", depth_scale}};
+                                 {"noise_free", o.noise_free}, {"depth_scale", depth_scale},
+                                 {"imu_samples", imu_samples}, {"imu_rate_hz", sensor::kAzureKinectImuRateHz}};
     std::printf("%s\n", summary.dump(2).c_str());
   } else {
-    std::printf("synth %s: %d frames in %.2f s (%.1f frames/s), %.1f MB in %s; depth by %s, %s\n", o.scenario.c_str(),
-                o.frames, seconds, fps, double(bytes) / 1e6, o.out.c_str(),
-                o.depth_source == "raycast" ? "CPU ray-cast" : "GPU render", o.noise_free ? "noise-free" : "noisy");
+    std::printf("synth %s: %d frames in %.2f s (%.1f frames/s), %.1f MB in %s; depth by %s, %s; %zu IMU samples at %g Hz\n",
+                o.scenario.c_str(), o.frames, seconds, fps, double(bytes) / 1e6, o.out.c_str(),
+                o.depth_source == "raycast" ? "CPU ray-cast" : "GPU render", o.noise_free ? "noise-free" : "noisy",
+                imu_samples, sensor::kAzureKinectImuRateHz);
   }
 }
 
@@ -190,6 +207,12 @@ int run_synth(const SynthOptions& o, const GlobalOptions& global) {
     handles.push_back(kinect.add_model(model.model, model.original));
   }
   io::SequenceWriter writer = io::SequenceWriter::create(o.out, calibration, {.overwrite = o.overwrite});
+  // Beside the frames: a rolled bobbin's pose is integrated from t = 0 at every call, so a
+  // minute of robot-route takes the IMU about 10 s.
+  std::future<std::vector<io::ImuSample>> imu = std::async(std::launch::async, [&] {
+    return sensor::synthesize_imu([&scenario](double t) { return scenario.poses_at(t).w_T_c; },
+                                  *calibration.imu_T_depth, (o.frames - 1) / kFrameRateHz, imu_options(o));
+  });
 
   const Progress progress("synth", o.frames);
   const auto start = std::chrono::steady_clock::now();
@@ -214,8 +237,10 @@ int run_synth(const SynthOptions& o, const GlobalOptions& global) {
   }
   writing.get();
   progress.frame_done(o.frames, elapsed_s());
+  const std::vector<io::ImuSample> imu_samples = imu.get();
+  for (const io::ImuSample& sample : imu_samples) writer.add_imu(sample);
   writer.finish();
-  print_summary(o, global, calibration.depth_scale, elapsed_s(), writer.bytes_written());
+  print_summary(o, global, calibration.depth_scale, imu_samples.size(), elapsed_s(), writer.bytes_written());
   return 0;
 }
 
@@ -223,15 +248,19 @@ int run_synth(const SynthOptions& o, const GlobalOptions& global) {
 
 void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   CLI::App* cmd = app.add_subcommand(
-      "synth", "Write a synthetic Azure Kinect sequence folder (depth, RGB, ground truth) for a scripted scenario");
+      "synth",
+      "Write a synthetic Azure Kinect sequence folder (depth, RGB, ground truth, IMU) for a scripted scenario");
   auto o = std::make_shared<SynthOptions>();
   std::string names;
   for (const std::string& n : sensor::scenario_names()) names += (names.empty() ? "" : ", ") + n;
   cmd->add_option("--scenario", o->scenario, "scene and motion: " + names)->required();
   cmd->add_option("--frames", o->frames, "number of frames at 30 Hz (>= 1)")->required();
   cmd->add_option("--out", o->out, "sequence folder to write")->required();
-  cmd->add_option("--seed", o->seed, "noise seed: the same seed gives the same files")->capture_default_str();
-  cmd->add_option("--calibration", o->calibration, "calibration.json of the depth (and colour) camera")
+  cmd->add_option("--seed", o->seed, "noise seed (depth, colour and IMU): the same seed gives the same files")
+      ->capture_default_str();
+  cmd->add_option("--calibration", o->calibration,
+                  "calibration.json of the depth (and colour) camera; without an imu_T_depth, the IMU is placed as "
+                  "in the default")
       ->capture_default_str();
   cmd->add_option("--models", o->models, "folder of the scenarios' models")->capture_default_str();
   CLI::Option* noise = cmd->add_option("--noise-at-1m-mm", o->noise_at_1m_mm,
@@ -240,7 +269,7 @@ void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run) {
                            ->capture_default_str();
   cmd->add_flag("--noise-free", o->noise_free,
                 "the exact depth in the sensor's range: no noise, dropouts or mixed edge pixels (only the "
-                "quantization to depth_scale remains)")
+                "quantization to depth_scale remains), and an IMU without noise or bias")
       ->excludes(noise);
   cmd->add_option("--depth-range", o->depth_range_m,
                   "MIN MAX: the sensor's working range in metres, no depth outside it (default: the Azure Kinect "
