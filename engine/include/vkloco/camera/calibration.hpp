@@ -1,7 +1,8 @@
 #pragma once
 // A depth camera's calibration (plus an optional colour camera and the rigid transform
-// between them): our calibration.json (DESIGN.md, "Data formats") and the import of the
-// Azure Kinect's own calibration JSON, as k4arecorder stores it in its MKV files.
+// between them, and the optional pose of an IMU): our calibration.json (DESIGN.md, "Data
+// formats") and the import of the Azure Kinect's own calibration JSON, as k4arecorder
+// stores it in its MKV files.
 
 #include <filesystem>
 #include <optional>
@@ -18,6 +19,8 @@ struct Calibration {
   Intrinsics depth;
   std::optional<Intrinsics> color;
   std::optional<Eigen::Isometry3d> color_T_depth;  // depth-camera points into colour, metres
+  // Depth-camera points into the frame of imu.txt's samples (io/imu.hpp), metres.
+  std::optional<Eigen::Isometry3d> imu_T_depth;
 };
 
 // Reads calibration.json. Throws vkloco::Error naming the file, the JSON path of the
@@ -47,8 +50,10 @@ ColorResolution parse_color_resolution(std::string_view name);
 // Imports an Azure Kinect calibration JSON (CalibrationInformation with cameras D0 and,
 // when `color_resolution` is given, PV0) for one depth mode and colour resolution, as the
 // SDK's mode-specific calibration does: fx = fx_norm * binned width,
-// cx = cx_norm * binned width - crop x - 0.5 (same for y). depth_scale is 0.001.
-// Throws vkloco::Error naming the file and the field.
+// cx = cx_norm * binned width - crop x - 0.5 (same for y). depth_scale is 0.001. When the
+// file has InertialSensors, imu_T_depth is the accelerometer's extrinsic (the gyroscope,
+// in the same LSM6DSM package, must share its axes). Throws vkloco::Error naming the file
+// and the field.
 Calibration import_azure_kinect_calibration(
     const std::filesystem::path& path, DepthMode depth_mode,
     std::optional<ColorResolution> color_resolution = std::nullopt);
