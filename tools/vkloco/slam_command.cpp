@@ -137,7 +137,10 @@ int run_slam(const SlamCommandOptions& o, const GlobalOptions& global) {
                          {"ms_median", percentile(frame_ms, 0.5)},
                          {"ms_p95", percentile(frame_ms, 0.95)},
                          {"final_optimization_ms", final_optimization_ms},
-                         {"gravity", "none (no IMU reader yet)"},
+                         {"gravity", source.sequence().imu.empty()
+                                         ? "none (no imu.txt)"
+                                         : "none (imu.txt read, " + std::to_string(source.sequence().imu.size()) +
+                                               " samples; the SLAM has no gravity prior yet)"},
                          {"trajectory", (out / "trajectory.txt").string()},
                          {"map", writes_map ? nlohmann::json((out / "map.db").string()) : nlohmann::json(nullptr)}};
   if (!o.map.empty()) summary["prior_map"] = o.map;
