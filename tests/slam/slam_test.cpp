@@ -94,6 +94,34 @@ TEST_F(SlamOnIcl, MapsEveryTwelfthFrameWhereTheMotionModelGuessesWrong) {
   EXPECT_LT(ate_m(r.slam.trajectory()), 0.02);
 }
 
+// A robot's odometry as the motion guess (RgbdFrame::odom_T_c): every 24th frame (0.8 s,
+// steps of up to 0.5 m), odometry that overestimates each step by 10 % and turns 1.1 deg
+// too far about the camera's y. Measured: every frame tracked, 1.46 cm; with the motion
+// model instead, 2 of the 9 frames are lost (at every 20th frame 5.6 cm, 1.4 cm with it).
+TEST_F(SlamOnIcl, AnOdometryGuessCarriesStepsTheMotionModelCannot) {
+  const std::vector<io::StampedPose> reference = testing::icl_reference();
+  Slam slam = Slam::create(icl_camera(), deterministic());
+  Eigen::Isometry3d odom_T_c = Eigen::Isometry3d::Identity();
+  std::vector<TrackResult> results;
+  for (int i = 0; i <= 210; i += 24) {
+    if (i > 0) {
+      Eigen::Isometry3d step = reference[std::size_t(i - 24)].pose.inverse() * reference[std::size_t(i)].pose;
+      const Eigen::AngleAxisd turn(step.linear());
+      step.linear() = (Eigen::AngleAxisd(1.1 * turn.angle(), turn.axis()) *
+                       Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitY()))
+                          .toRotationMatrix();
+      step.translation() *= 1.1;
+      odom_T_c = odom_T_c * step;
+    }
+    RgbdFrame frame = icl_frame(i);
+    frame.odom_T_c = odom_T_c;
+    results.push_back(slam.track(frame));
+  }
+  EXPECT_EQ(count_state(results, TrackingState::lost), 0u);
+  EXPECT_EQ(slam.trajectory().size(), 9u);
+  EXPECT_LT(ate_m(slam.trajectory()), 0.02);
+}
+
 TEST_F(SlamOnIcl, TwoDeterministicRunsGiveIdenticalPosesAndMaps) {
   SlamRun a = run(Slam::create(icl_camera(), deterministic()), 0, 45);
   SlamRun b = run(Slam::create(icl_camera(), deterministic()), 0, 45);
