@@ -204,7 +204,9 @@ void add_slam_command(CLI::App& app, const GlobalOptions& global, Run& run) {
       "undistorted pinhole of the colour camera (--rgb-size). Objects given by --mask-models and\n"
       "--mask-trajectories are rendered at their poses and the depth zeroed on them (dilated by\n"
       "--mask-margin-px) before rectification. Writes OUT/trajectory.txt (TUM, the depth camera in the\n"
-      "map, a line per frame with a pose), OUT/map.db, OUT/summary.json (frames, tracked_frames,\n"
+      "map, a line per frame with a pose, stamped with the colour image's instant, which the features\n"
+      "give; each feature's depth is read where the motion puts it at the depth's own instant),\n"
+      "OUT/map.db, OUT/summary.json (frames, tracked_frames,\n"
       "lost_frames, keyframes, loop_closures, relocalizations, ms_median, ms_p95 of Slam::track, ate_m\n"
       "with groundtruth.txt) and OUT/top_view.png. After the last frame the whole map is bundle-adjusted\n"
       "(Slam::optimize, final_optimization_ms; not in localization).");
