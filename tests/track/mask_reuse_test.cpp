@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "support/bobbin_pose.hpp"
 #include "support/gpu_fixture.hpp"
 #include "support/shapes.hpp"
 #include "support/track_scenes.hpp"
@@ -35,18 +36,7 @@ camera::Intrinsics wfov_camera() {
   return camera::read_calibration(VKLOCO_ASSETS_DIR "/calibrations/azure_kinect_wfov_2x2binned.json").depth;
 }
 
-// The bobbin upright in front of the camera, its axle `axle_deg` from the image's x axis.
-Eigen::Isometry3d bobbin_in_camera(double x, double y, double z, double axle_deg, double roll_deg) {
-  const double a = axle_deg * M_PI / 180.0;
-  Eigen::Matrix3d R;
-  R.col(1) = Eigen::Vector3d(std::cos(a), 0, std::sin(a));  // axle
-  R.col(2) = Eigen::Vector3d(0, -1, 0);                     // object up = image up
-  R.col(0) = R.col(1).cross(R.col(2));
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R * Eigen::AngleAxisd(roll_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(x, y, z);
-  return T;
-}
+using test::bobbin_in_camera;
 
 Eigen::Isometry3d moved(const Eigen::Isometry3d& c_T_o, const Eigen::Vector3d& t_m, const Eigen::Vector3d& axis,
                         double angle_deg) {

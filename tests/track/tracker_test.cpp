@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "support/bobbin_pose.hpp"
 #include "support/gpu_fixture.hpp"
 #include "support/pose_error.hpp"
 #include "support/shapes.hpp"
@@ -21,18 +22,7 @@ mesh::Mesh load(const char* name) {
   return mesh::merge_meshes(mesh::load_model(std::string(VKLOCO_ASSETS_DIR "/models/") + name));
 }
 
-// The bobbin upright in front of the camera, its axle `axle_deg` from the image's x axis.
-Eigen::Isometry3d bobbin_in_camera(double x, double y, double z, double axle_deg, double roll_deg) {
-  const double a = axle_deg * M_PI / 180.0;
-  Eigen::Matrix3d R;
-  R.col(1) = Eigen::Vector3d(std::cos(a), 0, std::sin(a));  // axle
-  R.col(2) = Eigen::Vector3d(0, -1, 0);                     // object up = image up
-  R.col(0) = R.col(1).cross(R.col(2));
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R * Eigen::AngleAxisd(roll_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(x, y, z);
-  return T;
-}
+using test::bobbin_in_camera;
 
 std::vector<std::uint16_t> to_millimetres(const std::vector<float>& depth_m) {
   std::vector<std::uint16_t> out(depth_m.size());
