@@ -257,8 +257,10 @@ void SyntheticKinect::State::record_gpu_frame(std::span<const PosedModel> posed,
   std::vector<ColorInstance> color_instances;
   for (std::size_t p = 0; p < posed.size(); ++p) {
     const SensorModel& model = models[posed[p].handle];
-    for (std::uint32_t mesh : model.depth_meshes) {
-      depth_instances.push_back({.mesh = mesh, .c_T_o = posed[p].c_T_o, .object_id = std::uint32_t(p + 1)});
+    if (with_depth) {
+      for (std::uint32_t mesh : model.depth_meshes) {
+        depth_instances.push_back({.mesh = mesh, .c_T_o = posed[p].c_T_o, .object_id = std::uint32_t(p + 1)});
+      }
     }
     if (with_color) color_instances.push_back({model.color_model, color->color_T_depth * posed[p].c_T_o});
   }

@@ -222,10 +222,12 @@ int run_synth(const SynthOptions& o, const GlobalOptions& global) {
   std::future<void> writing;
   for (int i = 0; i < o.frames; ++i) {
     const double t = i / kFrameRateHz;
-    const FrameTimes times{.depth_s = t,
-                           .color_s = t + 1e-3 * o.color_delay_ms,
-                           .color_w_T_c = scenario.poses_at(t + 1e-3 * o.color_delay_ms).w_T_c};
     const sensor::ScenarioPoses poses = scenario.poses_at(t);
+    const double color_t = t + 1e-3 * o.color_delay_ms;
+    // The scenarios' poses can be costly (a rolled bobbin's path is integrated from t = 0).
+    const FrameTimes times{.depth_s = t,
+                           .color_s = color_t,
+                           .color_w_T_c = color_t == t ? poses.w_T_c : scenario.poses_at(color_t).w_T_c};
     auto frame = std::make_shared<sensor::SensorFrame>(kinect.capture(std::uint64_t(i), poses.w_T_c,
                                                                       placements(scenario, handles, poses),
                                                                       color_exposure(o, scenario, handles, times.color_s)));
