@@ -34,6 +34,12 @@ find_package(OpenCV 4.6 REQUIRED COMPONENTS core rgbd features2d calib3d flann i
 # The SLAM's optimizations and its map file.
 find_package(Ceres 2.1 REQUIRED)
 find_package(SQLite3 3.40 REQUIRED)
+# The enriched map's point clouds: voxel grids, normals, plane fits, FPFH, registration.
+# Open3D's package accepts only its exact version: the minimum is checked here instead.
+find_package(Open3D REQUIRED)
+if(Open3D_VERSION VERSION_LESS 0.16)
+  message(FATAL_ERROR "vkloco needs Open3D 0.16 or newer (Debian: libopen3d-dev), found ${Open3D_VERSION}")
+endif()
 # Optional: ViSP's dense depth tracker, the same-problem peer of `vkloco bench track`
 # (Debian: libvisp-dev; -DCMAKE_DISABLE_FIND_PACKAGE_VISP=ON builds without it). ViSP's
 # package configuration sets CMAKE_CXX_STANDARD to 17 and appends -fopenmp -fPIC to

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -79,6 +80,69 @@ struct Link {
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Identity();
 };
 
+// The enriched map's layers (paper III-C1; DESIGN.md, "SLAM"): built offline by `vkloco
+// map`, in the map frame, which `map build` makes z-up with the floor at z = 0. The SLAM
+// keeps them as it loaded them: tracking, optimize() and forget_temporary() never change
+// them.
+
+// The map's dense point cloud, fused from the keyframes' depth: one point per occupied
+// voxel (the mean of the depth points in it), with a unit normal facing the cameras that
+// saw it.
+struct DenseCloud {
+  double voxel_m = 0.0;  // the voxel's edge; 0 for an empty cloud
+  std::vector<Eigen::Vector3f> points_w;
+  std::vector<Eigen::Vector3f> normals_w;  // one per point
+};
+
+// The floor: the points x with normal_w . x + offset_m = 0, normal_w pointing up.
+struct GroundPlane {
+  Eigen::Vector3d normal_w = Eigen::Vector3d::UnitZ();
+  double offset_m = 0.0;
+  double rms_m = 0.0;        // the inliers' distances to the plane
+  std::int64_t inliers = 0;  // cloud points within the fit's threshold
+  // The angle between normal_w and up from the IMU's gravity, where the mapping sequence
+  // had imu.txt; unset where the floor alone gave the plane.
+  std::optional<double> gravity_angle_rad;
+};
+
+// A machine's CAD model registered into the map (`vkloco map register`).
+struct Machine {
+  std::string name;   // unique in the map
+  std::string model;  // the model's file, as it was given
+  Eigen::Isometry3d map_T_machine = Eigen::Isometry3d::Identity();
+  double fitness = 0.0;  // fraction of the model's visible surface samples with a map point near
+  double rmse_m = 0.0;   // of the inlier correspondences
+  // Of the pose's 6-vector (translation m, rotation rad, in the machine's frame), from the
+  // final ICP's information.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
+enum class WaypointKind : std::uint8_t { approach = 0, milestone = 1, insertion = 2 };
+
+// "approach" / "milestone" / "insertion"; parse_waypoint_kind throws vkloco::Error listing
+// the names for another one.
+std::string_view to_string(WaypointKind kind);
+WaypointKind parse_waypoint_kind(std::string_view name);
+
+// An operator waypoint or target pose for the manipulated object, defined in a machine's
+// frame and carried into the map's.
+struct Waypoint {
+  std::string machine;  // the Machine::name whose frame defines it
+  std::string name;     // unique among the machine's waypoints
+  WaypointKind kind = WaypointKind::milestone;
+  Eigen::Isometry3d machine_T_waypoint = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d map_T_waypoint = Eigen::Isometry3d::Identity();
+  double tolerance_m = 0.0;    // allowed distance of the object's position
+  double tolerance_rad = 0.0;  // allowed angle of its orientation
+};
+
+struct Enrichment {
+  DenseCloud cloud;
+  std::optional<GroundPlane> ground;
+  std::vector<Machine> machines;    // in the order they were registered
+  std::vector<Waypoint> waypoints;  // in mission order
+};
+
 struct Map {
   // The camera the features were detected in (their uv_px) and undistorted from (xy).
   camera::Intrinsics camera;
@@ -86,8 +150,9 @@ struct Map {
   std::vector<MapPoint> points;     // ordered by id
   std::vector<Link> links;
   // Free-form facts about the map (source sequence, creation time, tool version), kept
-  // with it; the enriched map's later layers add their own tables.
+  // with it.
   std::map<std::string, std::string> metadata;
+  Enrichment enrichment;
 };
 
 }  // namespace vkloco::slam
