@@ -9,7 +9,8 @@ namespace vkloco::sensor {
 
 const std::vector<std::string>& scenario_names() {
   static const std::vector<std::string> names{"lab-walk",     "bobbin-handheld", "unwinder-orbit", "fuselage-walkin",
-                                              "bobbin-robot", "robot-route",     "blocks-approach", "bobbin-insertion", "lab-turn"};
+                                              "bobbin-robot", "robot-route",     "blocks-approach", "bobbin-insertion", "lab-turn",
+                                              "lab-map",      "lab-map-partial"};
   return names;
 }
 
@@ -31,6 +32,8 @@ ScenarioModel procedural_scene_model(const std::string& name, const mesh::Model&
 Scenario make_scenario(std::string_view name, const std::filesystem::path& models_folder) {
   if (name == "lab-walk") return make_lab_walk(models_folder);
   if (name == "lab-turn") return make_lab_turn(models_folder);
+  if (name == "lab-map") return make_lab_map(models_folder);
+  if (name == "lab-map-partial") return make_lab_map_partial(models_folder);
   if (name == "bobbin-handheld") return make_bobbin_handheld(models_folder);
   if (name == "unwinder-orbit") return make_unwinder_orbit(models_folder);
   if (name == "fuselage-walkin") return make_fuselage_walkin(models_folder);

@@ -28,6 +28,8 @@ ScenarioModel procedural_scene_model(const std::string& name, const mesh::Model&
 Eigen::Isometry3d lab_T_unwinder();
 
 Scenario make_lab_walk(const std::filesystem::path& models_folder);
+Scenario make_lab_map(const std::filesystem::path& models_folder);
+Scenario make_lab_map_partial(const std::filesystem::path& models_folder);
 Scenario make_unwinder_orbit(const std::filesystem::path& models_folder);
 Scenario make_fuselage_walkin(const std::filesystem::path& models_folder);
 Scenario make_bobbin_handheld(const std::filesystem::path& models_folder);

@@ -1,7 +1,10 @@
-// The scenarios in which only the camera moves: mapping the lab, orbiting the unwinder,
-// walking into the fuselage. Gait: a head bobs about 2 cm at the step frequency (1.8 Hz).
+// The scenarios in which only the camera moves: mapping the lab (lab-walk; lab-map and
+// lab-map-partial for the enriched map), orbiting the unwinder, walking into the fuselage. Gait: a head bobs about 2 cm at the step frequency (1.8 Hz).
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "scenarios.hpp"
 #include "scene_motion.hpp"
@@ -33,6 +36,74 @@ Scenario make_lab_walk(const std::filesystem::path& models_folder) {
     return ScenarioPoses{.w_T_c = look_at(eye, target), .w_T_o = {Eigen::Isometry3d::Identity(), lab_T_unwinder()}};
   };
   return s;
+}
+
+namespace {
+
+// Where a mapping walk wants to look: at the unwinder's middle when within about 2.6 m of
+// it (the WFOV depth reaches 2.88 m), out from the lab's centre towards the walls beyond
+// 4.2 m (a little ahead, swaying), blended between. A unit direction.
+// Out from the centre, not along the walk: in a tight turn the walk's heading spins faster
+// than a head would.
+Eigen::Vector3d mapping_walk_gaze(const LoopPath& path, double t) {
+  const Eigen::Vector2d p = path.position(t);
+  const Eigen::Vector3d eye(p.x(), p.y(), 1.5);
+  const Eigen::Vector3d machine_w = lab_T_unwinder() * Eigen::Vector3d(-0.25, 0.2, 0.7);
+  const Eigen::Vector2d out = p - Eigen::Vector2d(0.5, 0.0);
+  // The walks go clockwise seen from above: ahead is clockwise of out.
+  const double yaw = std::atan2(out.y(), out.x()) - 0.35 + 0.15 * std::sin(2.0 * kPi * t / 7.0);
+  const Eigen::Vector3d ahead_w = eye + Eigen::Vector3d(2.0 * std::cos(yaw), 2.0 * std::sin(yaw), -0.7);
+  const double u = std::clamp((4.2 - (machine_w.head<2>() - p).norm()) / 1.6, 0.0, 1.0);
+  const double w = u * u * (3.0 - 2.0 * u);
+  return (w * machine_w + (1.0 - w) * ahead_w - eye).normalized();
+}
+
+// The head turns smoothly where the gaze's target switches (at a side of the machine, in
+// a tight turn): the gaze averaged over +-3 s with Gaussian weights (sigma 1 s), which
+// keeps the head under 2 deg per frame.
+Eigen::Isometry3d mapping_walk_camera(const LoopPath& path, double t) {
+  Eigen::Vector3d gaze = Eigen::Vector3d::Zero();
+  for (int k = -30; k <= 30; ++k) {
+    const double dt = 0.1 * k;
+    gaze += std::exp(-0.5 * dt * dt) * mapping_walk_gaze(path, t + dt);
+  }
+  const Eigen::Vector2d p = path.position(t);
+  const Eigen::Vector3d eye(p.x(), p.y(), 1.5 + gait_bob_m(t));
+  return look_at(eye, eye + gaze.normalized());
+}
+
+Scenario mapping_walk(const std::filesystem::path& models_folder, std::string name, std::vector<Eigen::Vector2d> points) {
+  Scenario s{.name = std::move(name)};
+  s.models.push_back(load_scene_model(models_folder, "lab", kSceneMaxEdgeM));
+  s.models.push_back(load_scene_model(models_folder, "unwinder", kObjectMaxEdgeM, true));
+  const LoopPath path(std::move(points), 0.55);
+  s.poses_at = [path](double t) {
+    return ScenarioPoses{.w_T_c = mapping_walk_camera(path, t), .w_T_o = {Eigen::Isometry3d::Identity(), lab_T_unwinder()}};
+  };
+  return s;
+}
+
+}  // namespace
+
+Scenario make_lab_map(const std::filesystem::path& models_folder) {
+  // The walk an enriched map is built from (paper III-C1): a loop through the lab (26.3 m,
+  // 48 s at 0.55 m/s) that passes in front of the unwinder and along both its sides, 0.6-2
+  // m from it, inside the pillars in the west, between the pillars and the shelves in the
+  // north and south (at least 0.65 m from a pillar), and back to where it started.
+  return mapping_walk(models_folder, "lab-map",
+                      {{3.0, 0.0}, {3.5, -1.5}, {4.5, -2.1}, {5.3, -2.6}, {5.0, -3.5}, {3.6, -3.7},
+                       {1.5, -3.5}, {-0.5, -3.0}, {-1.8, -1.6}, {-2.2, 0.0}, {-1.8, 1.6}, {-0.5, 3.0},
+                       {1.5, 3.5}, {3.6, 3.7}, {5.0, 3.5}, {5.3, 2.6}, {4.5, 2.1}, {3.5, 1.5}});
+}
+
+Scenario make_lab_map_partial(const std::filesystem::path& models_folder) {
+  // The same kind of walk (16.2 m, 29 s) that keeps to the west and centre of the lab and
+  // comes nearest the unwinder once, 2.1 m from its front-left corner: the machine is
+  // glimpsed from one side only, the case where registering its model must be refused
+  // (the paper's failure case ii).
+  return mapping_walk(models_folder, "lab-map-partial",
+                      {{1.5, 0.0}, {1.3, -2.2}, {0.0, -3.3}, {-1.8, -1.8}, {-2.2, 0.0}, {-1.8, 1.8},
+                       {0.0, 3.3}, {1.8, 3.1}, {2.5, 1.8}});
 }
 
 Scenario make_lab_turn(const std::filesystem::path& models_folder) {

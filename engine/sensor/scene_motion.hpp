@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <functional>
+#include <vector>
 
 namespace vkloco::sensor {
 
@@ -33,5 +34,27 @@ struct RolledPose {
 
 // Integrates the path with a fixed step, so that the result depends on t only.
 RolledPose rolled_pose(const RollingPath& path, double t_s);
+
+// A walk on the floor along a closed curve guided by `points` (the uniform cubic B-spline
+// of them as control points, the last joined to the first: it passes near each point, not
+// through it), at constant speed, looping. Constant speed, not a constant spline
+// parameter: the spline's own parameter runs faster on long segments, and a walk's speed
+// does not jump at the control points.
+class LoopPath {
+ public:
+  // Throws vkloco::Error for fewer than 3 points or a speed <= 0.
+  LoopPath(std::vector<Eigen::Vector2d> points, double speed_mps);
+
+  Eigen::Vector2d position(double t_s) const;
+  Eigen::Vector2d direction(double t_s) const;  // unit, along the walk
+  double length_m() const { return arc_m_.back(); }
+
+ private:
+  Eigen::Vector2d at_arc(double s_m) const;
+
+  std::vector<Eigen::Vector2d> samples_;  // the spline, densely, the first repeated at the end
+  std::vector<double> arc_m_;             // arc length at each sample
+  double speed_mps_;
+};
 
 }  // namespace vkloco::sensor

@@ -40,7 +40,9 @@ struct Scenario {
 // "lab-walk", "bobbin-handheld", "unwinder-orbit", "fuselage-walkin", "bobbin-robot",
 // "robot-route" (bobbin-robot's route walked beforehand in the empty lab, to map it),
 // "lab-turn" (a head turning at up to 170 deg/s),
-// "blocks-approach", "bobbin-insertion" (the bobbin rolled into the unwinder, both tracked).
+// "blocks-approach", "bobbin-insertion" (the bobbin rolled into the unwinder, both tracked),
+// "lab-map" (a loop through the lab that sees the unwinder from the front and both sides,
+// for the enriched map), "lab-map-partial" (a loop that only glimpses it from one side).
 const std::vector<std::string>& scenario_names();
 
 // Loads the scenario's models from `models_folder` (assets/models: lab.glb, unwinder.glb,
