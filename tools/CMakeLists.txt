@@ -17,7 +17,7 @@ target_link_libraries(vkloco_slam_input
 # mission reports.
 add_library(vkloco_top_view STATIC top_view/top_view.cpp)
 target_include_directories(vkloco_top_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/top_view/include)
-target_link_libraries(vkloco_top_view PUBLIC vkloco_io Eigen3::Eigen PRIVATE vkloco_error opencv_core opencv_imgproc vkloco_warnings)
+target_link_libraries(vkloco_top_view PUBLIC vkloco_io vkloco_mesh Eigen3::Eigen PRIVATE vkloco_error opencv_core opencv_imgproc vkloco_warnings)
 
 add_executable(vkloco ${vkloco_cli_sources})
 target_link_libraries(vkloco PRIVATE vkloco::engine CLI11::CLI11 spdlog::spdlog

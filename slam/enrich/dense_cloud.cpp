@@ -7,8 +7,11 @@
 
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
+#include <open3d/io/PointCloudIO.h>
 
+#include "open3d_cloud.hpp"
 #include "vkloco/error.hpp"
+#include "vkloco/files/files.hpp"
 
 namespace vkloco::slam {
 namespace {
@@ -94,6 +97,22 @@ DenseCloud CloudFusion::cloud() const {
     out.normals_w.push_back((n.norm() > 0.5 ? n.normalized() : voxels_.at(keys[i]).towards_cameras.normalized()).cast<float>());
   }
   return out;
+}
+
+void write_cloud_ply(const DenseCloud& cloud, const std::filesystem::path& path) {
+  if (cloud.points_w.empty()) throw Error(path.string() + ": the map has no dense cloud to write");
+  const std::filesystem::path temporary = files::temporary_path_beside(path);
+  if (!open3d::io::WritePointCloudToPLY(temporary.string(), to_open3d(cloud), {})) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw Error(path.string() + ": cannot write the PLY file");
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    std::filesystem::remove(temporary, error);
+    throw Error(path.string() + ": cannot replace the file: " + error.message());
+  }
 }
 
 }  // namespace vkloco::slam

@@ -21,6 +21,8 @@ const cv::Scalar kTrajectory(20, 90, 200);
 const cv::Scalar kKeyframe(230, 120, 0);
 const cv::Scalar kTemporaryKeyframe(150, 60, 200);
 const cv::Scalar kReference(30, 160, 60);
+const cv::Scalar kOutline(200, 30, 30);
+const cv::Scalar kWaypoint(210, 40, 160);
 
 constexpr int kMarginPx = 48;
 constexpr double kFontScale = 0.45;
@@ -40,7 +42,47 @@ Plane plane_of(const Eigen::Vector3d& up_w) {
   return {e1, up.cross(e1)};
 }
 
+// The cloud as one pixel per point, grey from light at its lowest to dark 2.5 m higher,
+// the highest point of a pixel winning: walls and machines stand out from the floor.
+const cv::Scalar kCloudLow(205, 205, 205);
+
+template <typename ToPx>
+void draw_cloud(cv::Mat& image, const std::vector<Eigen::Vector3f>& cloud_w, const Eigen::Vector3d& up_w, const ToPx& to_px) {
+  if (cloud_w.empty()) return;
+  const Eigen::Vector3f up = up_w.normalized().cast<float>();
+  float lowest = std::numeric_limits<float>::infinity();
+  for (const Eigen::Vector3f& p : cloud_w) lowest = std::min(lowest, p.dot(up));
+  cv::Mat height(image.size(), CV_32FC1, cv::Scalar(-1.0f));
+  for (const Eigen::Vector3f& p : cloud_w) {
+    const cv::Point px = to_px(p.cast<double>());
+    if (px.x < 0 || px.y < 0 || px.x >= image.cols || px.y >= image.rows) continue;
+    float& h = height.at<float>(px);
+    h = std::max(h, std::min(2.5f, p.dot(up) - lowest));
+  }
+  for (int v = 0; v < image.rows; ++v) {
+    for (int u = 0; u < image.cols; ++u) {
+      const float h = height.at<float>(v, u);
+      if (h < 0.0f) continue;
+      const auto grey = static_cast<std::uint8_t>(205.0f - 45.0f * h);
+      image.at<cv::Vec3b>(v, u) = cv::Vec3b(grey, grey, grey);
+    }
+  }
+}
+
 }  // namespace
+
+std::vector<Eigen::Vector3d> model_footprint(const mesh::Model& model) {
+  std::vector<cv::Point2f> xy;
+  for (const mesh::Mesh& m : model.meshes) {
+    for (const Eigen::Vector3f& p : m.positions) xy.emplace_back(p.x(), p.y());
+  }
+  if (xy.empty()) return {};
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(xy, hull, /*clockwise=*/false);
+  std::vector<Eigen::Vector3d> out;
+  for (const cv::Point2f& p : hull) out.emplace_back(p.x, p.y, 0.0);
+  return out;
+}
 
 double scale_bar_length_m(double max_length_m) {
   const double decade = std::pow(10.0, std::floor(std::log10(max_length_m)));
@@ -69,6 +111,15 @@ io::ColorImage draw_top_view(const TopViewScene& scene, const TopViewOptions& op
       high = high.cwiseMax(to_plane(p));
     }
   }
+  const auto extend = [&](const Eigen::Vector3d& p) {
+    low = low.cwiseMin(to_plane(p));
+    high = high.cwiseMax(to_plane(p));
+  };
+  for (const Eigen::Vector3f& p : scene.cloud_w) extend(p.cast<double>());
+  for (const TopViewOutline& o : scene.outlines) {
+    for (const Eigen::Vector3d& p : o.polygon_w) extend(p);
+  }
+  for (const TopViewWaypoint& w : scene.waypoints) extend(w.position_w);
   if (!std::isfinite(low.x())) low = high = Eigen::Vector2d::Zero();
   const Eigen::Vector2d centre = 0.5 * (low + high);
   const Eigen::Vector2d extent = (high - low).cwiseMax(Eigen::Vector2d::Constant(1.0));
@@ -103,6 +154,7 @@ io::ColorImage draw_top_view(const TopViewScene& scene, const TopViewOptions& op
     if (px.size() >= 2) cv::polylines(image, px, false, colour, 2, cv::LINE_AA);
     if (px.size() == 1) cv::circle(image, px.front(), 2, colour, cv::FILLED, cv::LINE_AA);
   };
+  draw_cloud(image, scene.cloud_w, up, to_px);
   polyline(scene.reference_w, kReference);
   polyline(scene.trajectory_w, kTrajectory);
   for (const Eigen::Vector3d& p : scene.keyframes_w) cv::circle(image, to_px(p), 4, kKeyframe, cv::FILLED, cv::LINE_AA);
@@ -111,6 +163,27 @@ io::ColorImage draw_top_view(const TopViewScene& scene, const TopViewOptions& op
   }
   if (!scene.trajectory_w.empty()) {
     cv::drawMarker(image, to_px(scene.trajectory_w.front()), kText, cv::MARKER_SQUARE, 10, 1);
+  }
+  for (const TopViewOutline& o : scene.outlines) {
+    std::vector<cv::Point> px;
+    for (const Eigen::Vector3d& p : o.polygon_w) px.push_back(to_px(p));
+    if (px.empty()) continue;
+    cv::polylines(image, px, true, kOutline, 2, cv::LINE_AA);
+    const cv::Point top_left = *std::min_element(px.begin(), px.end(), [](const cv::Point& a, const cv::Point& b) {
+      return a.y != b.y ? a.y < b.y : a.x < b.x;
+    });
+    cv::putText(image, o.label, top_left + cv::Point(0, -6), cv::FONT_HERSHEY_SIMPLEX, kFontScale, kOutline, 1,
+                cv::LINE_AA);
+  }
+  std::vector<cv::Point> waypoint_px;
+  for (const TopViewWaypoint& w : scene.waypoints) waypoint_px.push_back(to_px(w.position_w));
+  if (waypoint_px.size() >= 2) cv::polylines(image, waypoint_px, false, kWaypoint, 1, cv::LINE_AA);
+  for (std::size_t i = 0; i < scene.waypoints.size(); ++i) {
+    const TopViewWaypoint& w = scene.waypoints[i];
+    cv::drawMarker(image, waypoint_px[i], kWaypoint, cv::MARKER_CROSS, 10, 2);
+    cv::circle(image, waypoint_px[i], std::max(2, int(std::lround(w.tolerance_m * px_per_m))), kWaypoint, 1, cv::LINE_AA);
+    cv::putText(image, w.label, waypoint_px[i] + cv::Point(8, -8), cv::FONT_HERSHEY_SIMPLEX, kFontScale, kWaypoint, 1,
+                cv::LINE_AA);
   }
 
   cv::putText(image, scene.title, {10, 20}, cv::FONT_HERSHEY_SIMPLEX, kFontScale, kText, 1, cv::LINE_AA);
@@ -129,8 +202,15 @@ io::ColorImage draw_top_view(const TopViewScene& scene, const TopViewOptions& op
   if (!scene.temporary_keyframes_w.empty()) {
     legend("temporary keyframes (" + std::to_string(scene.temporary_keyframes_w.size()) + ")", kTemporaryKeyframe, true);
   }
+  if (!scene.waypoints.empty()) {
+    legend("waypoints (" + std::to_string(scene.waypoints.size()) + ", circles: tolerance)", kWaypoint, false);
+  }
+  if (!scene.outlines.empty()) legend("machines (" + std::to_string(scene.outlines.size()) + ")", kOutline, false);
+  if (!scene.cloud_w.empty()) legend("dense cloud (" + std::to_string(scene.cloud_w.size()) + " points)", kCloudLow, true);
   legend("keyframes (" + std::to_string(scene.keyframes_w.size()) + ")", kKeyframe, true);
-  legend("trajectory (" + std::to_string(scene.trajectory_w.size()) + " poses, square: start)", kTrajectory, false);
+  if (!scene.trajectory_w.empty()) {
+    legend("trajectory (" + std::to_string(scene.trajectory_w.size()) + " poses, square: start)", kTrajectory, false);
+  }
   // Scale bar, bottom right.
   const int bar_px = int(std::lround(bar_m * px_per_m));
   const int right = options.width_px - 16;

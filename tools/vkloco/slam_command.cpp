@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "progress.hpp"
 #include "slam_source.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/eval/trajectory_metrics.hpp"
@@ -87,16 +86,7 @@ int run_slam(const SlamCommandOptions& o, const GlobalOptions& global) {
   slam::Slam slam = slam::Slam::create(source.input().camera(),
                                        {.mode = mode, .deterministic = o.deterministic}, std::move(prior));
 
-  const Progress progress("slam", int(source.frame_count()));
-  std::vector<double> frame_ms;
-  const auto start = std::chrono::steady_clock::now();
-  for (std::size_t f = 0; f < source.frame_count(); ++f) {
-    const slam::RgbdFrame frame = source.frame(f);
-    const auto before = std::chrono::steady_clock::now();
-    slam.track(frame);
-    frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - before).count());
-    progress.frame_done(int(f + 1), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
+  const std::vector<double> frame_ms = track_all_frames(source, slam, "slam");
   // The whole map's bundle adjustment as the run ends (not in localization, whose map is
   // fixed), timed apart from the frames.
   double final_optimization_ms = 0.0;

@@ -1,9 +1,11 @@
 #include "slam_source.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <string>
 
+#include "progress.hpp"
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/eval/trajectory_metrics.hpp"
@@ -77,12 +79,45 @@ SlamSource::SlamSource(const SlamSourceOptions& o, const GlobalOptions& global)
                                                    {.margin_px = o.mask_margin_px}));
 }
 
+io::DepthImage SlamSource::masked_depth(std::size_t index, std::size_t& masked_pixels) {
+  const io::FramePair& pair = frames_.pairs.at(index);
+  io::DepthImage depth = io::read_depth(sequence_, pair.depth);
+  masked_pixels = masker_ ? masker_->apply(sequence_.depth[pair.depth].timestamp_s, depth) : 0;
+  return depth;
+}
+
 slam::RgbdFrame SlamSource::frame(std::size_t index) {
   const io::FramePair& pair = frames_.pairs.at(index);
-  const double timestamp = sequence_.depth[pair.depth].timestamp_s;
-  io::DepthImage depth = io::read_depth(sequence_, pair.depth);
-  if (masker_) masked_pixels_ += masker_->apply(timestamp, depth);
-  return input_.make_frame(timestamp, depth, sequence_.rgb[*pair.rgb].timestamp_s, io::read_rgb(sequence_, *pair.rgb));
+  std::size_t masked = 0;
+  const io::DepthImage depth = masked_depth(index, masked);
+  masked_pixels_ += masked;
+  return input_.make_frame(sequence_.depth[pair.depth].timestamp_s, depth, sequence_.rgb[*pair.rgb].timestamp_s,
+                           io::read_rgb(sequence_, *pair.rgb));
+}
+
+double SlamSource::frame_instant_s(std::size_t index) const { return sequence_.rgb[*frames_.pairs.at(index).rgb].timestamp_s; }
+
+std::vector<float> SlamSource::masked_depth_m(std::size_t index) {
+  std::size_t masked = 0;
+  const io::DepthImage depth = masked_depth(index, masked);
+  std::vector<float> depth_m(depth.pixels.size());
+  const double scale = sequence_.calibration.depth_scale;
+  for (std::size_t i = 0; i < depth_m.size(); ++i) depth_m[i] = float(depth.pixels[i] * scale);
+  return depth_m;
+}
+
+std::vector<double> track_all_frames(SlamSource& source, slam::Slam& slam, const std::string& label) {
+  const Progress progress(label, int(source.frame_count()));
+  std::vector<double> frame_ms;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t f = 0; f < source.frame_count(); ++f) {
+    const slam::RgbdFrame frame = source.frame(f);
+    const auto before = std::chrono::steady_clock::now();
+    slam.track(frame);
+    frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - before).count());
+    progress.frame_done(int(f + 1), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return frame_ms;
 }
 
 std::vector<slam_input::MaskedObjectCounts> SlamSource::mask_counts() const {

@@ -51,6 +51,10 @@ class SlamSource {
 
   // Frame `index` (< frame_count()): depth masked, then made SLAM input.
   slam::RgbdFrame frame(std::size_t index);
+  // The instant frame(index) is of (its colour image's), and its depth masked as frame()
+  // masks it, in metres (0 for none), row-major in the depth camera.
+  double frame_instant_s(std::size_t index) const;
+  std::vector<float> masked_depth_m(std::size_t index);
   // Per mask object, so far; empty without masks.
   std::vector<slam_input::MaskedObjectCounts> mask_counts() const;
   std::size_t masked_pixels() const { return masked_pixels_; }
@@ -60,12 +64,18 @@ class SlamSource {
   std::vector<io::StampedPose> depth_trajectory(const std::vector<slam::FramePose>& poses) const;
 
  private:
+  io::DepthImage masked_depth(std::size_t index, std::size_t& masked_pixels);
+
   io::Sequence sequence_;
   slam_input::SlamInput input_;
   slam_input::SlamFrames frames_;
   std::optional<slam_input::ObjectMasker> masker_;
   std::size_t masked_pixels_ = 0;
 };
+
+// Tracks every frame of `source` in order, with a progress bar labelled `label`; returns
+// Slam::track's time per frame, in milliseconds.
+std::vector<double> track_all_frames(SlamSource& source, slam::Slam& slam, const std::string& label);
 
 // Percentile q (0..1) of `values` (nearest rank below); 0 for none.
 double percentile(std::vector<double> values, double q);

@@ -7,6 +7,7 @@
 // point at once and averages averages when applied in batches).
 
 #include <cstdint>
+#include <filesystem>
 #include <span>
 #include <unordered_map>
 
@@ -61,5 +62,10 @@ class CloudFusion {
   std::unordered_map<std::uint64_t, Voxel> voxels_;
   std::size_t images_ = 0;
 };
+
+// Writes the cloud as a binary PLY (Open3D's writer: vertices with x y z nx ny nz), to a
+// temporary file that then replaces `path`. Throws vkloco::Error naming the file for an
+// empty cloud or when it cannot be written.
+void write_cloud_ply(const DenseCloud& cloud, const std::filesystem::path& path);
 
 }  // namespace vkloco::slam
