@@ -11,5 +11,6 @@ target_include_directories(vkloco_slam
 target_link_libraries(vkloco_slam
   PUBLIC vkloco_camera vkloco_mesh Eigen3::Eigen
   PRIVATE vkloco_warnings vkloco_files opencv_core opencv_features2d opencv_calib3d
-          opencv_flann opencv_imgproc Ceres::ceres SQLite::SQLite3 Open3D::Open3D)
+          opencv_flann opencv_imgproc Ceres::ceres SQLite::SQLite3 Open3D::Open3D
+          nlohmann_json::nlohmann_json)
 add_library(vkloco::slam ALIAS vkloco_slam)
