@@ -23,6 +23,7 @@
 #include "vkloco/error.hpp"
 #include "vkloco/eval/trajectory_metrics.hpp"
 #include "vkloco/slam/dense_cloud.hpp"
+#include "vkloco/slam/enrichment.hpp"
 #include "vkloco/slam/ground_plane.hpp"
 #include "vkloco/slam/map_file.hpp"
 #include "vkloco/slam/slam.hpp"
@@ -379,6 +380,49 @@ void add_map_show_command(CLI::App& map, const GlobalOptions& global, Run& run) 
   cmd->callback([&run, &global, o] { run = [&global, o] { return run_map_show(*o, global); }; });
 }
 
+struct MapWaypointsOptions {
+  std::string map;
+  std::string file;
+};
+
+int run_map_waypoints(const MapWaypointsOptions& o, const GlobalOptions& global) {
+  const slam::WaypointFile file = slam::read_waypoints(o.file);
+  slam::Map map = slam::load_map(o.map);
+  try {
+    slam::set_waypoints(map, file);
+  } catch (const Error& e) {
+    throw Error(o.map + ": " + e.what());
+  }
+  slam::save_map(map, o.map);
+  nlohmann::json carried = nlohmann::json::array();
+  std::printf("map waypoints: %zu waypoints of %s carried into %s:\n", file.waypoints.size(), file.machine.c_str(),
+              o.map.c_str());
+  for (const slam::Waypoint& w : map.enrichment.waypoints) {
+    if (w.machine != file.machine) continue;
+    const Eigen::Vector3d t = w.map_T_waypoint.translation();
+    std::printf("  %-16s %-9s x %.3f y %.3f z %.3f m, yaw %.2f deg, within %.1f cm / %.1f deg\n", w.name.c_str(),
+                std::string(slam::to_string(w.kind)).c_str(), t.x(), t.y(), t.z(), yaw_deg(w.map_T_waypoint),
+                100.0 * w.tolerance_m, w.tolerance_rad * 180.0 / M_PI);
+    carried.push_back({{"name", w.name}, {"kind", std::string(slam::to_string(w.kind))},
+                       {"map_T_waypoint", pose_json(w.map_T_waypoint)}, {"tolerance_m", w.tolerance_m},
+                       {"tolerance_rad", w.tolerance_rad}});
+  }
+  if (global.json) std::printf("%s\n", nlohmann::json{{"machine", file.machine}, {"waypoints", carried}}.dump().c_str());
+  return 0;
+}
+
+void add_map_waypoints_command(CLI::App& map, const GlobalOptions& global, Run& run) {
+  auto o = std::make_shared<MapWaypointsOptions>();
+  CLI::App* cmd = map.add_subcommand("waypoints", "Carry a machine's waypoints into the map and store them there");
+  cmd->footer(
+      "FILE holds waypoints in a machine's frame (format in slam/include/vkloco/slam/enrichment.hpp; e.g.\n"
+      "assets/waypoints/unwinder.json); the machine must be registered in the map (`vkloco map register`).\n"
+      "They replace that machine's earlier waypoints; the map file is rewritten atomically.");
+  cmd->add_option("--map", o->map, "the map file (rewritten)")->required();
+  cmd->add_option("--file", o->file, "the waypoint file (JSON)")->required();
+  cmd->callback([&run, &global, o] { run = [&global, o] { return run_map_waypoints(*o, global); }; });
+}
+
 }  // namespace
 
 void add_map_command(CLI::App& app, const GlobalOptions& global, Run& run) {
@@ -386,6 +430,7 @@ void add_map_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   map->require_subcommand(1);
   add_map_build_command(*map, global, run);
   add_map_show_command(*map, global, run);
+  add_map_waypoints_command(*map, global, run);
 }
 
 }  // namespace vkloco::cli
