@@ -87,23 +87,25 @@ Scenario mapping_walk(const std::filesystem::path& models_folder, std::string na
 
 Scenario make_lab_map(const std::filesystem::path& models_folder) {
   // The walk an enriched map is built from (paper III-C1): a loop through the lab (26.3 m,
-  // 48 s at 0.55 m/s) that passes in front of the unwinder and along both its sides, 0.6-2
-  // m from it, inside the pillars in the west, between the pillars and the shelves in the
-  // north and south (at least 0.65 m from a pillar), and back to where it started.
+  // 48 s at 0.55 m/s) that passes along the unwinder's north side, in front of it and along
+  // its south side, 0.6-2 m from it, in its first 17 s (so that a short run of the walk
+  // already sees the machine from every side it can be seen from), then west between the
+  // pillars and the shelves (at least 0.65 m from a pillar), round inside the western
+  // pillars and back east to where it started.
   return mapping_walk(models_folder, "lab-map",
-                      {{3.0, 0.0}, {3.5, -1.5}, {4.5, -2.1}, {5.3, -2.6}, {5.0, -3.5}, {3.6, -3.7},
-                       {1.5, -3.5}, {-0.5, -3.0}, {-1.8, -1.6}, {-2.2, 0.0}, {-1.8, 1.6}, {-0.5, 3.0},
-                       {1.5, 3.5}, {3.6, 3.7}, {5.0, 3.5}, {5.3, 2.6}, {4.5, 2.1}, {3.5, 1.5}});
+                      {{5.0, 3.5}, {5.3, 2.6}, {4.5, 2.1}, {3.5, 1.5}, {3.0, 0.0}, {3.5, -1.5}, {4.5, -2.1},
+                       {5.3, -2.6}, {5.0, -3.5}, {3.6, -3.7}, {1.5, -3.5}, {-0.5, -3.0}, {-1.8, -1.6},
+                       {-2.2, 0.0}, {-1.8, 1.6}, {-0.5, 3.0}, {1.5, 3.5}, {3.6, 3.7}});
 }
 
 Scenario make_lab_map_partial(const std::filesystem::path& models_folder) {
   // The same kind of walk (16.2 m, 29 s) that keeps to the west and centre of the lab and
-  // comes nearest the unwinder once, 2.1 m from its front-left corner: the machine is
-  // glimpsed from one side only, the case where registering its model must be refused
-  // (the paper's failure case ii).
+  // comes nearest the unwinder once, in its first 10 s, 2.1 m from its north-west corner:
+  // the machine is glimpsed from one side only, the case where registering its model must
+  // be refused (the paper's failure case ii).
   return mapping_walk(models_folder, "lab-map-partial",
-                      {{1.5, 0.0}, {1.3, -2.2}, {0.0, -3.3}, {-1.8, -1.8}, {-2.2, 0.0}, {-1.8, 1.8},
-                       {0.0, 3.3}, {1.8, 3.1}, {2.5, 1.8}});
+                      {{0.0, 3.3}, {1.8, 3.1}, {2.5, 1.8}, {1.5, 0.0}, {1.3, -2.2}, {0.0, -3.3}, {-1.8, -1.8},
+                       {-2.2, 0.0}, {-1.8, 1.8}});
 }
 
 Scenario make_lab_turn(const std::filesystem::path& models_folder) {
