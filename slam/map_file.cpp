@@ -12,12 +12,15 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "vkloco/error.hpp"
@@ -44,6 +47,7 @@ constexpr std::int32_t kApplicationId = 0x564B4C4D;
 
 constexpr std::string_view kInteger = "INTEGER NOT NULL";
 constexpr std::string_view kReal = "ANY NOT NULL";
+constexpr std::string_view kOptionalReal = "ANY";
 constexpr std::string_view kText = "TEXT NOT NULL";
 constexpr std::string_view kBlob = "BLOB NOT NULL";
 
@@ -57,6 +61,8 @@ struct Table {
   std::vector<Column> columns;
   std::string_view order_by;     // the order a load reads the rows in
   int key_columns;               // the leading columns that name a row in errors
+  int since_version = 1;         // the first format version that has the table
+  std::string_view constraints;  // table constraints after the columns, if any
 };
 
 // `name_<row><column>` for each entry of a rows x cols matrix, row-major.
@@ -137,6 +143,62 @@ const Table& metadata_table() {
   return table;
 }
 
+// The enrichment's tables, from format version 2 on.
+
+// One row. The points and normals are blobs of little-endian float32 x, y, z, 12 bytes a
+// point, rather than a row a point: a room's cloud has some 200 000 points, which as rows
+// would cost about 0.4 s a save at the features' rate above, where a map with such a cloud
+// in blobs saves in 80 ms and loads in 80 ms (measured, same machine). point_count keeps
+// the size readable in the shell.
+const Table& cloud_table() {
+  static const Table table{"cloud",
+                           {{"voxel_m", kReal}, {"point_count", kInteger}, {"points_w", kBlob},
+                            {"normals_w", kBlob}},
+                           "rowid", 0, 2};
+  return table;
+}
+
+// No row for a map without a ground plane.
+const Table& ground_table() {
+  static const Table table{"ground",
+                           {{"normal_x_w", kReal}, {"normal_y_w", kReal}, {"normal_z_w", kReal},
+                            {"offset_m", kReal}, {"rms_m", kReal}, {"inliers", kInteger},
+                            {"gravity_angle_rad", kOptionalReal}},
+                           "rowid", 0, 2};
+  return table;
+}
+
+// `id` is the machine's place in Enrichment::machines.
+const Table& machines_table() {
+  static const Table table = [] {
+    Table t{"machines",
+            {{"id", "INTEGER PRIMARY KEY"}, {"name", "TEXT NOT NULL UNIQUE"}, {"model", kText}},
+            "id", 2, 2};
+    add_matrix_columns(t.columns, "map_T_machine", 4, 4);
+    t.columns.push_back({"fitness", kReal});
+    t.columns.push_back({"rmse_m", kReal});
+    add_matrix_columns(t.columns, "covariance", 6, 6);
+    return t;
+  }();
+  return table;
+}
+
+// `id` is the waypoint's place in the mission, Enrichment::waypoints.
+const Table& waypoints_table() {
+  static const Table table = [] {
+    Table t{"waypoints",
+            {{"id", "INTEGER PRIMARY KEY"}, {"machine", "TEXT NOT NULL REFERENCES machines(name)"},
+             {"name", kText}, {"kind", kText}},
+            "id", 3, 2, ", UNIQUE (machine, name)"};
+    add_matrix_columns(t.columns, "machine_T_waypoint", 4, 4);
+    add_matrix_columns(t.columns, "map_T_waypoint", 4, 4);
+    t.columns.push_back({"tolerance_m", kReal});
+    t.columns.push_back({"tolerance_rad", kReal});
+    return t;
+  }();
+  return table;
+}
+
 // quick_check finds damaged pages, not a flipped bit inside a stored number; a checksum of
 // every value, written with them and recomputed from the loaded map, does.
 const Table& checksum_table() {
@@ -144,9 +206,15 @@ const Table& checksum_table() {
   return table;
 }
 
-std::vector<const Table*> all_tables() {
-  return {&camera_table(),  &keyframes_table(), &features_table(), &points_table(),
-          &links_table(),   &metadata_table(),  &checksum_table()};
+// The tables of a file of format `version`.
+std::vector<const Table*> tables_of(int version) {
+  std::vector<const Table*> tables;
+  for (const Table* table : {&camera_table(), &keyframes_table(), &features_table(), &points_table(),
+                             &links_table(), &metadata_table(), &cloud_table(), &ground_table(),
+                             &machines_table(), &waypoints_table(), &checksum_table()}) {
+    if (table->since_version <= version) tables.push_back(table);
+  }
+  return tables;
 }
 
 std::string column_list(const Table& table) {
@@ -160,7 +228,7 @@ std::string create_sql(const Table& table) {
   for (std::size_t i = 0; i < table.columns.size(); ++i) {
     sql += (i ? ", " : "") + table.columns[i].name + " " + std::string(table.columns[i].type);
   }
-  return sql + ") STRICT;\n";
+  return sql + std::string(table.constraints) + ") STRICT;\n";
 }
 
 std::string insert_sql(const Table& table) {
@@ -257,6 +325,38 @@ class Connection {
 };
 
 // ---------------------------------------------------------------------------------------
+// The cloud's blobs: 3-vectors as little-endian float32 x, y, z, whatever the host's byte
+// order, so that a map moves between machines.
+
+constexpr std::size_t kBytesPerVector = 3 * sizeof(float);
+
+std::vector<std::uint8_t> vectors_to_bytes(const std::vector<Eigen::Vector3f>& vectors) {
+  std::vector<std::uint8_t> bytes(vectors.size() * kBytesPerVector);
+  std::uint8_t* out = bytes.data();
+  for (const Eigen::Vector3f& v : vectors) {
+    for (int i = 0; i < 3; ++i) {
+      const auto bits = std::bit_cast<std::uint32_t>(v[i]);
+      for (int b = 0; b < 4; ++b) *out++ = static_cast<std::uint8_t>(bits >> (8 * b));
+    }
+  }
+  return bytes;
+}
+
+// `bytes` holds a whole number of vectors.
+std::vector<Eigen::Vector3f> vectors_from_bytes(std::span<const std::uint8_t> bytes) {
+  std::vector<Eigen::Vector3f> vectors(bytes.size() / kBytesPerVector);
+  const std::uint8_t* in = bytes.data();
+  for (Eigen::Vector3f& v : vectors) {
+    for (int i = 0; i < 3; ++i) {
+      std::uint32_t bits = 0;
+      for (int b = 0; b < 4; ++b) bits |= std::uint32_t{*in++} << (8 * b);
+      v[i] = std::bit_cast<float>(bits);
+    }
+  }
+  return vectors;
+}
+
+// ---------------------------------------------------------------------------------------
 // Rows in, rows out: both walk a table's columns in their schema order.
 
 class RowWriter {
@@ -269,10 +369,16 @@ class RowWriter {
   RowWriter& optional_integer(std::optional<std::int64_t> value) {
     return value ? integer(*value) : check(sqlite3_bind_null(statement(), next()));
   }
+  RowWriter& optional_real(std::optional<double> value) {
+    return value ? real(*value) : check(sqlite3_bind_null(statement(), next()));
+  }
   RowWriter& text(std::string_view value) {
     return check(sqlite3_bind_text64(statement(), next(), value.data(), value.size(), SQLITE_STATIC, SQLITE_UTF8));
   }
+  // An empty span may have no data(), which SQLite would bind as NULL rather than as an
+  // empty blob.
   RowWriter& blob(std::span<const std::uint8_t> bytes) {
+    if (bytes.empty()) return check(sqlite3_bind_zeroblob64(statement(), next(), 0));
     return check(sqlite3_bind_blob64(statement(), next(), bytes.data(), bytes.size(), SQLITE_STATIC));
   }
   template <typename Derived>
@@ -343,6 +449,13 @@ class RowReader {
     if (type != SQLITE_FLOAT && type != SQLITE_INTEGER) damaged(column_, "holds " + type_name(type) + ", not a number");
     return sqlite3_column_double(statement_.get(), column_++);
   }
+  std::optional<double> optional_real() {
+    if (sqlite3_column_type(statement_.get(), column_) == SQLITE_NULL) {
+      ++column_;
+      return std::nullopt;
+    }
+    return real();
+  }
   std::string text() {
     expect(SQLITE_TEXT, "text");
     const auto* bytes = reinterpret_cast<const char*>(sqlite3_column_text(statement_.get(), column_));
@@ -359,6 +472,19 @@ class RowReader {
     Descriptor descriptor;
     std::memcpy(descriptor.data(), sqlite3_column_blob(statement_.get(), column_++), descriptor.size());
     return descriptor;
+  }
+  // A blob of `count` 3-vectors (vectors_from_bytes); its length is checked before a byte
+  // is read, so that a cut or padded blob is an error rather than a read past its end.
+  std::vector<Eigen::Vector3f> vectors(std::int64_t count) {
+    expect(SQLITE_BLOB, "a blob");
+    const std::int64_t size = sqlite3_column_bytes(statement_.get(), column_);
+    const auto per_vector = static_cast<std::int64_t>(kBytesPerVector);
+    if (count < 0 || size % per_vector != 0 || size / per_vector != count) {
+      inconsistent(column_, "is " + std::to_string(size) + " bytes, where point_count " + std::to_string(count) +
+                                " needs " + std::to_string(count) + " x " + std::to_string(per_vector));
+    }
+    const auto* bytes = static_cast<const std::uint8_t*>(sqlite3_column_blob(statement_.get(), column_++));
+    return vectors_from_bytes(std::span(bytes, static_cast<std::size_t>(size)));
   }
   template <int Rows, int Cols>
   Eigen::Matrix<double, Rows, Cols> matrix() {
@@ -474,7 +600,46 @@ void add_keyframe(Checksum& sum, const Keyframe& keyframe) {
   }
 }
 
-std::int64_t checksum(const Map& map) {
+void add_enrichment(Checksum& sum, const Enrichment& enrichment) {
+  const DenseCloud& cloud = enrichment.cloud;
+  sum.add(cloud.voxel_m);
+  sum.add(std::uint64_t{cloud.points_w.size()});
+  for (const Eigen::Vector3f& point : cloud.points_w) sum.add(point);
+  sum.add(std::uint64_t{cloud.normals_w.size()});
+  for (const Eigen::Vector3f& normal : cloud.normals_w) sum.add(normal);
+  sum.add(std::uint64_t{enrichment.ground.has_value()});
+  if (const std::optional<GroundPlane>& ground = enrichment.ground) {
+    sum.add(ground->normal_w);
+    sum.add(ground->offset_m);
+    sum.add(ground->rms_m);
+    sum.add(ground->inliers);
+    sum.add(std::uint64_t{ground->gravity_angle_rad.has_value()});
+    if (ground->gravity_angle_rad) sum.add(*ground->gravity_angle_rad);
+  }
+  sum.add(std::uint64_t{enrichment.machines.size()});
+  for (const Machine& machine : enrichment.machines) {
+    sum.add(machine.name);
+    sum.add(machine.model);
+    sum.add(machine.map_T_machine.matrix());
+    sum.add(machine.fitness);
+    sum.add(machine.rmse_m);
+    sum.add(machine.covariance);
+  }
+  sum.add(std::uint64_t{enrichment.waypoints.size()});
+  for (const Waypoint& waypoint : enrichment.waypoints) {
+    sum.add(waypoint.machine);
+    sum.add(waypoint.name);
+    sum.add(to_string(waypoint.kind));
+    sum.add(waypoint.machine_T_waypoint.matrix());
+    sum.add(waypoint.map_T_waypoint.matrix());
+    sum.add(waypoint.tolerance_m);
+    sum.add(waypoint.tolerance_rad);
+  }
+}
+
+// Of the values a file of format `version` holds: a version-1 file's checksum covers no
+// enrichment.
+std::int64_t checksum(const Map& map, int version) {
   Checksum sum;
   add_camera(sum, map.camera);
   sum.add(std::uint64_t{map.keyframes.size()});
@@ -500,6 +665,7 @@ std::int64_t checksum(const Map& map) {
     sum.add(key);
     sum.add(value);
   }
+  if (version >= 2) add_enrichment(sum, map.enrichment);
   return sum.value();
 }
 
@@ -572,6 +738,122 @@ std::optional<std::string> link_problem(const Map& map, const Link& link, std::s
   return std::nullopt;
 }
 
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", value);
+  return text;
+}
+
+bool is_finite_and_not_negative(double value) { return std::isfinite(value) && value >= 0.0; }
+
+// What keeps `v` from being a direction, to follow its name. Unit within 1e-4: a normal
+// normalized in double and rounded to floats is within 1e-7 of unit, one normalized in
+// float within a few 1e-7, and anything that is no direction is far off.
+template <typename Derived>
+std::optional<std::string> direction_problem(const Eigen::MatrixBase<Derived>& v) {
+  if (!v.allFinite()) return " is not finite";
+  const double length = v.template cast<double>().norm();
+  if (std::abs(length - 1.0) > 1e-4) return " is not a unit vector (its length is " + number(length) + ")";
+  return std::nullopt;
+}
+
+std::optional<std::string> cloud_problem(const DenseCloud& cloud) {
+  if (!is_finite_and_not_negative(cloud.voxel_m)) {
+    return "the cloud's voxel_m " + number(cloud.voxel_m) + " is not a size (finite, >= 0)";
+  }
+  if (cloud.points_w.size() != cloud.normals_w.size()) {
+    return "the cloud has " + std::to_string(cloud.points_w.size()) + " points but " +
+           std::to_string(cloud.normals_w.size()) + " normals";
+  }
+  if (!cloud.points_w.empty() && cloud.voxel_m == 0.0) {
+    return "the cloud has " + std::to_string(cloud.points_w.size()) + " points but voxel_m 0, an empty cloud's";
+  }
+  for (std::size_t i = 0; i < cloud.points_w.size(); ++i) {
+    if (!cloud.points_w[i].allFinite()) return "the cloud's point " + std::to_string(i) + " is not finite";
+    if (auto problem = direction_problem(cloud.normals_w[i])) {
+      return "the cloud's normal " + std::to_string(i) + *problem;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> ground_problem(const GroundPlane& ground) {
+  if (auto problem = direction_problem(ground.normal_w)) return "the ground plane's normal_w" + *problem;
+  if (!std::isfinite(ground.offset_m)) return "the ground plane's offset_m is not finite";
+  if (!is_finite_and_not_negative(ground.rms_m)) {
+    return "the ground plane's rms_m " + number(ground.rms_m) + " is not a distance (finite, >= 0)";
+  }
+  if (ground.inliers < 0) return "the ground plane's inliers " + std::to_string(ground.inliers) + " is negative";
+  if (const std::optional<double> angle_rad = ground.gravity_angle_rad;
+      angle_rad && !(*angle_rad >= 0.0 && *angle_rad <= std::numbers::pi)) {
+    return "the ground plane's gravity_angle_rad " + number(*angle_rad) + " is not an angle in [0, pi]";
+  }
+  return std::nullopt;
+}
+
+// `named` holds the names of the machines before `index`, with their places; the machine's
+// own goes in.
+std::optional<std::string> machine_problem(const Machine& machine, std::size_t index,
+                                           std::map<std::string_view, std::size_t>& named) {
+  const auto name = [&] { return "machine " + std::to_string(index) + " (\"" + machine.name + "\")"; };
+  if (machine.name.empty()) return "machine " + std::to_string(index) + " has an empty name";
+  if (const auto [earlier, added] = named.emplace(machine.name, index); !added) {
+    return name() + " has the name of machine " + std::to_string(earlier->second);
+  }
+  if (!machine.map_T_machine.matrix().allFinite()) return name() + "'s pose map_T_machine is not finite";
+  if (!(machine.fitness >= 0.0 && machine.fitness <= 1.0)) {
+    return name() + "'s fitness " + number(machine.fitness) + " is not in [0, 1]";
+  }
+  if (!is_finite_and_not_negative(machine.rmse_m)) {
+    return name() + "'s rmse_m " + number(machine.rmse_m) + " is not a distance (finite, >= 0)";
+  }
+  if (!machine.covariance.allFinite()) return name() + "'s covariance is not finite";
+  return std::nullopt;
+}
+
+using WaypointNames = std::map<std::pair<std::string_view, std::string_view>, std::size_t>;
+
+// `named` holds the (machine, name) of the waypoints before `index`, with their places; the
+// waypoint's own goes in.
+std::optional<std::string> waypoint_problem(const Waypoint& waypoint, std::size_t index,
+                                            const std::map<std::string_view, std::size_t>& machines,
+                                            WaypointNames& named) {
+  const auto name = [&] {
+    return "waypoint " + std::to_string(index) + " (\"" + waypoint.name + "\" of machine \"" + waypoint.machine + "\")";
+  };
+  if (waypoint.name.empty()) return name() + " has an empty name";
+  if (!machines.contains(waypoint.machine)) return name() + " names a machine that is not in the map";
+  const WaypointNames::key_type key(waypoint.machine, waypoint.name);
+  if (const auto [earlier, added] = named.emplace(key, index); !added) {
+    return name() + " has the name of waypoint " + std::to_string(earlier->second) + " of the same machine";
+  }
+  if (!waypoint.machine_T_waypoint.matrix().allFinite()) return name() + "'s pose machine_T_waypoint is not finite";
+  if (!waypoint.map_T_waypoint.matrix().allFinite()) return name() + "'s pose map_T_waypoint is not finite";
+  if (!is_finite_and_not_negative(waypoint.tolerance_m)) {
+    return name() + "'s tolerance_m " + number(waypoint.tolerance_m) + " is not a distance (finite, >= 0)";
+  }
+  if (!is_finite_and_not_negative(waypoint.tolerance_rad)) {
+    return name() + "'s tolerance_rad " + number(waypoint.tolerance_rad) + " is not an angle (finite, >= 0)";
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> enrichment_problem(const Enrichment& enrichment) {
+  if (auto problem = cloud_problem(enrichment.cloud)) return problem;
+  if (enrichment.ground) {
+    if (auto problem = ground_problem(*enrichment.ground)) return problem;
+  }
+  std::map<std::string_view, std::size_t> machines;
+  for (std::size_t i = 0; i < enrichment.machines.size(); ++i) {
+    if (auto problem = machine_problem(enrichment.machines[i], i, machines)) return problem;
+  }
+  WaypointNames waypoints;
+  for (std::size_t i = 0; i < enrichment.waypoints.size(); ++i) {
+    if (auto problem = waypoint_problem(enrichment.waypoints[i], i, machines, waypoints)) return problem;
+  }
+  return std::nullopt;
+}
+
 std::optional<std::string> map_problem(const Map& map) {
   if (auto problem = misordered_id(map.keyframes, "keyframes")) return problem;
   if (auto problem = misordered_id(map.points, "points")) return problem;
@@ -584,7 +866,7 @@ std::optional<std::string> map_problem(const Map& map) {
   for (std::size_t i = 0; i < map.links.size(); ++i) {
     if (auto problem = link_problem(map, map.links[i], i)) return problem;
   }
-  return std::nullopt;
+  return enrichment_problem(map.enrichment);
 }
 
 // Throws "<path>: <context>: <problem>" for the first rule `map` breaks.
@@ -643,6 +925,41 @@ void write_metadata(Connection& db, const std::map<std::string, std::string>& me
   for (const auto& [key, value] : metadata) row.text(key).text(value).insert();
 }
 
+void write_cloud(Connection& db, const DenseCloud& cloud) {
+  const std::vector<std::uint8_t> points = vectors_to_bytes(cloud.points_w);
+  const std::vector<std::uint8_t> normals = vectors_to_bytes(cloud.normals_w);
+  RowWriter row(db, cloud_table());
+  row.real(cloud.voxel_m).integer(static_cast<std::int64_t>(cloud.points_w.size())).blob(points).blob(normals);
+  row.insert();
+}
+
+void write_ground(Connection& db, const std::optional<GroundPlane>& ground) {
+  if (!ground) return;
+  RowWriter row(db, ground_table());
+  row.matrix(ground->normal_w.transpose()).real(ground->offset_m).real(ground->rms_m).integer(ground->inliers);
+  row.optional_real(ground->gravity_angle_rad).insert();
+}
+
+void write_machines(Connection& db, const std::vector<Machine>& machines) {
+  RowWriter row(db, machines_table());
+  for (std::size_t i = 0; i < machines.size(); ++i) {
+    const Machine& machine = machines[i];
+    row.integer(static_cast<std::int64_t>(i)).text(machine.name).text(machine.model);
+    row.matrix(machine.map_T_machine.matrix()).real(machine.fitness).real(machine.rmse_m);
+    row.matrix(machine.covariance).insert();
+  }
+}
+
+void write_waypoints(Connection& db, const std::vector<Waypoint>& waypoints) {
+  RowWriter row(db, waypoints_table());
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const Waypoint& waypoint = waypoints[i];
+    row.integer(static_cast<std::int64_t>(i)).text(waypoint.machine).text(waypoint.name).text(to_string(waypoint.kind));
+    row.matrix(waypoint.machine_T_waypoint.matrix()).matrix(waypoint.map_T_waypoint.matrix());
+    row.real(waypoint.tolerance_m).real(waypoint.tolerance_rad).insert();
+  }
+}
+
 // The temporary is not the map until it is renamed, so it needs neither a rollback journal
 // nor syncs of its own: one fsync after the close makes it durable before it replaces the
 // map. A fixed page size keeps the bytes the same whatever SQLite's compiled-in default.
@@ -651,14 +968,18 @@ void write_map(Connection& db, const Map& map) {
   db.execute("PRAGMA application_id = " + std::to_string(kApplicationId) +
              "; PRAGMA user_version = " + std::to_string(kMapFormatVersion) + ";");
   std::string schema;
-  for (const Table* table : all_tables()) schema += create_sql(*table);
+  for (const Table* table : tables_of(kMapFormatVersion)) schema += create_sql(*table);
   db.execute(schema);
   write_camera(db, map.camera);
   write_keyframes(db, map.keyframes);
   write_points(db, map.points);
   write_links(db, map.links);
   write_metadata(db, map.metadata);
-  RowWriter(db, checksum_table()).integer(checksum(map)).insert();
+  write_cloud(db, map.enrichment.cloud);
+  write_ground(db, map.enrichment.ground);
+  write_machines(db, map.enrichment.machines);
+  write_waypoints(db, map.enrichment.waypoints);
+  RowWriter(db, checksum_table()).integer(checksum(map, kMapFormatVersion)).insert();
   db.execute("COMMIT;");
 }
 
@@ -725,6 +1046,10 @@ Layer read_layer(RowReader& row) { return parse_name(row, {Layer::prior, Layer::
 
 LinkKind read_kind(RowReader& row) {
   return parse_name(row, {LinkKind::neighbour, LinkKind::loop, LinkKind::layer}, "link kind");
+}
+
+WaypointKind read_waypoint_kind(RowReader& row) {
+  return parse_name(row, {WaypointKind::approach, WaypointKind::milestone, WaypointKind::insertion}, "waypoint kind");
 }
 
 Eigen::Isometry3d read_pose(RowReader& row) {
@@ -827,13 +1152,20 @@ std::vector<MapPoint> read_points(Connection& db) {
   return points;
 }
 
+// The rows of links, machines and waypoints are numbered 0, 1, 2, ... by their place, their
+// first column.
+void check_place(RowReader& row, std::size_t before, std::string_view what) {
+  if (row.integer() != static_cast<std::int64_t>(before)) {
+    row.inconsistent(0, "skips a " + std::string(what) + ": " + std::to_string(before) + " " + std::string(what) +
+                            "s come before it");
+  }
+}
+
 std::vector<Link> read_links(Connection& db) {
   std::vector<Link> links;
   RowReader row(db, links_table());
   while (row.next_row()) {
-    if (row.integer() != static_cast<std::int64_t>(links.size())) {
-      row.inconsistent(0, "skips a link: " + std::to_string(links.size()) + " links come before it");
-    }
+    check_place(row, links.size(), "link");
     Link& link = links.emplace_back();
     link.from = row.integer();
     link.to = row.integer();
@@ -854,6 +1186,64 @@ std::map<std::string, std::string> read_metadata(Connection& db) {
   return metadata;
 }
 
+DenseCloud read_cloud(Connection& db) {
+  RowReader row(db, cloud_table());
+  if (!row.next_row()) db.error("inconsistent map: table cloud has no row");
+  DenseCloud cloud;
+  cloud.voxel_m = row.real();
+  const std::int64_t count = row.integer();
+  cloud.points_w = row.vectors(count);
+  cloud.normals_w = row.vectors(count);
+  if (row.next_row()) db.error("inconsistent map: table cloud has more than one row");
+  return cloud;
+}
+
+std::optional<GroundPlane> read_ground(Connection& db) {
+  RowReader row(db, ground_table());
+  if (!row.next_row()) return std::nullopt;
+  GroundPlane ground;
+  ground.normal_w = row.matrix<1, 3>().transpose();
+  ground.offset_m = row.real();
+  ground.rms_m = row.real();
+  ground.inliers = row.integer();
+  ground.gravity_angle_rad = row.optional_real();
+  if (row.next_row()) db.error("inconsistent map: table ground has more than one row");
+  return ground;
+}
+
+std::vector<Machine> read_machines(Connection& db) {
+  std::vector<Machine> machines;
+  RowReader row(db, machines_table());
+  while (row.next_row()) {
+    check_place(row, machines.size(), "machine");
+    Machine& machine = machines.emplace_back();
+    machine.name = row.text();
+    machine.model = row.text();
+    machine.map_T_machine = read_pose(row);
+    machine.fitness = row.real();
+    machine.rmse_m = row.real();
+    machine.covariance = row.matrix<6, 6>();
+  }
+  return machines;
+}
+
+std::vector<Waypoint> read_waypoints(Connection& db) {
+  std::vector<Waypoint> waypoints;
+  RowReader row(db, waypoints_table());
+  while (row.next_row()) {
+    check_place(row, waypoints.size(), "waypoint");
+    Waypoint& waypoint = waypoints.emplace_back();
+    waypoint.machine = row.text();
+    waypoint.name = row.text();
+    waypoint.kind = read_waypoint_kind(row);
+    waypoint.machine_T_waypoint = read_pose(row);
+    waypoint.map_T_waypoint = read_pose(row);
+    waypoint.tolerance_m = row.real();
+    waypoint.tolerance_rad = row.real();
+  }
+  return waypoints;
+}
+
 std::int64_t read_checksum(Connection& db) {
   RowReader row(db, checksum_table());
   if (!row.next_row()) db.error("inconsistent map: table checksum has no row");
@@ -863,8 +1253,8 @@ std::int64_t read_checksum(Connection& db) {
 }
 
 // The header's marks, read before anything else so that another file gets named for what
-// it is rather than for the tables it lacks.
-void check_identity(Connection& db) {
+// it is rather than for the tables it lacks; the file's format version.
+int check_identity(Connection& db) {
   const std::int64_t application_id = db.query_integer("PRAGMA application_id");
   if (application_id != kApplicationId) {
     char hex[16];
@@ -878,6 +1268,7 @@ void check_identity(Connection& db) {
              std::to_string(kMapFormatVersion));
   }
   if (version < 1) db.error("format version " + std::to_string(version) + " is not a vkloco map version");
+  return static_cast<int>(version);
 }
 
 void check_integrity(Connection& db) {
@@ -887,17 +1278,17 @@ void check_integrity(Connection& db) {
   }
 }
 
-void check_tables(Connection& db) {
+void check_tables(Connection& db, int version) {
   const std::vector<std::string> names = db.query_texts("SELECT name FROM sqlite_schema WHERE type = 'table'");
   const std::set<std::string> present(names.begin(), names.end());
-  for (const Table* table : all_tables()) {
+  for (const Table* table : tables_of(version)) {
     if (!present.contains(std::string(table->name))) {
       db.error("is not a complete vkloco map: it has no table \"" + std::string(table->name) + "\"");
     }
   }
 }
 
-Map read_map(Connection& db) {
+Map read_map(Connection& db, int version) {
   Map map;
   map.camera = read_camera(db);
   map.keyframes = read_keyframes(db);
@@ -905,6 +1296,12 @@ Map read_map(Connection& db) {
   map.points = read_points(db);
   map.links = read_links(db);
   map.metadata = read_metadata(db);
+  if (version >= 2) {
+    map.enrichment.cloud = read_cloud(db);
+    map.enrichment.ground = read_ground(db);
+    map.enrichment.machines = read_machines(db);
+    map.enrichment.waypoints = read_waypoints(db);
+  }
   return map;
 }
 
@@ -948,13 +1345,13 @@ Map load_map(const std::filesystem::path& path) {
   // mmap_size), although it reads 20% faster: a file truncated while mapped would crash
   // the process with SIGBUS instead of failing the load.
   db.execute("BEGIN", "cannot read the map");
-  check_identity(db);
+  const int version = check_identity(db);
   check_integrity(db);
-  check_tables(db);
-  Map map = read_map(db);
+  check_tables(db, version);
+  Map map = read_map(db, version);
   const std::int64_t saved_checksum = read_checksum(db);
   check_map(map, path, "inconsistent map");
-  if (checksum(map) != saved_checksum) db.error("the map is damaged: its values do not match their checksum");
+  if (checksum(map, version) != saved_checksum) db.error("the map is damaged: its values do not match their checksum");
   return map;
 }
 
