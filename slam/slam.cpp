@@ -149,6 +149,7 @@ struct Slam::Impl {
   std::map<PointId, PointState> points;
   std::vector<Link> links;
   std::map<std::string, std::string> metadata;
+  Enrichment enrichment;  // the prior map's, carried through unchanged (map.hpp)
   PlaceIndex places;
   KeyframeId next_keyframe = 0;
   PointId next_point = 0;
@@ -943,6 +944,7 @@ struct Slam::Impl {
     Map map;
     map.camera = camera;
     map.metadata = metadata;
+    map.enrichment = enrichment;
     for (const auto& [id, state] : keyframes) map.keyframes.push_back(state.keyframe);
     for (const auto& [id, ps] : points) map.points.push_back(ps.point);
     map.links = links;
@@ -958,6 +960,7 @@ struct Slam::Impl {
     }
     if (map.keyframes.empty()) throw Error("SLAM: the prior map has no keyframes");
     metadata = map.metadata;
+    enrichment = map.enrichment;
     for (const MapPoint& p : map.points) {
       PointState& ps = points[p.id];
       ps.point = p;

@@ -51,6 +51,37 @@ std::string map_bytes(const Map& map, const std::string& name) {
   return bytes;
 }
 
+// An enriched map's layers (a ring of wall, the floor, a machine and a waypoint on it):
+// values the SLAM has no reason to touch, with bits (-0.0, a subnormal) that a copy
+// through arithmetic would change.
+Enrichment room_enrichment() {
+  Enrichment e;
+  e.cloud.voxel_m = 0.02;
+  for (int i = 0; i < 1000; ++i) {
+    const float angle_rad = 0.00628f * static_cast<float>(i);
+    e.cloud.points_w.emplace_back(2.0f * std::cos(angle_rad), 2.0f * std::sin(angle_rad), i % 2 ? -0.0f : 1e-40f);
+    e.cloud.normals_w.emplace_back(-std::cos(angle_rad), -std::sin(angle_rad), 0.0f);
+  }
+  e.ground = GroundPlane{Eigen::Vector3d(0.0, -0.0, 1.0), -0.0, 0.004, 1000, 0.012};
+  Eigen::Isometry3d map_T_machine = Eigen::Isometry3d::Identity();
+  map_T_machine.translation() = Eigen::Vector3d(1.5, -0.5, 0.0);
+  e.machines.push_back({"unwinder", "unwinder.glb", map_T_machine, 0.9, 0.003,
+                        Eigen::Matrix<double, 6, 6>::Identity() * 1e-6});
+  Eigen::Isometry3d machine_T_waypoint = Eigen::Isometry3d::Identity();
+  machine_T_waypoint.translation() = Eigen::Vector3d(0.0, 0.0, 0.8);
+  e.waypoints.push_back({"unwinder", "on the shaft", WaypointKind::insertion, machine_T_waypoint,
+                         map_T_machine * machine_T_waypoint, 0.005, 0.02});
+  return e;
+}
+
+// The bytes of a map that holds `enrichment` alone: equal exactly when the enrichments are.
+std::string enrichment_bytes(const Enrichment& enrichment, const std::string& name) {
+  Map map;
+  map.camera = testing::icl_camera();
+  map.enrichment = enrichment;
+  return map_bytes(map, name);
+}
+
 double ate_m(const std::vector<FramePose>& trajectory) {
   return eval::absolute_trajectory_error(testing::icl_reference(), stamped(trajectory)).translation_m.rmse;
 }
@@ -136,10 +167,12 @@ TEST_F(SlamOnIcl, TwoDeterministicRunsGiveIdenticalPosesAndMaps) {
 
 // Localization in a prior map from a start far from the map's first keyframe: the first
 // frame is relocalized, the rest tracked, each within a centimetre of where mapping put
-// it, and the map stays exactly as it was.
+// it, and the map, its enrichment included, stays exactly as it was.
 TEST_F(SlamOnIcl, LocalizesFromAnyStartWithoutChangingTheMap) {
   SlamRun mapping = run(Slam::create(icl_camera(), deterministic()), 0, 210);
-  const Map prior = mapping.slam.map();
+  Map prior = mapping.slam.map();
+  EXPECT_EQ(enrichment_bytes(prior.enrichment, "mapped"), enrichment_bytes({}, "none"));
+  prior.enrichment = room_enrichment();
   const std::vector<FramePose> mapped = mapping.slam.trajectory();
 
   SlamRun local = run(Slam::create(icl_camera(), deterministic(Mode::localization), prior), 150, 210, 3);
@@ -152,16 +185,21 @@ TEST_F(SlamOnIcl, LocalizesFromAnyStartWithoutChangingTheMap) {
     ASSERT_NE(same, mapped.end());
     EXPECT_LT((same->w_T_c.translation() - p.w_T_c.translation()).norm(), 0.01) << "t = " << p.timestamp_s;
   }
+  local.slam.optimize();
   EXPECT_EQ(map_bytes(local.slam.map(), "local"), map_bytes(prior, "prior"));
 }
 
 // Mapping while localizing: frames beyond the prior map add temporary keyframes, the
-// prior's keyframes never move, and forget_temporary() gives the prior back exactly.
+// prior's keyframes never move, not even in a whole-map optimization, its enrichment
+// stays as it was, and forget_temporary() gives the prior back exactly.
 TEST_F(SlamOnIcl, MapLocalizeKeepsThePriorFixedAndForgetsItsTemporaryLayer) {
-  const Map prior = run(Slam::create(icl_camera(), deterministic()), 0, 110).slam.map();
+  Map prior = run(Slam::create(icl_camera(), deterministic()), 0, 110).slam.map();
+  prior.enrichment = room_enrichment();
   SlamRun live = run(Slam::create(icl_camera(), deterministic(Mode::map_localize), prior), 90, 210);
   EXPECT_EQ(count_state(live.results, TrackingState::lost), 0u);
+  live.slam.optimize();
   const Map during = live.slam.map();
+  EXPECT_EQ(enrichment_bytes(during.enrichment, "during"), enrichment_bytes(prior.enrichment, "enrichment"));
   std::size_t temporary = 0;
   for (const Keyframe& k : during.keyframes) {
     if (k.layer == Layer::temporary) {
@@ -217,6 +255,30 @@ TEST(Slam, LocalizationNeedsAPriorMapOfTheSameCamera) {
   prior.camera.fx = 500.0;
   prior.keyframes.emplace_back();
   EXPECT_THROW(Slam::create(testing::icl_camera(), deterministic(Mode::map_localize), prior), Error);
+}
+
+// The prior's enrichment comes back bit for bit, whatever the run did: here a lost frame,
+// a whole-map optimization and a forgotten temporary layer (the runs on ICL-NUIM above
+// track for real). A mapping run starts without one.
+TEST(Slam, ExportsThePriorMapsEnrichmentUnchanged) {
+  Map prior;
+  prior.camera = testing::icl_camera();
+  prior.keyframes.emplace_back();
+  prior.enrichment = room_enrichment();
+  RgbdFrame blank;
+  blank.gray = cv::Mat(480, 640, CV_8UC1, cv::Scalar(0));
+  blank.depth_m = cv::Mat(480, 640, CV_32FC1, cv::Scalar(0));
+  for (const Mode mode : {Mode::localization, Mode::map_localize}) {
+    Slam slam = Slam::create(testing::icl_camera(), deterministic(mode), prior);
+    slam.track(blank);
+    slam.optimize();
+    slam.forget_temporary();
+    EXPECT_EQ(map_bytes(slam.map(), "enriched"), map_bytes(prior, "enriched_prior")) << to_string(mode);
+  }
+  Slam mapping = Slam::create(testing::icl_camera(), deterministic());
+  mapping.track(blank);
+  const Enrichment none = mapping.map().enrichment;
+  EXPECT_TRUE(none.cloud.points_w.empty() && !none.ground && none.machines.empty() && none.waypoints.empty());
 }
 
 TEST(Slam, ModesHaveTheirCommandLineNames) {
