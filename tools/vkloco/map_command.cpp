@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +26,7 @@
 #include "vkloco/slam/dense_cloud.hpp"
 #include "vkloco/slam/enrichment.hpp"
 #include "vkloco/slam/ground_plane.hpp"
+#include "vkloco/slam/machine_registration.hpp"
 #include "vkloco/slam/map_file.hpp"
 #include "vkloco/slam/slam.hpp"
 #include "vkloco/io/image.hpp"
@@ -423,12 +425,119 @@ void add_map_waypoints_command(CLI::App& map, const GlobalOptions& global, Run& 
   cmd->callback([&run, &global, o] { run = [&global, o] { return run_map_waypoints(*o, global); }; });
 }
 
+struct MapRegisterOptions {
+  std::string map;
+  std::string model;
+  std::string name;
+  std::vector<double> guess;  // x m, y m, yaw deg
+};
+
+slam::RegistrationOptions registration_options(const MapRegisterOptions& o) {
+  slam::RegistrationOptions options;
+  if (o.guess.empty()) return options;
+  if (o.guess.size() != 3 || !std::all_of(o.guess.begin(), o.guess.end(), [](double v) { return std::isfinite(v); })) {
+    throw Error("--guess takes x,y,yaw: the machine's position on the map's floor in metres and its yaw in degrees");
+  }
+  options.guess = slam::FloorPlacement{.x_m = o.guess[0], .y_m = o.guess[1], .yaw_rad = o.guess[2] * M_PI / 180.0};
+  return options;
+}
+
+void check_machine_name(const std::string& name) {
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '-' || c == '_' || c == '.';
+  });
+  if (!ok) throw Error("--name must be letters, digits, '-', '_' or '.', got '" + name + "'");
+}
+
+int run_map_register(const MapRegisterOptions& o, const GlobalOptions& global) {
+  check_machine_name(o.name);
+  const slam::RegistrationOptions options = registration_options(o);
+  slam::Map map = slam::load_map(o.map);
+  if (map.enrichment.cloud.points_w.empty()) {
+    throw Error(o.map + ": the map has no dense cloud to register a machine to; build the map with `vkloco map build`");
+  }
+  const mesh::Model model = mesh::load_model(o.model);
+  const auto start = std::chrono::steady_clock::now();
+  const slam::RegistrationResult result = slam::register_machine(map.enrichment.cloud, model, options);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json out{{"name", o.name},
+                     {"status", std::string(slam::to_string(result.status))},
+                     {"map_T_machine", pose_json(result.map_T_machine)},
+                     {"fitness", result.fitness},
+                     {"rmse_m", result.rmse_m},
+                     {"visible_samples", result.visible_samples},
+                     {"covered_samples", result.covered_samples},
+                     {"runner_up_fitness", result.runner_up_fitness},
+                     {"ms", ms}};
+  std::vector<double> covariance;
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) covariance.push_back(result.covariance(r, c));
+  }
+  out["covariance"] = covariance;
+  // Scored where the map was built from a sequence with ground truth for this machine.
+  const std::optional<Eigen::Isometry3d> gt_T_map = metadata_pose(map, kGroundTruthTMap);
+  const std::optional<Eigen::Isometry3d> gt_T_machine = metadata_pose(map, ground_truth_object_key(o.name));
+  std::string scored;
+  if (gt_T_map && gt_T_machine) {
+    const Eigen::Isometry3d truth = gt_T_map->inverse() * *gt_T_machine;
+    const double error_t_m = (result.map_T_machine.translation() - truth.translation()).norm();
+    const double error_r_deg =
+        Eigen::AngleAxisd(truth.linear().transpose() * result.map_T_machine.linear()).angle() * 180.0 / M_PI;
+    out["error_t_m"] = error_t_m;
+    out["error_r_deg"] = error_r_deg;
+    char text[96];
+    std::snprintf(text, sizeof text, "; against the ground truth %.1f mm, %.2f deg", 1000.0 * error_t_m, error_r_deg);
+    scored = text;
+  }
+  if (global.json) std::printf("%s\n", out.dump().c_str());
+  if (!result.registered()) {
+    throw Error(o.map + ": " + o.name + " (" + o.model + ") not registered, " +
+                std::string(slam::to_string(result.status)) + ": " + result.refusal + "; the map is unchanged");
+  }
+  slam::Machine machine{.name = o.name,
+                        .model = o.model,
+                        .map_T_machine = result.map_T_machine,
+                        .fitness = result.fitness,
+                        .rmse_m = result.rmse_m,
+                        .covariance = result.covariance};
+  slam::set_machine(map, machine);
+  slam::save_map(map, o.map);
+  const Eigen::Vector3d t = result.map_T_machine.translation();
+  const double sigma_t_mm = 1000.0 * std::sqrt(result.covariance.topLeftCorner<3, 3>().trace());
+  std::printf("map register: %s at x %.3f y %.3f z %.3f m, yaw %.2f deg; fitness %.2f (%lld of %lld visible samples "
+              "covered), RMSE %.1f mm, sigma %.1f mm; runner-up fitness %.2f%s; %.0f ms; stored in %s\n",
+              o.name.c_str(), t.x(), t.y(), t.z(), yaw_deg(result.map_T_machine), result.fitness,
+              static_cast<long long>(result.covered_samples), static_cast<long long>(result.visible_samples),
+              1000.0 * result.rmse_m, sigma_t_mm, result.runner_up_fitness, scored.c_str(), ms, o.map.c_str());
+  return 0;
+}
+
+void add_map_register_command(CLI::App& map, const GlobalOptions& global, Run& run) {
+  auto o = std::make_shared<MapRegisterOptions>();
+  CLI::App* cmd = map.add_subcommand("register", "Register a machine's CAD model into the map's dense cloud");
+  cmd->footer(
+      "The model (its frame's origin on the floor, z up, metres) is placed on the map's floor: a global\n"
+      "search over position and yaw (or around --guess), then point-to-plane ICP. It is refused (exit 1,\n"
+      "the map unchanged) when too little of the surface a walking camera could see is mapped (the\n"
+      "machine seen from one side only, or not at all), when the surfaces disagree, or when a second\n"
+      "placement fits nearly as well. Registered, it is stored in the map under --name (replacing one of\n"
+      "that name) and its waypoints are carried to the new pose. --json prints {name, status,\n"
+      "map_T_machine (16 numbers, row-major), fitness, rmse_m, covariance (36), and error_t_m and\n"
+      "error_r_deg where the map's walk had ground truth for --name}.");
+  cmd->add_option("--map", o->map, "the map file (from `vkloco map build`; rewritten when registered)")->required();
+  cmd->add_option("--model", o->model, "the machine's CAD model (glTF, OBJ, PLY)")->required();
+  cmd->add_option("--name", o->name, "the machine's name in the map")->required();
+  cmd->add_option("--guess", o->guess, "x,y,yaw: metres on the map's floor and degrees")->delimiter(',')->expected(3);
+  cmd->callback([&run, &global, o] { run = [&global, o] { return run_map_register(*o, global); }; });
+}
+
 }  // namespace
 
 void add_map_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   CLI::App* map = app.add_subcommand("map", "Enriched maps: build from a mapping walk, register machines, show");
   map->require_subcommand(1);
   add_map_build_command(*map, global, run);
+  add_map_register_command(*map, global, run);
   add_map_show_command(*map, global, run);
   add_map_waypoints_command(*map, global, run);
 }
