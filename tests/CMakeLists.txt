@@ -33,10 +33,13 @@ vkloco_test_suite(sensor LIBS vkloco_sensor)
 vkloco_test_suite(eval LIBS vkloco_eval)
 vkloco_test_suite(mask LIBS vkloco_mask)
 vkloco_test_suite(slam LIBS vkloco_slam vkloco_io vkloco_eval SQLite::SQLite3 opencv_core
-                             opencv_features2d opencv_imgproc opencv_imgcodecs)
+                             opencv_features2d opencv_imgproc opencv_imgcodecs
+                             vkloco_render vkloco_sensor vkloco_mesh)
 # The SLAM and its place recognition are tested on public data that the repository does not
 # carry: ICL-NUIM next to it, in ../shared/data (those tests skip when it is absent).
 # The SLAM's internal parts (its feature extractor) are tested through its own headers.
+# Machine registration is tested on map clouds ray cast on the CPU (vkloco_render) with
+# the sensor's depth noise (vkloco_sensor).
 target_include_directories(vkloco_slam_tests PRIVATE ${PROJECT_SOURCE_DIR}/slam)
 target_compile_definitions(vkloco_slam_tests PRIVATE
   VKLOCO_SHARED_DATA_DIR="${VKLOCO_SHARED_DATA_DIR}"
