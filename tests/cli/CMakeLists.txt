@@ -480,3 +480,64 @@ if(VKLOCO_ICL_DATA)
                   EXPECT_RC 0 EXPECT_OUTPUT "\"ate_m\":[0-9.e-]+,.*\"frames\":20,.*\"ms_median\":[0-9.e-]+,.*\"opencv_ate_m\":[0-9.e-]+,.*\"opencv_ms_median\":[0-9.e-]+")
   set_tests_properties(cli.BenchSlamShortRun PROPERTIES FIXTURES_REQUIRED icl_sequence)
 endif()
+
+# vkloco map: the enriched map of the synthetic lab (issue 9). The first 18 s of lab-map
+# walk past the unwinder's north side, its open end and its south side; the map is built
+# from them, the unwinder registered into it (scored against the walk's ground truth kept
+# in the map), its waypoints carried over, the map reloaded and shown. lab-map-partial's
+# first 11 s glimpse the unwinder from one side: its registration is refused and the map
+# left as it was. A map-localize run on the enriched map leaves its enrichment intact.
+set(map_out ${CMAKE_CURRENT_BINARY_DIR}/map)
+set(unwinder ${PROJECT_SOURCE_DIR}/assets/models/unwinder.glb)
+add_test(NAME cli.SynthLabMapWalk
+         COMMAND sh -c "$<TARGET_FILE:vkloco> synth --scenario lab-map --frames 540 --out ${map_out}/walk --overwrite >/dev/null")
+add_test(NAME cli.SynthLabMapPartialWalk
+         COMMAND sh -c "$<TARGET_FILE:vkloco> synth --scenario lab-map-partial --frames 330 --out ${map_out}/partial --overwrite >/dev/null")
+set_tests_properties(cli.SynthLabMapWalk PROPERTIES FIXTURES_SETUP map_walk ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+set_tests_properties(cli.SynthLabMapPartialWalk PROPERTIES FIXTURES_SETUP map_partial_walk
+                     ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+add_test(NAME cli.MapBuildsTheLabOnItsFloor
+         COMMAND sh -c "$<TARGET_FILE:vkloco> map build --sequence ${map_out}/walk --deterministic --out ${map_out}/lab.db --overwrite | grep -E '540 frames of .*, 540 tracked, .*ATE 0[.]0[01][0-9]* m; cloud [0-9]+ points .*up from the IMU [(]0[.][0-4][0-9]* deg from the floor' && test -s ${map_out}/lab.ply && $<TARGET_FILE:vkloco> --json map show ${map_out}/lab.db | grep -E '\"ground\":[{]\"gravity_angle_rad\":[0-9.e-]+,\"inliers\":[0-9]+,\"normal\":[[]-?0[.]0+,-?0[.]0+,1[.]0[]]'")
+set_tests_properties(cli.MapBuildsTheLabOnItsFloor PROPERTIES FIXTURES_REQUIRED map_walk FIXTURES_SETUP map_lab)
+# Measured 2026-12-16 on 540 frames: 16.7 mm and 0.75 deg against the ground truth, which
+# includes the map's own error there (the SLAM's trajectory near the unwinder: 0.9 cm).
+add_test(NAME cli.MapRegistersTheUnwinderAndCarriesItsWaypoints
+         COMMAND sh -c "cp ${map_out}/lab.db ${map_out}/registered.db && $<TARGET_FILE:vkloco> --json map register --map ${map_out}/registered.db --model ${unwinder} --name unwinder | grep -E '\"error_r_deg\":(0|1)[.][0-9e-]+,\"error_t_m\":0[.]0[0-2][0-9e-]*,.*\"status\":\"registered\"' && $<TARGET_FILE:vkloco> map waypoints --map ${map_out}/registered.db --file ${PROJECT_SOURCE_DIR}/assets/waypoints/unwinder.json | grep -E '3 waypoints of unwinder carried' && $<TARGET_FILE:vkloco> map show ${map_out}/registered.db --png ${map_out}/registered.png | grep -E 'machines: 1.*unwinder .*fitness 0[.][89].*waypoints: 3.*unwinder/inserted +insertion .*within 5[.]0 cm / 4[.]4 deg' && test -s ${map_out}/registered.png")
+set_tests_properties(cli.MapRegistersTheUnwinderAndCarriesItsWaypoints PROPERTIES FIXTURES_REQUIRED map_lab
+                     FIXTURES_SETUP map_registered)
+add_test(NAME cli.MapLocalizeKeepsTheEnrichment
+         COMMAND sh -c "cp ${map_out}/registered.db ${map_out}/prior.db && $<TARGET_FILE:vkloco> slam --sequence ${map_out}/partial --frames 60 --mode map-localize --map ${map_out}/prior.db --deterministic --out ${map_out}/localize --overwrite >/dev/null && cmp ${map_out}/registered.db ${map_out}/prior.db && $<TARGET_FILE:vkloco> map show ${map_out}/localize/map.db | grep -E 'machines: 1.*waypoints: 3'")
+set_tests_properties(cli.MapLocalizeKeepsTheEnrichment PROPERTIES FIXTURES_REQUIRED "map_registered;map_partial_walk")
+add_test(NAME cli.MapRefusesThePartlyMappedUnwinder
+         COMMAND sh -c "$<TARGET_FILE:vkloco> map build --sequence ${map_out}/partial --deterministic --out ${map_out}/partial.db --overwrite >/dev/null && cp ${map_out}/partial.db ${map_out}/partial_before.db && ! $<TARGET_FILE:vkloco> map register --map ${map_out}/partial.db --model ${unwinder} --name unwinder 2> ${map_out}/partial_refusal.txt && grep -E 'not registered, (not-found|partly-mapped): .*the map is unchanged' ${map_out}/partial_refusal.txt && cmp ${map_out}/partial.db ${map_out}/partial_before.db")
+set_tests_properties(cli.MapRefusesThePartlyMappedUnwinder PROPERTIES FIXTURES_REQUIRED map_partial_walk)
+set_tests_properties(cli.MapBuildsTheLabOnItsFloor cli.MapRegistersTheUnwinderAndCarriesItsWaypoints
+                     cli.MapLocalizeKeepsTheEnrichment cli.MapRefusesThePartlyMappedUnwinder
+                     PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+vkloco_cli_test(MapShowMissingFile ARGS map show /nonexistent/map.db EXPECT_RC 1 EXPECT_OUTPUT "/nonexistent/map.db")
+vkloco_cli_test(MapShowNotAMap ARGS map show ${unwinder} EXPECT_RC 1 EXPECT_OUTPUT "unwinder.glb: .*not")
+vkloco_cli_test(MapRegisterNeedsADenseCloud
+                ARGS map register --map ${PROJECT_SOURCE_DIR}/tests/data/maps/version1.vklm --model ${unwinder} --name unwinder
+                EXPECT_RC 1 EXPECT_OUTPUT "has no dense cloud to register a machine to; build the map with `vkloco map build`")
+vkloco_cli_test(MapRegisterBadGuess
+                ARGS map register --map /nonexistent/map.db --model ${unwinder} --name unwinder --guess 1,2,nan
+                EXPECT_RC 1 EXPECT_OUTPUT "--guess takes x,y,yaw")
+vkloco_cli_test(MapRegisterBadName
+                ARGS map register --map /nonexistent/map.db --model ${unwinder} --name "two words"
+                EXPECT_RC 1 EXPECT_OUTPUT "--name must be letters, digits")
+vkloco_cli_test(MapWaypointsNeedTheMachine
+                ARGS map waypoints --map ${PROJECT_SOURCE_DIR}/tests/data/maps/version1.vklm
+                     --file ${PROJECT_SOURCE_DIR}/assets/waypoints/unwinder.json
+                EXPECT_RC 1 EXPECT_OUTPUT "no machine \"unwinder\" to carry its waypoints from [(]registered: none[)]")
+vkloco_cli_test(MapWaypointsMalformedFile
+                ARGS map waypoints --map ${PROJECT_SOURCE_DIR}/tests/data/maps/version1.vklm --file ${unwinder}
+                EXPECT_RC 1 EXPECT_OUTPUT "unwinder.glb: not valid JSON")
+vkloco_cli_test(MapBuildVoxelOutOfRange
+                ARGS map build --sequence /nonexistent/seq --out ${map_out}/never.db --voxel-m 0
+                EXPECT_RC 1 EXPECT_OUTPUT "--voxel-m must be within 0.005-0.5 m")
+vkloco_cli_test(MapBuildRefusesToReplaceAFile
+                ARGS map build --sequence /nonexistent/seq --out ${PROJECT_SOURCE_DIR}/tests/data/maps/version1.vklm
+                EXPECT_RC 1 EXPECT_OUTPUT "version1.vklm: the file exists; choose another name or pass --overwrite")
+vkloco_cli_test(MapBuildMissingSequence
+                ARGS map build --sequence /nonexistent/seq --out ${CMAKE_CURRENT_BINARY_DIR}/never_map.db
+                EXPECT_RC 1 EXPECT_OUTPUT "/nonexistent/seq")
