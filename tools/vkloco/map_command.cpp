@@ -396,18 +396,29 @@ int run_map_waypoints(const MapWaypointsOptions& o, const GlobalOptions& global)
     throw Error(o.map + ": " + e.what());
   }
   slam::save_map(map, o.map);
+  // Scored where the map's walk had ground truth for the machine: each waypoint against
+  // where the machine's true pose puts it.
+  const std::optional<Eigen::Isometry3d> gt_T_map = metadata_pose(map, kGroundTruthTMap);
+  const std::optional<Eigen::Isometry3d> gt_T_machine = metadata_pose(map, ground_truth_object_key(file.machine));
   nlohmann::json carried = nlohmann::json::array();
   std::printf("map waypoints: %zu waypoints of %s carried into %s:\n", file.waypoints.size(), file.machine.c_str(),
               o.map.c_str());
   for (const slam::Waypoint& w : map.enrichment.waypoints) {
     if (w.machine != file.machine) continue;
     const Eigen::Vector3d t = w.map_T_waypoint.translation();
-    std::printf("  %-16s %-9s x %.3f y %.3f z %.3f m, yaw %.2f deg, within %.1f cm / %.1f deg\n", w.name.c_str(),
+    nlohmann::json entry{{"name", w.name}, {"kind", std::string(slam::to_string(w.kind))},
+                         {"map_T_waypoint", pose_json(w.map_T_waypoint)}, {"tolerance_m", w.tolerance_m},
+                         {"tolerance_rad", w.tolerance_rad}};
+    std::string scored;
+    if (gt_T_map && gt_T_machine) {
+      const Eigen::Vector3d truth = (gt_T_map->inverse() * *gt_T_machine * w.machine_T_waypoint).translation();
+      entry["error_m"] = (t - truth).norm();
+      scored = ", " + std::to_string(1000.0 * (t - truth).norm()).substr(0, 5) + " mm from its true place";
+    }
+    std::printf("  %-16s %-9s x %.3f y %.3f z %.3f m, yaw %.2f deg, within %.1f cm / %.1f deg%s\n", w.name.c_str(),
                 std::string(slam::to_string(w.kind)).c_str(), t.x(), t.y(), t.z(), yaw_deg(w.map_T_waypoint),
-                100.0 * w.tolerance_m, w.tolerance_rad * 180.0 / M_PI);
-    carried.push_back({{"name", w.name}, {"kind", std::string(slam::to_string(w.kind))},
-                       {"map_T_waypoint", pose_json(w.map_T_waypoint)}, {"tolerance_m", w.tolerance_m},
-                       {"tolerance_rad", w.tolerance_rad}});
+                100.0 * w.tolerance_m, w.tolerance_rad * 180.0 / M_PI, scored.c_str());
+    carried.push_back(entry);
   }
   if (global.json) std::printf("%s\n", nlohmann::json{{"machine", file.machine}, {"waypoints", carried}}.dump().c_str());
   return 0;
@@ -419,7 +430,9 @@ void add_map_waypoints_command(CLI::App& map, const GlobalOptions& global, Run& 
   cmd->footer(
       "FILE holds waypoints in a machine's frame (format in slam/include/vkloco/slam/enrichment.hpp; e.g.\n"
       "assets/waypoints/unwinder.json); the machine must be registered in the map (`vkloco map register`).\n"
-      "They replace that machine's earlier waypoints; the map file is rewritten atomically.");
+      "They replace that machine's earlier waypoints; the map file is rewritten atomically. Where the map's\n"
+      "walk had ground truth for the machine, each waypoint's distance from its true place is reported\n"
+      "(error_m in --json).");
   cmd->add_option("--map", o->map, "the map file (rewritten)")->required();
   cmd->add_option("--file", o->file, "the waypoint file (JSON)")->required();
   cmd->callback([&run, &global, o] { run = [&global, o] { return run_map_waypoints(*o, global); }; });
