@@ -1,10 +1,11 @@
 #include "enrich/floor_search.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <numbers>
+#include <map>
 #include <memory>
-#include <random>
+#include <numbers>
 
 #include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/KDTreeSearchParam.h>
@@ -26,6 +27,45 @@ double wrapped_rad(double angle_rad) { return std::remainder(angle_rad, 2.0 * st
 
 Eigen::Matrix3d yaw_rotation(double yaw_rad) {
   return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+struct FeatureMatches {
+  SurfaceSamples model;  // both subsampled to the feature voxel
+  SurfaceSamples map;
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (model, map) indices
+};
+
+// For each of the model's samples, its nearest map points in FPFH feature space that lie
+// at its height (the floor fixes it).
+FeatureMatches match_features(const SurfaceSamples& model_samples, const SearchCloud& map,
+                              const FeatureSearch& search) {
+  namespace registration = open3d::pipelines::registration;
+  FeatureMatches matches;
+  matches.model = select_per_voxel(model_samples, search.feature_voxel_m);
+  const open3d::geometry::PointCloud model_cloud = cloud_of(matches.model.points, matches.model.normals);
+  const std::shared_ptr<open3d::geometry::PointCloud> map_cloud =
+      cloud_of(map.points(), map.normals()).VoxelDownSample(search.feature_voxel_m);
+  for (Eigen::Vector3d& n : map_cloud->normals_) n.normalize();
+  matches.map.points = map_cloud->points_;
+  matches.map.normals = map_cloud->normals_;
+  if (matches.model.size() == 0 || matches.map.size() == 0) return matches;
+  // About 100 neighbours on a plane at the feature voxel: enough for a stable histogram.
+  const open3d::geometry::KDTreeSearchParamHybrid param(search.feature_radius_m, 100);
+  const std::shared_ptr<registration::Feature> model_features = registration::ComputeFPFHFeature(model_cloud, param);
+  const std::shared_ptr<registration::Feature> map_features = registration::ComputeFPFHFeature(*map_cloud, param);
+  const open3d::geometry::KDTreeFlann feature_tree(*map_features);
+  std::vector<int> indices;
+  std::vector<double> distances2;
+  for (std::size_t i = 0; i < matches.model.size(); ++i) {
+    const Eigen::VectorXd query = model_features->data_.col(static_cast<Eigen::Index>(i));
+    feature_tree.SearchKNN(query, search.matches_per_sample, indices, distances2);
+    for (const int j : indices) {
+      if (std::abs(matches.map.points[std::size_t(j)].z() - matches.model.points[i].z()) <= search.height_tolerance_m) {
+        matches.pairs.emplace_back(i, std::size_t(j));
+      }
+    }
+  }
+  return matches;
 }
 
 }  // namespace
@@ -63,60 +103,46 @@ std::vector<ScoredPlacement> placements_around(const FloorPlacement& guess, doub
 std::vector<ScoredPlacement> placements_from_features(const SurfaceSamples& model_samples,
                                                       const SearchCloud& map, const FeatureSearch& search,
                                                       const PlacementScore& score) {
-  namespace registration = open3d::pipelines::registration;
-  const SurfaceSamples model_coarse = select_per_voxel(model_samples, search.feature_voxel_m);
-  const open3d::geometry::PointCloud model_cloud = cloud_of(model_coarse.points, model_coarse.normals);
-  std::shared_ptr<open3d::geometry::PointCloud> map_cloud =
-      cloud_of(map.points(), map.normals()).VoxelDownSample(search.feature_voxel_m);
-  for (Eigen::Vector3d& n : map_cloud->normals_) n.normalize();
-  if (model_cloud.points_.empty() || map_cloud->points_.empty()) return {};
-  // About 100 neighbours on a plane at the feature voxel: enough for a stable histogram.
-  const open3d::geometry::KDTreeSearchParamHybrid param(search.feature_radius_m, 100);
-  const std::shared_ptr<registration::Feature> model_features = registration::ComputeFPFHFeature(model_cloud, param);
-  const std::shared_ptr<registration::Feature> map_features = registration::ComputeFPFHFeature(*map_cloud, param);
-
-  // Matches in feature space; the floor fixes the height, so a match must keep it.
-  const open3d::geometry::KDTreeFlann feature_tree(*map_features);
-  const double height_tolerance_m = 2.0 * search.feature_voxel_m;
-  std::vector<std::pair<std::size_t, std::size_t>> matches;
-  std::vector<int> indices;
-  std::vector<double> distances2;
-  for (std::size_t i = 0; i < model_cloud.points_.size(); ++i) {
-    const Eigen::VectorXd query = model_features->data_.col(static_cast<Eigen::Index>(i));
-    feature_tree.SearchKNN(query, search.matches_per_sample, indices, distances2);
-    for (const int j : indices) {
-      if (std::abs(map_cloud->points_[std::size_t(j)].z() - model_cloud.points_[i].z()) <= height_tolerance_m) {
-        matches.emplace_back(i, std::size_t(j));
+  const FeatureMatches matches = match_features(model_samples, map, search);
+  // One match fixes x, y and yaw where the normals lean away from the vertical: the yaw
+  // turns the model's normal onto the map's, horizontally, and x, y then bring the points
+  // together. Every correct match votes for the machine's placement, wrong ones scatter;
+  // a placement from two matches (RANSAC) needs both right, and 20000 draws missed the
+  // unwinder mapped from one side in one seed of three, where the votes never did.
+  const double min_horizontal = std::cos(search.max_normal_tilt_rad);
+  const int yaw_bins = static_cast<int>(std::lround(2.0 * std::numbers::pi / search.vote_bin_rad));
+  const auto yaw_bin = [&](int k) { return (k % yaw_bins + yaw_bins) % yaw_bins; };
+  std::map<std::array<int, 3>, int> votes;
+  for (const auto& [m, q] : matches.pairs) {
+    const Eigen::Vector3d& nm = matches.model.normals[m];
+    const Eigen::Vector3d& nq = matches.map.normals[q];
+    if (nm.head<2>().norm() < min_horizontal || nq.head<2>().norm() < min_horizontal) continue;
+    const double yaw_rad = std::atan2(nq.y(), nq.x()) - std::atan2(nm.y(), nm.x());
+    const Eigen::Vector3d t = matches.map.points[q] - yaw_rotation(yaw_rad) * matches.model.points[m];
+    ++votes[{static_cast<int>(std::floor(t.x() / search.vote_bin_m)),
+             static_cast<int>(std::floor(t.y() / search.vote_bin_m)),
+             yaw_bin(static_cast<int>(std::floor(yaw_rad / search.vote_bin_rad)))}];
+  }
+  // A bin's votes with its neighbours', so that a placement on a bin's edge loses none.
+  std::vector<std::pair<int, std::array<int, 3>>> peaks;
+  for (const auto& [bin, count] : votes) {
+    int sum = 0;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dyaw = -1; dyaw <= 1; ++dyaw) {
+          const auto it = votes.find({bin[0] + dx, bin[1] + dy, yaw_bin(bin[2] + dyaw)});
+          if (it != votes.end()) sum += it->second;
+        }
       }
     }
+    peaks.emplace_back(sum, bin);
   }
-  if (matches.size() < 2) return {};
-
-  // Two matches fix x, y and yaw. Draws whose matches disagree in distance or whose normals
-  // the yaw does not line up are dropped before the (costly) score.
-  std::mt19937 random(search.seed);
-  const double distance_tolerance_m = 2.0 * search.feature_voxel_m;
-  const double min_normal_cos = std::cos(std::numbers::pi / 4.0);
+  std::stable_sort(peaks.begin(), peaks.end(), [](const auto& l, const auto& r) { return l.first > r.first; });
+  if (peaks.size() > search.scored_peaks) peaks.resize(search.scored_peaks);
   std::vector<ScoredPlacement> placements;
-  for (int draw = 0; draw < search.draws; ++draw) {
-    const auto& [ma, qa] = matches[random() % matches.size()];
-    const auto& [mb, qb] = matches[random() % matches.size()];
-    const Eigen::Vector2d model_step = (model_cloud.points_[mb] - model_cloud.points_[ma]).head<2>();
-    const Eigen::Vector2d map_step = (map_cloud->points_[qb] - map_cloud->points_[qa]).head<2>();
-    if (model_step.norm() < search.min_pair_distance_m ||
-        std::abs(model_step.norm() - map_step.norm()) > distance_tolerance_m) {
-      continue;
-    }
-    const double yaw_rad = wrapped_rad(std::atan2(map_step.y(), map_step.x()) - std::atan2(model_step.y(), model_step.x()));
-    const Eigen::Matrix3d rotation = yaw_rotation(yaw_rad);
-    const auto normals_agree = [&](std::size_t m, std::size_t q) {
-      return std::abs((rotation * model_cloud.normals_[m]).dot(map_cloud->normals_[q])) >= min_normal_cos;
-    };
-    if (!normals_agree(ma, qa) || !normals_agree(mb, qb)) continue;
-    const Eigen::Vector3d model_mid = 0.5 * (model_cloud.points_[ma] + model_cloud.points_[mb]);
-    const Eigen::Vector3d map_mid = 0.5 * (map_cloud->points_[qa] + map_cloud->points_[qb]);
-    const Eigen::Vector3d t = map_mid - rotation * model_mid;
-    const FloorPlacement p{t.x(), t.y(), yaw_rad};
+  for (const auto& [sum, bin] : peaks) {
+    const FloorPlacement p{(bin[0] + 0.5) * search.vote_bin_m, (bin[1] + 0.5) * search.vote_bin_m,
+                           wrapped_rad((bin[2] + 0.5) * search.vote_bin_rad)};
     placements.push_back({p, score(p)});
   }
   return placements;

@@ -4,7 +4,7 @@
 // of the model's samples near a map point, from a grid around a guess or from FPFH
 // feature matches.
 
-#include <cstdint>
+#include <cstddef>
 #include <functional>
 #include <vector>
 
@@ -32,16 +32,19 @@ std::vector<ScoredPlacement> placements_around(const FloorPlacement& guess, doub
                                                double step_m, double step_rad, const PlacementScore& score);
 
 // Placements from matches of FPFH features between the model's samples and the map's
-// points (both subsampled to feature_voxel_m): `draws` random pairs of matches, seeded,
-// give x, y and yaw where the two pairs agree in height, distance and normals, and each
-// such placement is scored.
+// points (both subsampled to feature_voxel_m): each match whose normals are within
+// max_normal_tilt_rad of horizontal votes for an x, y and yaw in bins of vote_bin_m and
+// vote_bin_rad; the scored_peaks bins with the most votes (counting their neighbours')
+// are scored.
 struct FeatureSearch {
   double feature_voxel_m = 0.05;
   double feature_radius_m = 0.25;
   int matches_per_sample = 5;
-  int draws = 20000;
-  double min_pair_distance_m = 0.3;  // model points of one draw, horizontally
-  std::uint32_t seed = 1;
+  double height_tolerance_m = 0.1;
+  double max_normal_tilt_rad = 0.8;  // 46 deg
+  double vote_bin_m = 0.1;
+  double vote_bin_rad = 0.087;  // 5 deg
+  std::size_t scored_peaks = 100;
 };
 std::vector<ScoredPlacement> placements_from_features(const SurfaceSamples& model_samples,
                                                       const SearchCloud& map, const FeatureSearch& search,

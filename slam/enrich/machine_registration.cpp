@@ -480,9 +480,7 @@ std::vector<ScoredPlacement> global_search(const ModelSurface& surface, const De
     placements = placements_around(*options.guess, options.guess_radius_m, options.guess_yaw_rad, kGridStepM,
                                    kGridStepRad, score);
   } else {
-    FeatureSearch search;
-    search.seed = options.seed;
-    placements = placements_from_features(surface.visible, map, search, score);
+    placements = placements_from_features(surface.visible, map, FeatureSearch{}, score);
   }
   return distinct_best(std::move(placements), kRefinedPlacements, kSeedSeparationM, kSeedSeparationRad);
 }

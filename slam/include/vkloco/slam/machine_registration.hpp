@@ -67,10 +67,6 @@ struct RegistrationOptions {
   double viewpoint_distance_m = 1.0;
   double max_incidence_rad = 1.22;  // 70 deg
   double floor_margin_m = 0.05;
-
-  // Seeds the global search's random draws: the same inputs and seed give the same
-  // placement.
-  std::uint32_t seed = 1;
 };
 
 enum class RegistrationStatus {
@@ -119,7 +115,9 @@ struct RegistrationResult {
 };
 
 // Registers `model` (metres, its frame's origin on the floor, z up) into `map_cloud` (the
-// map frame, z up, floor at z = 0). A refusal is a result, not an exception. Throws
+// map frame, z up, floor at z = 0). Deterministic: the same inputs give the same result,
+// bit for bit (no random draws; Open3D's loops run in one thread). A refusal is a result,
+// not an exception. Throws
 // vkloco::Error naming the input for an empty or malformed cloud, a model without a
 // surface, and options out of range.
 RegistrationResult register_machine(const DenseCloud& map_cloud, const mesh::Model& model,
