@@ -307,7 +307,7 @@ class PlacedModel {
     for (const Eigen::Vector3d& v : surface.ring) ring_.push_back(map_T_machine * v);
     for (const Eigen::Vector3d& p : surface.raw.points) occupancy_.mark(map_T_machine * p);
     const SurfaceSamples all = transformed(surface.all, map_T_machine);
-    const SearchCloud machine(all.points, {}, kExplainedFactor * options.inlier_distance_m);
+    const SearchCloud machine(all.points, {});
     const Eigen::AlignedBox3d box = viewing_box(surface, map_T_machine, options);
     for (const Eigen::Vector3f& point : cloud.points_w) {
       const Eigen::Vector3d p = point.cast<double>();
@@ -340,7 +340,7 @@ class PlacedModel {
     const MapCrop near = crop(cloud, 0.5 * options.floor_margin_m, surface.top_m + options.inlier_distance_m,
                               footprint_centre(surface, map_T_machine).head<2>().eval(),
                               surface.footprint_radius_m + options.inlier_distance_m);
-    return SearchCloud(near.points, near.normals, options.inlier_distance_m);
+    return SearchCloud(near.points, near.normals);
   }
 
   SurfaceSamples samples_;
@@ -469,7 +469,7 @@ std::vector<ScoredPlacement> global_search(const ModelSurface& surface, const De
     radius_m = options.guess_radius_m + surface.centre_xy.norm() + surface.footprint_radius_m + kScoreDistanceM;
   }
   const MapCrop near = crop(cloud, 0.5 * options.floor_margin_m, surface.top_m + kScoreDistanceM, centre, radius_m);
-  const SearchCloud map(near.points, near.normals, kScoreDistanceM);
+  const SearchCloud map(near.points, near.normals);
   if (map.empty()) return {};
   const double min_cos = std::cos(options.inlier_normal_rad);
   const PlacementScore score = [&](const FloorPlacement& p) {

@@ -1,42 +1,36 @@
 #pragma once
-// Points with normals and nearest-neighbour queries within a fixed distance, as machine
+// Points with normals and nearest-neighbour queries within a distance, as machine
 // registration asks them by the million (scoring placements, telling the machine's points
 // from the rest, coverage).
 
-#include <cstdint>
-#include <unordered_map>
-#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+#include <open3d/geometry/KDTreeFlann.h>
+#include <open3d/geometry/PointCloud.h>
 
 namespace vkloco::slam {
 
-// The points sit in cubes whose edge is the largest query distance, so that the points
-// within that distance of a query lie in the 2 x 2 x 2 cubes nearest it. Exact; measured
-// on the unwinder's registration, about ten times faster than Open3D's KDTreeFlann, whose
-// nanoflann tree has a dynamic dimension.
+// Open3D's KD-tree over the points. A grid of cubes tried instead gave the same answers and
+// registrations 1.2 to 1.45 times faster: not worth a spatial index of our own.
 class SearchCloud {
  public:
-  // Normals may be empty; max_distance_m > 0 bounds nearest()'s distance.
-  SearchCloud(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals, double max_distance_m);
+  // Normals may be empty.
+  SearchCloud(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals);
+  SearchCloud(const SearchCloud&) = delete;
+  SearchCloud& operator=(const SearchCloud&) = delete;
 
-  const std::vector<Eigen::Vector3d>& points() const { return points_; }
+  const std::vector<Eigen::Vector3d>& points() const { return cloud_.points_; }
   const std::vector<Eigen::Vector3d>& normals() const { return normals_; }
-  bool empty() const { return points_.empty(); }
+  bool empty() const { return cloud_.points_.empty(); }
 
-  // The index of the point nearest `query` if one is within max_distance_m (at most the
-  // constructor's), else -1; of equally near points, the first.
+  // The index of the point nearest `query` if one is within max_distance_m, else -1.
   int nearest(const Eigen::Vector3d& query, double max_distance_m) const;
 
  private:
-  std::uint64_t key(const Eigen::Vector3i& cube) const;
-
-  std::vector<Eigen::Vector3d> points_;
+  open3d::geometry::PointCloud cloud_;  // the tree reads its points where they are
   std::vector<Eigen::Vector3d> normals_;
-  double edge_m_;
-  std::vector<std::uint32_t> order_;  // point indices, cube by cube
-  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cubes_;  // range in order_
+  open3d::geometry::KDTreeFlann tree_;
 };
 
 }  // namespace vkloco::slam
