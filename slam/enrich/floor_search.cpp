@@ -76,9 +76,9 @@ double covered_share(const SurfaceSamples& samples, const Eigen::Isometry3d& map
   std::size_t covered = 0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const int j = map.nearest(map_T_model * samples.points[i], distance_m);
-    if (j >= 0 && std::abs(map.normals()[std::size_t(j)].dot(map_T_model.linear() * samples.normals[i])) >= min_abs_cos) {
-      ++covered;
-    }
+    if (j < 0) continue;
+    const Eigen::Vector3d normal = map_T_model.linear() * samples.normals[i];
+    if (std::abs(map.normals()[std::size_t(j)].dot(normal)) >= min_abs_cos) ++covered;
   }
   return double(covered) / double(samples.size());
 }

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <span>
-#include <numbers>
 
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/pipelines/registration/Registration.h>
@@ -48,6 +48,7 @@ constexpr double kSeedSeparationRad = 10.0 * kDeg;
 // fine stage, on all samples, from the best placement only.
 constexpr double kIcpCoarseDistanceFactors[] = {3.0, 1.5};
 constexpr double kIcpFineDistanceFactors[] = {0.75};
+// Per stage: the tests' poses are the same as with 30, and hopeless seeds cost half.
 constexpr int kIcpIterations = 15;
 constexpr double kIcpCoarseFactor = 2.0;
 // A mapped point this close (in inlier distances) to the placed model is the machine's;
@@ -88,7 +89,8 @@ std::string general_text(double value) {
 }
 
 void require(bool ok, const std::string& option, const std::string& expected, double value) {
-  if (!ok) throw Error("machine registration: option " + option + " must be " + expected + ", got " + general_text(value));
+  if (ok) return;
+  throw Error("machine registration: option " + option + " must be " + expected + ", got " + general_text(value));
 }
 
 void validate(const RegistrationOptions& o) {
@@ -271,7 +273,8 @@ Placement align_by_icp(const ModelSurface& surface, const DenseCloud& cloud, con
   namespace registration = open3d::pipelines::registration;
   const double reach_m = distance_factors.front() * options.inlier_distance_m;
   const MapCrop near = crop(cloud, 0.5 * options.floor_margin_m, surface.top_m + reach_m,
-                            footprint_centre(surface, start).head<2>().eval(), surface.footprint_radius_m + 2.0 * reach_m);
+                            footprint_centre(surface, start).head<2>().eval(),
+                            surface.footprint_radius_m + 2.0 * reach_m);
   Placement placement;
   placement.map_T_machine = start;
   if (near.points.empty()) return placement;

@@ -102,7 +102,9 @@ struct RegistrationResult {
   double rmse_m = 0.0;
   // Of the pose's 6-vector (translation m, rotation rad, in the machine's frame, applied
   // on the right of map_T_machine): the residual variance times the inverse of the final
-  // ICP's point-to-plane information. Zero without correspondences.
+  // ICP's point-to-plane information. Zero without correspondences. It knows the depth
+  // noise only, not the biases of voxels and fused edges: on the synthetic lab its
+  // standard deviations (0.13 mm, 0.007 deg) are a tenth of the errors (1 to 2.4 mm).
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   std::int64_t correspondences = 0;  // the final ICP's sample-to-map pairs
 
