@@ -1,7 +1,5 @@
 #include "vkloco/slam/machine_registration.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -16,6 +14,7 @@
 #include <open3d/pipelines/registration/TransformationEstimation.h>
 
 #include "enrich/floor_search.hpp"
+#include "enrich/one_openmp_thread.hpp"
 #include "enrich/surface_samples.hpp"
 #include "enrich/surface_visibility.hpp"
 #include "vkloco/error.hpp"
@@ -57,22 +56,6 @@ constexpr double kExplainedFactor = 2.0;
 // A viewpoint counts for the "partly mapped" diagnosis when it sees this share of the
 // visible samples.
 constexpr double kMinViewShare = 0.1;
-
-// Open3D's ICP and FPFH run OpenMP loops whose sums (JtJ, Jtr) add up in an order that
-// varies from run to run. One thread, for the parallel regions this thread starts while
-// it lives, makes a registration repeat bit for bit; it also spares OpenMP's spinning
-// threads on loaded cores (ICP took 3x longer with two threads than with one while four
-// jobs shared this machine's two cores).
-class OneOpenMpThread {
- public:
-  OneOpenMpThread() : previous_(omp_get_max_threads()) { omp_set_num_threads(1); }
-  ~OneOpenMpThread() { omp_set_num_threads(previous_); }
-  OneOpenMpThread(const OneOpenMpThread&) = delete;
-  OneOpenMpThread& operator=(const OneOpenMpThread&) = delete;
-
- private:
-  int previous_;
-};
 
 std::string fixed_text(double value, int decimals) {
   char buffer[32];

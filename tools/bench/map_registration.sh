@@ -21,14 +21,14 @@ json_number() { sed -n "s/.*\"$1\":\([-0-9.e+]*\).*/\1/p" | head -1; }
 results=()
 for ((seed = 1; seed <= walks; ++seed)); do
   "$vkloco" synth --scenario lab-map --frames "$frames" --seed "$seed" --out "$work/walk" --overwrite >/dev/null 2>&1
-  build_json=$("$vkloco" --json map build --sequence "$work/walk" --out "$work/map.db" --overwrite 2>/dev/null | tail -1)
+  build_json=$("$vkloco" --json map build --sequence "$work/walk" --out "$work/map.db" --overwrite 2>/dev/null | grep "^{" | tail -1)
   register_json=$("$vkloco" --json map register --map "$work/map.db" --model "$root/assets/models/unwinder.glb" \
-                  --name unwinder 2>"$work/register.err" | tail -1) || true
+                  --name unwinder 2>"$work/register.err" | grep "^{" | tail -1) || true
   status=$(echo "$register_json" | sed -n 's/.*"status":"\([a-z-]*\)".*/\1/p')
   waypoint_max=null
   if [ "$status" = registered ]; then
     waypoint_max=$("$vkloco" --json map waypoints --map "$work/map.db" --file "$root/assets/waypoints/unwinder.json" |
-                   tail -1 | grep -o '"error_m":[-0-9.e+]*' | cut -d: -f2 | sort -g | tail -1)
+                   grep "^{" | tail -1 | grep -o '"error_m":[-0-9.e+]*' | cut -d: -f2 | sort -g | tail -1)
   fi
   ate=$(echo "$build_json" | json_number ate_m)
   et=$(echo "$register_json" | json_number error_t_m)

@@ -24,6 +24,7 @@
 #include "vkloco/error.hpp"
 #include "vkloco/eval/trajectory_metrics.hpp"
 #include "vkloco/slam/dense_cloud.hpp"
+#include "vkloco/slam/dense_refinement.hpp"
 #include "vkloco/slam/enrichment.hpp"
 #include "vkloco/slam/ground_plane.hpp"
 #include "vkloco/slam/machine_registration.hpp"
@@ -46,6 +47,7 @@ struct MapBuildOptions {
   double max_depth_m = 2.5;
   bool deterministic = false;
   bool overwrite = false;
+  bool no_dense_refinement = false;
 };
 
 fs::path ply_path(const MapBuildOptions& o) { return o.ply.empty() ? fs::path(o.out).replace_extension(".ply") : fs::path(o.ply); }
@@ -94,21 +96,64 @@ std::optional<slam::GravityEstimate> imu_gravity(const io::Sequence& sequence, c
   return slam::estimate_gravity(forces);
 }
 
-// Fuses the depth of every keyframe at its optimized pose.
-slam::DenseCloud fuse_keyframes(SlamSource& source, const slam::Map& map, const MapBuildOptions& o) {
+// The frame of each keyframe, in the map's order.
+std::vector<std::size_t> keyframe_frames(const SlamSource& source, const slam::Map& map) {
   std::map<double, std::size_t> frame_at_instant;
   for (std::size_t f = 0; f < source.frame_count(); ++f) frame_at_instant[source.frame_instant_s(f)] = f;
-  const camera::RayTable rays(source.sequence().calibration.depth);
-  slam::CloudFusion fusion({.voxel_m = o.voxel_m, .max_depth_m = o.max_depth_m});
-  const Progress progress("fuse", int(map.keyframes.size()));
-  const auto start = std::chrono::steady_clock::now();
-  int done = 0;
+  std::vector<std::size_t> frames;
   for (const slam::Keyframe& k : map.keyframes) {
     const auto it = frame_at_instant.find(k.timestamp_s);
     if (it == frame_at_instant.end()) {
       throw Error("map build: keyframe " + std::to_string(k.id) + " has no frame at its instant (an internal error)");
     }
-    fusion.add_depth(rays, source.masked_depth_m(it->second), k.w_T_c * source.input().c_T_depth());
+    frames.push_back(it->second);
+  }
+  return frames;
+}
+
+// The keyframes' poses refined with their depth: every second pixel's point within
+// --max-depth-m, in the SLAM's camera.
+slam::DenseRefinementStats refine_with_depth(SlamSource& source, slam::Map& map, const MapBuildOptions& o) {
+  const camera::RayTable rays(source.sequence().calibration.depth);
+  const Eigen::Isometry3d c_T_depth = source.input().c_T_depth();
+  std::vector<std::vector<Eigen::Vector3f>> points_c;
+  for (std::size_t frame : keyframe_frames(source, map)) {
+    const std::vector<float> depth = source.masked_depth_m(frame);
+    std::vector<Eigen::Vector3f>& points = points_c.emplace_back();
+    for (int v = 0; v < rays.height(); v += 2) {
+      for (int u = 0; u < rays.width(); u += 2) {
+        const auto ray = rays.ray(u, v);
+        const double d = depth[std::size_t(v) * std::size_t(rays.width()) + std::size_t(u)];
+        if (!ray || !(d > 0.0) || d > o.max_depth_m) continue;
+        points.push_back((c_T_depth * Eigen::Vector3d(ray->x() * d, ray->y() * d, d)).cast<float>());
+      }
+    }
+  }
+  return slam::refine_keyframes(map, points_c);
+}
+
+// Frames (depth camera poses) moved as the latest keyframe at or before each was moved
+// (`before` and `after` in the same order).
+void move_with_keyframes(std::vector<io::StampedPose>& frames, const std::vector<slam::Keyframe>& before,
+                         const std::vector<slam::Keyframe>& after) {
+  std::size_t k = 0;
+  for (io::StampedPose& f : frames) {
+    while (k + 1 < before.size() && before[k + 1].timestamp_s <= f.timestamp_s) ++k;
+    const Eigen::Isometry3d correction = after[k].w_T_c * before[k].w_T_c.inverse();
+    f.pose = correction * f.pose;
+  }
+}
+
+// Fuses the depth of every keyframe at its optimized pose.
+slam::DenseCloud fuse_keyframes(SlamSource& source, const slam::Map& map, const MapBuildOptions& o) {
+  const std::vector<std::size_t> frames = keyframe_frames(source, map);
+  const camera::RayTable rays(source.sequence().calibration.depth);
+  slam::CloudFusion fusion({.voxel_m = o.voxel_m, .max_depth_m = o.max_depth_m});
+  const Progress progress("fuse", int(map.keyframes.size()));
+  const auto start = std::chrono::steady_clock::now();
+  int done = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    fusion.add_depth(rays, source.masked_depth_m(frames[i]), map.keyframes[i].w_T_c * source.input().c_T_depth());
     progress.frame_done(++done, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   return fusion.cloud();
@@ -150,13 +195,29 @@ int run_map_build(const MapBuildOptions& o, const GlobalOptions& global) {
   const slam::SlamStats stats = slam.stats();
   slam::Map map = slam.map();
   if (map.keyframes.empty()) throw Error(o.source.sequence + ": the SLAM made no keyframe: no map to build");
-  std::vector<io::StampedPose> trajectory = source.depth_trajectory(slam.trajectory());
+  // Every frame's pose, for the IMU's gravity, moved with the keyframes' refinement.
+  std::vector<io::StampedPose> frame_trajectory = source.depth_trajectory(slam.trajectory());
+
+  std::optional<slam::DenseRefinementStats> refinement;
+  double refinement_ms = 0.0;
+  if (!o.no_dense_refinement) {
+    const std::vector<slam::Keyframe> before = map.keyframes;
+    const auto refine_start = std::chrono::steady_clock::now();
+    refinement = refine_with_depth(source, map, o);
+    refinement_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - refine_start).count();
+    move_with_keyframes(frame_trajectory, before, map.keyframes);
+  }
+  // Scored and moved onto the floor by the keyframes: the frames' poses are the SLAM's,
+  // before the dense refinement.
+  std::vector<slam::FramePose> keyframe_poses;
+  for (const slam::Keyframe& k : map.keyframes) keyframe_poses.push_back({k.timestamp_s, k.w_T_c, slam::TrackingState::tracking});
+  std::vector<io::StampedPose> trajectory = source.depth_trajectory(keyframe_poses);
 
   const auto fuse_start = std::chrono::steady_clock::now();
   map.enrichment.cloud = fuse_keyframes(source, map, o);
   const double fuse_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fuse_start).count();
 
-  const std::optional<slam::GravityEstimate> gravity = imu_gravity(source.sequence(), trajectory);
+  const std::optional<slam::GravityEstimate> gravity = imu_gravity(source.sequence(), frame_trajectory);
   const Eigen::Vector3d up_w = gravity ? gravity->up_w : slam::up_from_cameras(map);
   slam::GroundPlane ground = slam::fit_ground_plane(map.enrichment.cloud, up_w);
   if (gravity) ground.gravity_angle_rad = std::acos(std::clamp(ground.normal_w.dot(gravity->up_w), -1.0, 1.0));
@@ -177,6 +238,12 @@ int run_map_build(const MapBuildOptions& o, const GlobalOptions& global) {
                          {"relocalizations", stats.relocalizations},
                          {"ms_median", percentile(frame_ms, 0.5)},
                          {"final_optimization_ms", optimization_ms},
+                         {"dense_refinement", refinement ? nlohmann::json{{"constraints", refinement->constraints},
+                                                                          {"max_correction_m", refinement->max_correction_m},
+                                                                          {"max_correction_deg",
+                                                                           refinement->max_correction_rad * 180.0 / M_PI},
+                                                                          {"ms", refinement_ms}}
+                                                         : nlohmann::json(nullptr)},
                          {"fusion_ms", fuse_ms},
                          {"cloud_points", map.enrichment.cloud.points_w.size()},
                          {"voxel_m", o.voxel_m},
@@ -212,14 +279,15 @@ void add_map_build_command(CLI::App& map, const GlobalOptions& global, Run& run)
   CLI::App* cmd = map.add_subcommand("build", "Build an enriched map from a hand-held mapping walk");
   cmd->footer(
       "The SLAM's mapping mode over the walk (every depth frame with a colour frame within 20 ms), then a\n"
-      "bundle adjustment of the whole map, the dense cloud fused from the keyframes' depth (voxel means\n"
+      "bundle adjustment of the whole map, a dense refinement of the keyframes' poses (point-to-plane ICP\n"
+      "between overlapping keyframes' depth, in a pose graph), the dense cloud fused from the keyframes' depth (voxel means\n"
       "of the points within --max-depth-m, normals facing the cameras), and the floor: the lowest\n"
       "near-horizontal plane of the cloud (RANSAC, then least squares), with up from the IMU's gravity\n"
       "where the sequence has imu.txt, from the cameras otherwise. The map is then moved onto the floor:\n"
       "z up, the floor at z = 0, the origin below the first keyframe, x along its view. Writes the map\n"
       "(--out, SQLite) and its cloud as PLY (--ply, default beside the map). With groundtruth.txt, the\n"
       "map's frame in the ground truth's world and each objects.txt object's pose are kept in the map,\n"
-      "for `map register` to report its error.");
+      "for `map register` to report its error; ate_m is over the keyframes.");
   add_slam_source_options(*cmd, o->source);
   cmd->add_option("--out", o->out, "the map file to write (SQLite)")->required();
   cmd->add_option("--ply", o->ply, "the dense cloud's PLY file (default: --out with the extension .ply)");
@@ -229,6 +297,8 @@ void add_map_build_command(CLI::App& map, const GlobalOptions& global, Run& run)
   cmd->add_flag("--deterministic", o->deterministic,
                 "every optimization in the calling thread, in order: two runs give identical files");
   cmd->add_flag("--overwrite", o->overwrite, "replace existing --out and --ply files");
+  cmd->add_flag("--no-dense-refinement", o->no_dense_refinement,
+                "keep the SLAM's keyframe poses (no ICP between overlapping keyframes' depth)");
   cmd->callback([&run, &global, o] { run = [&global, o] { return run_map_build(*o, global); }; });
 }
 

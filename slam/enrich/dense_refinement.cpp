@@ -1,0 +1,115 @@
+#include "vkloco/slam/dense_refinement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <open3d/geometry/KDTreeSearchParam.h>
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/pipelines/registration/GlobalOptimization.h>
+#include <open3d/pipelines/registration/PoseGraph.h>
+#include <open3d/pipelines/registration/Registration.h>
+#include <open3d/utility/Logging.h>
+
+#include "one_openmp_thread.hpp"
+#include "vkloco/error.hpp"
+
+namespace vkloco::slam {
+namespace {
+
+namespace reg = open3d::pipelines::registration;
+
+std::shared_ptr<open3d::geometry::PointCloud> keyframe_cloud(const std::vector<Eigen::Vector3f>& points_c, double voxel_m) {
+  open3d::geometry::PointCloud raw;
+  raw.points_.reserve(points_c.size());
+  for (const Eigen::Vector3f& p : points_c) raw.points_.push_back(p.cast<double>());
+  auto cloud = raw.VoxelDownSample(voxel_m);
+  cloud->EstimateNormals(open3d::geometry::KDTreeSearchParamHybrid(2.5 * voxel_m, 30));
+  cloud->OrientNormalsTowardsCameraLocation(Eigen::Vector3d::Zero());
+  return cloud;
+}
+
+// Open3D's pose graph optimization reports each iteration at its default verbosity.
+class QuietOpen3d {
+ public:
+  QuietOpen3d() : previous_(open3d::utility::GetVerbosityLevel()) {
+    open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
+  }
+  ~QuietOpen3d() { open3d::utility::SetVerbosityLevel(previous_); }
+  QuietOpen3d(const QuietOpen3d&) = delete;
+  QuietOpen3d& operator=(const QuietOpen3d&) = delete;
+
+ private:
+  open3d::utility::VerbosityLevel previous_;
+};
+
+bool overlaps(const Keyframe& a, const Keyframe& b, const DenseRefinementOptions& o) {
+  const double distance = (a.w_T_c.translation() - b.w_T_c.translation()).norm();
+  const double cos_angle = a.w_T_c.linear().col(2).dot(b.w_T_c.linear().col(2));
+  return distance <= o.overlap_distance_m && cos_angle >= std::cos(o.overlap_angle_rad);
+}
+
+}  // namespace
+
+DenseRefinementStats refine_keyframes(Map& map, const std::vector<std::vector<Eigen::Vector3f>>& points_c,
+                                      const DenseRefinementOptions& o) {
+  if (points_c.size() != map.keyframes.size()) {
+    throw Error("dense refinement: " + std::to_string(points_c.size()) + " depth clouds for " +
+                std::to_string(map.keyframes.size()) + " keyframes");
+  }
+  const QuietOpen3d quiet;
+  const OneOpenMpThread one_thread;
+  const std::size_t n = map.keyframes.size();
+  std::vector<std::shared_ptr<open3d::geometry::PointCloud>> clouds;
+  for (const auto& p : points_c) clouds.push_back(keyframe_cloud(p, o.voxel_m));
+  reg::PoseGraph graph;
+  for (const Keyframe& k : map.keyframes) graph.nodes_.emplace_back(k.w_T_c.matrix());
+  DenseRefinementStats stats;
+  const auto constrain = [&](std::size_t i, std::size_t j, bool sequential) {
+    if (clouds[i]->points_.size() < 100 || clouds[j]->points_.size() < 100) return;
+    // Source i into target j: j_T_i.
+    const Eigen::Matrix4d guess = (map.keyframes[j].w_T_c.inverse() * map.keyframes[i].w_T_c).matrix();
+    const reg::RegistrationResult icp =
+        reg::RegistrationICP(*clouds[i], *clouds[j], o.max_correspondence_m, guess,
+                             reg::TransformationEstimationPointToPlane(), reg::ICPConvergenceCriteria(1e-6, 1e-6, o.iterations));
+    if (icp.fitness_ < o.min_fitness) return;
+    const Eigen::Matrix6d information =
+        reg::GetInformationMatrixFromPointClouds(*clouds[i], *clouds[j], o.max_correspondence_m, icp.transformation_);
+    // Constraints between keyframes far apart in time may be wrong (a repeated structure):
+    // the optimization may prune them.
+    graph.edges_.emplace_back(int(i), int(j), icp.transformation_, information, !sequential);
+    ++stats.constraints;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < std::min(n, i + 1 + std::size_t(o.neighbours)); ++j) constrain(i, j, true);
+    std::vector<std::pair<double, std::size_t>> near;
+    for (std::size_t j = i + 1 + std::size_t(o.neighbours); j < n; ++j) {
+      if (overlaps(map.keyframes[i], map.keyframes[j], o)) {
+        near.emplace_back((map.keyframes[i].w_T_c.translation() - map.keyframes[j].w_T_c.translation()).norm(), j);
+      }
+    }
+    std::sort(near.begin(), near.end());
+    for (std::size_t k = 0; k < std::min(near.size(), std::size_t(o.overlaps)); ++k) constrain(i, near[k].second, false);
+  }
+  reg::GlobalOptimization(graph, reg::GlobalOptimizationLevenbergMarquardt(), reg::GlobalOptimizationConvergenceCriteria(),
+                          reg::GlobalOptimizationOption(o.max_correspondence_m, 0.25, 1.0, 0));
+  std::map<KeyframeId, Eigen::Isometry3d> correction;  // new_w_T_old_w per keyframe
+  for (std::size_t i = 0; i < n; ++i) {
+    Keyframe& k = map.keyframes[i];
+    Eigen::Isometry3d refined(graph.nodes_[i].pose_);
+    const Eigen::Isometry3d c = refined * k.w_T_c.inverse();
+    stats.max_correction_m = std::max(stats.max_correction_m, (refined.translation() - k.w_T_c.translation()).norm());
+    stats.max_correction_rad = std::max(stats.max_correction_rad, Eigen::AngleAxisd(c.linear()).angle());
+    correction[k.id] = c;
+    k.w_T_c = refined;
+  }
+  for (MapPoint& p : map.points) {
+    const auto it = correction.find(p.reference_keyframe);
+    if (it != correction.end()) p.position_w = it->second * p.position_w;
+  }
+  return stats;
+}
+
+}  // namespace vkloco::slam
