@@ -54,8 +54,13 @@ constexpr double kIcpCoarseFactor = 2.0;
 // A mapped point this close (in inlier distances) to the placed model is the machine's;
 // farther ones (a wall, a shelf) hide what lies behind them.
 constexpr double kExplainedFactor = 2.0;
-// A viewpoint counts for the "partly mapped" diagnosis when it sees this share of the
-// visible samples.
+// A placement refused for its fitness is a partly mapped machine, not a coincidence of
+// other surfaces, when its covered samples fit within max_rmse_m and the map covers this
+// share of what one viewpoint sees (one that sees kMinViewShare of the visible samples at
+// least): on the synthetic lab, a side seen is at least 0.8 covered and a mapping walk's
+// glimpse of the unwinder 0.61, while the best placement in a map without it reached 0.49
+// (with a 12 mm RMSE).
+constexpr double kMappedSideShare = 0.5;
 constexpr double kMinViewShare = 0.1;
 
 // Open3D's ICP and FPFH run OpenMP loops whose sums (JtJ, Jtr) add up in an order that
@@ -397,43 +402,45 @@ std::vector<double> coverage_per_view(const PlacedModel& placed) {
   return shares;
 }
 
-// "+x" / "+y" / "-x" / "-y": the machine's side nearest the mean direction of the ring's
-// viewpoints (machine frame) whose coverage reaches min_share.
-std::string covered_side(const ModelSurface& surface, const std::vector<double>& shares, double min_share) {
-  Eigen::Vector2d direction = Eigen::Vector2d::Zero();
+// "+x" / "+y" / "-x" / "-y": the machine's side that the ring's best-covered viewpoint
+// faces (machine frame).
+std::string best_covered_side(const ModelSurface& surface, const std::vector<double>& shares) {
+  std::size_t best = 0;
   for (std::size_t v = 0; v < shares.size(); ++v) {
-    if (shares[v] >= min_share) direction += (surface.ring[v].head<2>() - surface.centre_xy).normalized();
+    if (shares[v] > shares[best] || !(shares[best] >= 0.0)) best = v;
   }
+  const Eigen::Vector2d direction = surface.ring[best].head<2>() - surface.centre_xy;
   const char* names[] = {"+x", "+y", "-x", "-y"};
   const long quadrant = (std::lround(std::atan2(direction.y(), direction.x()) / (kPi / 2.0)) + 4) % 4;
   return names[quadrant];
 }
 
-// A refusal for too low a fitness: partly mapped when the map covers the machine well
-// from some sides (the viewpoints there), else not found.
+// A refusal for too low a fitness: partly mapped when what the map holds of the machine
+// fits and some side of it is mapped, else not found.
 void refuse_low_fitness(const ModelSurface& surface, const PlacedModel& best, const RegistrationOptions& options,
                         RegistrationResult& result) {
   const std::vector<double> shares = coverage_per_view(best);
   double best_share = 0.0;
-  int well_covered = 0;
+  int mapped_sides = 0;
   for (const double share : shares) {
     if (!(share >= 0.0)) continue;
     best_share = std::max(best_share, share);
-    if (share >= options.min_fitness) ++well_covered;
+    if (share >= kMappedSideShare) ++mapped_sides;
   }
   const std::string coverage = "the model's visible surface is only " + percent_text(result.fitness) +
                                " covered by the map (needs " + percent_text(options.min_fitness) + ")";
-  if (best_share >= options.min_fitness) {
+  if (best_share >= kMappedSideShare && result.rmse_m <= options.max_rmse_m) {
     result.status = RegistrationStatus::partly_mapped;
-    result.refusal = coverage + ": the machine looks only partly mapped (seen well from its " +
-                     covered_side(surface, shares, options.min_fitness) + " side only, from " +
-                     std::to_string(well_covered) + " of " + std::to_string(shares.size()) +
+    result.refusal = coverage + ": the machine looks only partly mapped (seen from its " +
+                     best_covered_side(surface, shares) + " side only, from " +
+                     std::to_string(mapped_sides) + " of " + std::to_string(shares.size()) +
                      " directions around it); map it from all sides";
   } else {
     const std::string where = options.guess ? " near the guess" : "";
     result.status = RegistrationStatus::not_found;
-    result.refusal = coverage + " at the best placement found" + where + ", and from no side more than " +
-                     percent_text(best_share) + ": the machine does not seem to be in the map" +
+    result.refusal = coverage + " at the best placement found" + where + ", from no side more than " +
+                     percent_text(best_share) + ", and the covered part lies " + fixed_text(100.0 * result.rmse_m, 1) +
+                     " cm (RMS) from it: the machine does not seem to be in the map" +
                      (options.guess ? " there" : "");
   }
 }
@@ -504,17 +511,18 @@ std::vector<Placement> refine(const ModelSurface& surface, const DenseCloud& clo
   for (Placement& placement : placements) {
     evaluate(PlacedModel(surface, cloud, placement.map_T_machine, options), placement);
   }
-  // The fine stage may change a placement's fitness a little: until the best is one that
-  // had it, unless the best is refused for its fitness anyway.
+  // The best gets the fine stage, also when it will be refused (its RMSE tells a partly
+  // mapped machine from none). The stage may change its fitness a little: until the best
+  // is one that had it, unless the best is refused for its fitness anyway.
   const auto by_fitness = [](const Placement& l, const Placement& r) { return l.fitness > r.fitness; };
   std::stable_sort(placements.begin(), placements.end(), by_fitness);
-  while (!placements.front().fine && placements.front().fitness >= options.min_fitness) {
+  do {
     Placement& best = placements.front();
     best = align_by_icp(surface, cloud, best.map_T_machine, surface.icp_fine, kIcpFineDistanceFactors, options);
     best.fine = true;
     evaluate(PlacedModel(surface, cloud, best.map_T_machine, options), best);
     std::stable_sort(placements.begin(), placements.end(), by_fitness);
-  }
+  } while (!placements.front().fine && placements.front().fitness >= options.min_fitness);
   return placements;
 }
 

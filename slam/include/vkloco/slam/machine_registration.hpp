@@ -44,9 +44,10 @@ struct RegistrationOptions {
   double inlier_distance_m = 0.04;
   double inlier_normal_rad = 1.05;  // 60 deg
 
-  // Refusals. min_fitness: the share of the visible surface the map must cover (in the
-  // synthetic lab, the unwinder mapped from every side a person reaches scores 0.99, mapped
-  // from a 60 deg arc in front of it 0.59). max_rmse_m: the point-to-plane RMS of the covered
+  // Refusals. min_fitness: the share of the visible surface the map must cover (the
+  // unwinder in clouds ray cast from every side a person reaches scores 0.99, from a 60 deg
+  // arc in front of it 0.60; in maps that `map build` made of the lab-map walks 0.93, of
+  // lab-map-partial 0.31). max_rmse_m: the point-to-plane RMS of the covered
   // samples. ambiguity_ratio: a second placement farther than distinct_distance_m or
   // distinct_rad from the best one, whose fitness is at least this share of the best's,
   // makes the result ambiguous.
@@ -71,8 +72,8 @@ struct RegistrationOptions {
 
 enum class RegistrationStatus {
   registered,
-  not_found,      // no placement covers enough of the model, from any side
-  partly_mapped,  // the best placement is covered well from some sides only
+  not_found,      // too little is covered, and that does not fit closely or covers no side
+  partly_mapped,  // too little is covered, but that fits within max_rmse_m and covers a side
   poor_fit,       // the covered surface lies too far from the model's (RMSE)
   ambiguous,      // a distinct second placement fits almost as well
 };
