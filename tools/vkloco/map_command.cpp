@@ -280,14 +280,14 @@ void add_map_build_command(CLI::App& map, const GlobalOptions& global, Run& run)
   cmd->footer(
       "The SLAM's mapping mode over the walk (every depth frame with a colour frame within 20 ms), then a\n"
       "bundle adjustment of the whole map, a dense refinement of the keyframes' poses (point-to-plane ICP\n"
-      "between overlapping keyframes' depth, in a pose graph), the dense cloud fused from the keyframes' depth (voxel means\n"
-      "of the points within --max-depth-m, normals facing the cameras), and the floor: the lowest\n"
-      "near-horizontal plane of the cloud (RANSAC, then least squares), with up from the IMU's gravity\n"
-      "where the sequence has imu.txt, from the cameras otherwise. The map is then moved onto the floor:\n"
-      "z up, the floor at z = 0, the origin below the first keyframe, x along its view. Writes the map\n"
-      "(--out, SQLite) and its cloud as PLY (--ply, default beside the map). With groundtruth.txt, the\n"
-      "map's frame in the ground truth's world and each objects.txt object's pose are kept in the map,\n"
-      "for `map register` to report its error; ate_m is over the keyframes.");
+      "between overlapping keyframes' depth, in a pose graph), the dense cloud fused from the keyframes'\n"
+      "depth (voxel means of the points within --max-depth-m, normals facing the cameras), and the floor:\n"
+      "the lowest near-horizontal plane of the cloud (RANSAC, then least squares), with up from the\n"
+      "IMU's gravity where the sequence has imu.txt, from the cameras otherwise. The map is then moved\n"
+      "onto the floor: z up, the floor at z = 0, the origin below the first keyframe, x along its view.\n"
+      "Writes the map (--out, SQLite) and its cloud as PLY (--ply, default beside the map). With\n"
+      "groundtruth.txt, the map's frame in the ground truth's world and each objects.txt object's pose\n"
+      "are kept in the map, for `map register` to report its error; ate_m is over the keyframes.");
   add_slam_source_options(*cmd, o->source);
   cmd->add_option("--out", o->out, "the map file to write (SQLite)")->required();
   cmd->add_option("--ply", o->ply, "the dense cloud's PLY file (default: --out with the extension .ply)");
@@ -319,11 +319,31 @@ nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
   return values;
 }
 
+struct MapCounts {
+  std::size_t prior_keyframes = 0;
+  std::size_t loop_links = 0;
+};
+
+MapCounts count(const slam::Map& map) {
+  MapCounts c;
+  for (const slam::Keyframe& k : map.keyframes) c.prior_keyframes += k.layer == slam::Layer::prior ? 1 : 0;
+  for (const slam::Link& l : map.links) c.loop_links += l.kind == slam::LinkKind::loop ? 1 : 0;
+  return c;
+}
+
+// "x 1.234 y ... m, yaw ... deg, within 5.0 cm / 4.4 deg": a waypoint's place in the map.
+std::string waypoint_text(const slam::Waypoint& w) {
+  const Eigen::Vector3d t = w.map_T_waypoint.translation();
+  char text[160];
+  std::snprintf(text, sizeof text, "%-9s x %.3f y %.3f z %.3f m, yaw %.2f deg, within %.1f cm / %.1f deg",
+                std::string(slam::to_string(w.kind)).c_str(), t.x(), t.y(), t.z(), yaw_deg(w.map_T_waypoint),
+                100.0 * w.tolerance_m, w.tolerance_rad * 180.0 / M_PI);
+  return text;
+}
+
 nlohmann::json map_json(const slam::Map& map, const std::string& file) {
   const slam::Enrichment& e = map.enrichment;
-  std::size_t prior = 0, loops = 0;
-  for (const slam::Keyframe& k : map.keyframes) prior += k.layer == slam::Layer::prior ? 1 : 0;
-  for (const slam::Link& l : map.links) loops += l.kind == slam::LinkKind::loop ? 1 : 0;
+  const auto [prior, loops] = count(map);
   nlohmann::json out{{"map", file},
                      {"camera", {{"model", std::string(camera::to_string(map.camera.model))},
                                  {"width", map.camera.width},
@@ -366,9 +386,7 @@ nlohmann::json map_json(const slam::Map& map, const std::string& file) {
 
 void print_map(const slam::Map& map, const std::string& file) {
   const slam::Enrichment& e = map.enrichment;
-  std::size_t prior = 0, loops = 0;
-  for (const slam::Keyframe& k : map.keyframes) prior += k.layer == slam::Layer::prior ? 1 : 0;
-  for (const slam::Link& l : map.links) loops += l.kind == slam::LinkKind::loop ? 1 : 0;
+  const auto [prior, loops] = count(map);
   std::printf("%s: camera %s %dx%d; %zu keyframes (%zu prior), %zu map points, %zu links (%zu loop closures)\n",
               file.c_str(), std::string(camera::to_string(map.camera.model)).c_str(), map.camera.width,
               map.camera.height, map.keyframes.size(), prior, map.points.size(), map.links.size(), loops);
@@ -395,10 +413,7 @@ void print_map(const slam::Map& map, const std::string& file) {
   std::printf("  waypoints: %zu\n", e.waypoints.size());
   for (std::size_t i = 0; i < e.waypoints.size(); ++i) {
     const slam::Waypoint& w = e.waypoints[i];
-    const Eigen::Vector3d t = w.map_T_waypoint.translation();
-    std::printf("    %2zu %-24s %-9s x %.3f y %.3f z %.3f m, yaw %.2f deg, within %.1f cm / %.1f deg\n", i + 1,
-                (w.machine + "/" + w.name).c_str(), std::string(slam::to_string(w.kind)).c_str(), t.x(), t.y(), t.z(),
-                yaw_deg(w.map_T_waypoint), 100.0 * w.tolerance_m, w.tolerance_rad * 180.0 / M_PI);
+    std::printf("    %2zu %-24s %s\n", i + 1, (w.machine + "/" + w.name).c_str(), waypoint_text(w).c_str());
   }
   for (const auto& [key, value] : map.metadata) {
     if (key.rfind("groundtruth_", 0) != 0) std::printf("  %s: %s\n", key.c_str(), value.c_str());
@@ -485,9 +500,7 @@ int run_map_waypoints(const MapWaypointsOptions& o, const GlobalOptions& global)
       entry["error_m"] = (t - truth).norm();
       scored = ", " + std::to_string(1000.0 * (t - truth).norm()).substr(0, 5) + " mm from its true place";
     }
-    std::printf("  %-16s %-9s x %.3f y %.3f z %.3f m, yaw %.2f deg, within %.1f cm / %.1f deg%s\n", w.name.c_str(),
-                std::string(slam::to_string(w.kind)).c_str(), t.x(), t.y(), t.z(), yaw_deg(w.map_T_waypoint),
-                100.0 * w.tolerance_m, w.tolerance_rad * 180.0 / M_PI, scored.c_str());
+    std::printf("  %-16s %s%s\n", w.name.c_str(), waypoint_text(w).c_str(), scored.c_str());
     carried.push_back(entry);
   }
   if (global.json) std::printf("%s\n", nlohmann::json{{"machine", file.machine}, {"waypoints", carried}}.dump().c_str());
