@@ -3,69 +3,75 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
-#include <memory>
+#include <cstdint>
 #include <numbers>
 
-#include <open3d/geometry/KDTreeFlann.h>
-#include <open3d/geometry/KDTreeSearchParam.h>
-#include <open3d/geometry/PointCloud.h>
-#include <open3d/pipelines/registration/Feature.h>
+#include <Eigen/Geometry>
 
 namespace vkloco::slam {
 namespace {
 
-open3d::geometry::PointCloud cloud_of(const std::vector<Eigen::Vector3d>& points,
-                                      const std::vector<Eigen::Vector3d>& normals) {
-  open3d::geometry::PointCloud cloud;
-  cloud.points_ = points;
-  cloud.normals_ = normals;
-  return cloud;
-}
-
 double wrapped_rad(double angle_rad) { return std::remainder(angle_rad, 2.0 * std::numbers::pi); }
 
-Eigen::Matrix3d yaw_rotation(double yaw_rad) {
-  return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-}
-
-struct FeatureMatches {
-  SurfaceSamples model;  // both subsampled to the feature voxel
-  SurfaceSamples map;
-  std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (model, map) indices
-};
-
-// For each of the model's samples, its nearest map points in FPFH feature space that lie
-// at its height (the floor fixes it).
-FeatureMatches match_features(const SurfaceSamples& model_samples, const SearchCloud& map,
-                              const FeatureSearch& search) {
-  namespace registration = open3d::pipelines::registration;
-  FeatureMatches matches;
-  matches.model = select_per_voxel(model_samples, search.feature_voxel_m);
-  const open3d::geometry::PointCloud model_cloud = cloud_of(matches.model.points, matches.model.normals);
-  const std::shared_ptr<open3d::geometry::PointCloud> map_cloud =
-      cloud_of(map.points(), map.normals()).VoxelDownSample(search.feature_voxel_m);
-  for (Eigen::Vector3d& n : map_cloud->normals_) n.normalize();
-  matches.map.points = map_cloud->points_;
-  matches.map.normals = map_cloud->normals_;
-  if (matches.model.size() == 0 || matches.map.size() == 0) return matches;
-  // About 100 neighbours on a plane at the feature voxel: enough for a stable histogram.
-  const open3d::geometry::KDTreeSearchParamHybrid param(search.feature_radius_m, 100);
-  const std::shared_ptr<registration::Feature> model_features = registration::ComputeFPFHFeature(model_cloud, param);
-  const std::shared_ptr<registration::Feature> map_features = registration::ComputeFPFHFeature(*map_cloud, param);
-  const open3d::geometry::KDTreeFlann feature_tree(*map_features);
-  std::vector<int> indices;
-  std::vector<double> distances2;
-  for (std::size_t i = 0; i < matches.model.size(); ++i) {
-    const Eigen::VectorXd query = model_features->data_.col(static_cast<Eigen::Index>(i));
-    feature_tree.SearchKNN(query, search.matches_per_sample, indices, distances2);
-    for (const int j : indices) {
-      if (std::abs(matches.map.points[std::size_t(j)].z() - matches.model.points[i].z()) <= search.height_tolerance_m) {
-        matches.pairs.emplace_back(i, std::size_t(j));
+// The cells of edge cell_m that hold a map point, each marked with its 26 neighbours, on
+// a box around the points.
+class DilatedOccupancy {
+ public:
+  DilatedOccupancy(const std::vector<Eigen::Vector3d>& points, double cell_m) : cell_m_(cell_m) {
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& p : points) box.extend(p);
+    origin_ = box.min() - Eigen::Vector3d::Constant(cell_m);  // room for the neighbours
+    for (int axis = 0; axis < 3; ++axis) {
+      size_[axis] = static_cast<int>(std::floor((box.max()[axis] - origin_[axis]) / cell_m)) + 2;
+    }
+    cells_.assign(std::size_t(size_[0]) * std::size_t(size_[1]) * std::size_t(size_[2]), 0);
+    for (const Eigen::Vector3d& p : points) {
+      const std::array<int, 3> c{index_of(p.x(), 0), index_of(p.y(), 1), index_of(p.z(), 2)};
+      for (int dx = -1; dx <= 1; ++dx) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dz = -1; dz <= 1; ++dz) cells_[offset(c[0] + dx, c[1] + dy, c[2] + dz)] = 1;
+        }
       }
     }
   }
-  return matches;
+
+  int size(int axis) const { return size_[axis]; }
+  double cell_m() const { return cell_m_; }
+  // The index along `axis` of the cell that holds coordinate v.
+  int index_of(double v, int axis) const { return static_cast<int>(std::floor((v - origin_[axis]) / cell_m_)); }
+  // The coordinate of a cell's centre along `axis`.
+  double centre_of(int index, int axis) const { return origin_[axis] + (index + 0.5) * cell_m_; }
+
+  bool occupied(int i, int j, int k) const {
+    if (i < 0 || j < 0 || k < 0 || i >= size_[0] || j >= size_[1] || k >= size_[2]) return false;
+    return cells_[offset(i, j, k)] != 0;
+  }
+
+ private:
+  std::size_t offset(int i, int j, int k) const {
+    return (std::size_t(k) * std::size_t(size_[1]) + std::size_t(j)) * std::size_t(size_[0]) + std::size_t(i);
+  }
+
+  double cell_m_;
+  Eigen::Vector3d origin_;
+  std::array<int, 3> size_{};
+  std::vector<std::uint8_t> cells_;
+};
+
+// Where each sample lands, as cell offsets from the cell whose centre the model's origin
+// stands on (x, y) and as the cell's layer (z), with the model turned by yaw_rad.
+std::vector<std::array<int, 3>> landing_cells(const SurfaceSamples& samples, double yaw_rad,
+                                              const DilatedOccupancy& occupancy) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::vector<std::array<int, 3>> cells;
+  cells.reserve(samples.size());
+  for (const Eigen::Vector3d& s : samples.points) {
+    const Eigen::Vector3d o = R * s;
+    // floor(i + 0.5 + o / cell) for the cell centre's index i.
+    cells.push_back({static_cast<int>(std::floor(0.5 + o.x() / occupancy.cell_m())),
+                     static_cast<int>(std::floor(0.5 + o.y() / occupancy.cell_m())), occupancy.index_of(o.z(), 2)});
+  }
+  return cells;
 }
 
 }  // namespace
@@ -100,52 +106,37 @@ std::vector<ScoredPlacement> placements_around(const FloorPlacement& guess, doub
   return placements;
 }
 
-std::vector<ScoredPlacement> placements_from_features(const SurfaceSamples& model_samples,
-                                                      const SearchCloud& map, const FeatureSearch& search,
-                                                      const PlacementScore& score) {
-  const FeatureMatches matches = match_features(model_samples, map, search);
-  // One match fixes x, y and yaw where the normals lean away from the vertical: the yaw
-  // turns the model's normal onto the map's, horizontally, and x, y then bring the points
-  // together. Every correct match votes for the machine's placement, wrong ones scatter;
-  // a placement from two matches (RANSAC) needs both right, and 20000 draws missed the
-  // unwinder mapped from one side in one seed of three, where the votes never did.
-  const double min_horizontal = std::cos(search.max_normal_tilt_rad);
-  const int yaw_bins = static_cast<int>(std::lround(2.0 * std::numbers::pi / search.vote_bin_rad));
-  const auto yaw_bin = [&](int k) { return (k % yaw_bins + yaw_bins) % yaw_bins; };
-  std::map<std::array<int, 3>, int> votes;
-  for (const auto& [m, q] : matches.pairs) {
-    const Eigen::Vector3d& nm = matches.model.normals[m];
-    const Eigen::Vector3d& nq = matches.map.normals[q];
-    if (nm.head<2>().norm() < min_horizontal || nq.head<2>().norm() < min_horizontal) continue;
-    const double yaw_rad = std::atan2(nq.y(), nq.x()) - std::atan2(nm.y(), nm.x());
-    const Eigen::Vector3d t = matches.map.points[q] - yaw_rotation(yaw_rad) * matches.model.points[m];
-    ++votes[{static_cast<int>(std::floor(t.x() / search.vote_bin_m)),
-             static_cast<int>(std::floor(t.y() / search.vote_bin_m)),
-             yaw_bin(static_cast<int>(std::floor(yaw_rad / search.vote_bin_rad)))}];
-  }
-  // A bin's votes with its neighbours', so that a placement on a bin's edge loses none.
-  std::vector<std::pair<int, std::array<int, 3>>> peaks;
-  for (const auto& [bin, count] : votes) {
-    int sum = 0;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dyaw = -1; dyaw <= 1; ++dyaw) {
-          const auto it = votes.find({bin[0] + dx, bin[1] + dy, yaw_bin(bin[2] + dyaw)});
-          if (it != votes.end()) sum += it->second;
-        }
+std::vector<ScoredPlacement> placements_everywhere(const SurfaceSamples& model_samples,
+                                                   const std::vector<Eigen::Vector3d>& map_points,
+                                                   const FloorGridSearch& search, const PlacementScore& score) {
+  if (model_samples.size() == 0 || map_points.empty()) return {};
+  const DilatedOccupancy occupancy(map_points, search.step_m);
+  const int nx = occupancy.size(0);
+  const int ny = occupancy.size(1);
+  const int yaw_steps = static_cast<int>(std::lround(2.0 * std::numbers::pi / search.step_rad));
+  // The best yaw per cell in each sector of twice the separation: a symmetric machine's
+  // second placement, half a turn away on the same cell, stays for the ambiguity test.
+  const int sectors = std::max(1, static_cast<int>(std::floor(std::numbers::pi / search.separation_rad)));
+  std::vector<ScoredPlacement> best(std::size_t(nx) * std::size_t(ny) * std::size_t(sectors));
+  for (int k = 0; k < yaw_steps; ++k) {
+    const double yaw_rad = wrapped_rad(k * 2.0 * std::numbers::pi / yaw_steps);
+    const std::vector<std::array<int, 3>> cells = landing_cells(model_samples, yaw_rad, occupancy);
+    const std::size_t sector = std::size_t(k * sectors / yaw_steps);
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        int hits = 0;
+        for (const std::array<int, 3>& c : cells) hits += occupancy.occupied(i + c[0], j + c[1], c[2]) ? 1 : 0;
+        const double share = double(hits) / double(cells.size());
+        ScoredPlacement& kept = best[(std::size_t(j) * std::size_t(nx) + std::size_t(i)) * std::size_t(sectors) + sector];
+        if (share > kept.score) kept = {{occupancy.centre_of(i, 0), occupancy.centre_of(j, 1), yaw_rad}, share};
       }
     }
-    peaks.emplace_back(sum, bin);
   }
-  std::stable_sort(peaks.begin(), peaks.end(), [](const auto& l, const auto& r) { return l.first > r.first; });
-  if (peaks.size() > search.scored_peaks) peaks.resize(search.scored_peaks);
-  std::vector<ScoredPlacement> placements;
-  for (const auto& [sum, bin] : peaks) {
-    const FloorPlacement p{(bin[0] + 0.5) * search.vote_bin_m, (bin[1] + 0.5) * search.vote_bin_m,
-                           wrapped_rad((bin[2] + 0.5) * search.vote_bin_rad)};
-    placements.push_back({p, score(p)});
-  }
-  return placements;
+  std::erase_if(best, [](const ScoredPlacement& p) { return p.score <= 0.0; });
+  std::vector<ScoredPlacement> candidates =
+      distinct_best(std::move(best), search.candidates, search.separation_m, search.separation_rad);
+  for (ScoredPlacement& candidate : candidates) candidate.score = score(candidate.placement);
+  return candidates;
 }
 
 bool distinct(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double distance_m, double angle_rad) {

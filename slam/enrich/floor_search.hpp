@@ -1,8 +1,8 @@
 #pragma once
 // The global step of machine registration (machine_registration.hpp): candidate
 // placements of a model standing on the map's floor (x, y, yaw), each scored by the share
-// of the model's samples near a map point, from a grid around a guess or from FPFH
-// feature matches.
+// of the model's samples near a map point, from a grid around a guess or, without one,
+// from a coarse grid over the whole map.
 
 #include <cstddef>
 #include <functional>
@@ -31,24 +31,25 @@ using PlacementScore = std::function<double(const FloorPlacement&)>;
 std::vector<ScoredPlacement> placements_around(const FloorPlacement& guess, double radius_m, double yaw_rad,
                                                double step_m, double step_rad, const PlacementScore& score);
 
-// Placements from matches of FPFH features between the model's samples and the map's
-// points (both subsampled to feature_voxel_m): each match whose normals are within
-// max_normal_tilt_rad of horizontal votes for an x, y and yaw in bins of vote_bin_m and
-// vote_bin_rad; the scored_peaks bins with the most votes (counting their neighbours')
-// are scored.
-struct FeatureSearch {
-  double feature_voxel_m = 0.05;
-  double feature_radius_m = 0.25;
-  int matches_per_sample = 5;
-  double height_tolerance_m = 0.1;
-  double max_normal_tilt_rad = 0.8;  // 46 deg
-  double vote_bin_m = 0.1;
-  double vote_bin_rad = 0.087;  // 5 deg
-  std::size_t scored_peaks = 100;
+// Every placement of the model over the whole map, on a grid of step_m (the cell of an
+// occupancy grid of the map's points) and step_rad, ranked by the share of the model's
+// samples that fall into an occupied cell or one of its 26 neighbours; the `candidates`
+// best of them that lie more than separation_m or separation_rad from a better one are
+// scored by `score`. The grid's cells and their neighbours accept samples up to about two
+// steps from a map point, so the ranking is coarse, but it sees every placement: FPFH
+// matches, which this replaced, missed the unwinder in a map of a whole lab, where
+// walls, pillars and shelves gave the model's features more look-alikes than true
+// matches.
+struct FloorGridSearch {
+  double step_m = 0.1;
+  double step_rad = 0.087;  // 5 deg
+  std::size_t candidates = 50;
+  double separation_m = 0.25;
+  double separation_rad = 0.175;  // 10 deg
 };
-std::vector<ScoredPlacement> placements_from_features(const SurfaceSamples& model_samples,
-                                                      const SearchCloud& map, const FeatureSearch& search,
-                                                      const PlacementScore& score);
+std::vector<ScoredPlacement> placements_everywhere(const SurfaceSamples& model_samples,
+                                                   const std::vector<Eigen::Vector3d>& map_points,
+                                                   const FloorGridSearch& search, const PlacementScore& score);
 
 // The best-scoring placements, at most `count`, none within distance_m and angle_rad of a
 // better one, best first.

@@ -451,7 +451,7 @@ void judge(const ModelSurface& surface, const DenseCloud& cloud, const Registrat
 }
 
 // The global step: placements scored by the share of the model's samples near map
-// points, from a grid around the guess or from feature matches over the whole map.
+// points, from a grid around the guess or from a coarse grid over the whole map.
 std::vector<ScoredPlacement> global_search(const ModelSurface& surface, const DenseCloud& cloud,
                                            const RegistrationOptions& options) {
   // Around a guess, wherever its placements put the model's samples.
@@ -473,7 +473,7 @@ std::vector<ScoredPlacement> global_search(const ModelSurface& surface, const De
     placements = placements_around(*options.guess, options.guess_radius_m, options.guess_yaw_rad, kGridStepM,
                                    kGridStepRad, score);
   } else {
-    placements = placements_from_features(surface.visible, map, FeatureSearch{}, score);
+    placements = placements_everywhere(surface.scoring, map.points(), FloorGridSearch{}, score);
   }
   return distinct_best(std::move(placements), kRefinedPlacements, kSeedSeparationM, kSeedSeparationRad);
 }
