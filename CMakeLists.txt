@@ -34,7 +34,7 @@ find_package(OpenCV 4.6 REQUIRED COMPONENTS core rgbd features2d calib3d flann i
 # The SLAM's optimizations and its map file.
 find_package(Ceres 2.1 REQUIRED)
 find_package(SQLite3 3.40 REQUIRED)
-# The enriched map's point clouds: voxel grids, normals, plane fits, FPFH, registration.
+# The enriched map's point clouds: voxel grids, normals, plane fits, registration.
 # Open3D's package accepts only its exact version: the minimum is checked here instead.
 find_package(Open3D REQUIRED)
 if(Open3D_VERSION VERSION_LESS 0.16)
