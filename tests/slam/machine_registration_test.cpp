@@ -124,24 +124,20 @@ struct Placed {
   Eigen::Isometry3d lab_T_machine;
 };
 
-// The lab and `machines`, seen from head height, 1.6 m from `centre_w` at the azimuths
-// given (from the lab's +x), looking at a point 0.6 m above it.
-DenseCloud map_cloud(const std::vector<Placed>& machines, const Eigen::Vector3d& centre_w,
-                     const std::vector<double>& azimuths_deg) {
+// The lab and `machines` seen by cameras at w_T_cameras, rays_per_side x rays_per_side
+// depth pixels each.
+DenseCloud fused_cloud(const std::vector<Placed>& machines, const std::vector<Eigen::Isometry3d>& w_T_cameras,
+                       int rays_per_side) {
   const camera::Calibration calibration =
       camera::read_calibration(VKLOCO_ASSETS_DIR "/calibrations/azure_kinect_wfov_2x2binned.json");
-  // Half the resolution is a 3 mm spacing at 1 m: still several depth points per voxel.
-  const camera::RayTable rays(camera::resized(calibration.depth, 256, 256));
+  const camera::RayTable rays(camera::resized(calibration.depth, rays_per_side, rays_per_side));
   std::vector<mesh::Mesh> merged{mesh::merge_meshes(mesh::load_model(VKLOCO_ASSETS_DIR "/models/lab.glb"))};
   for (const Placed& machine : machines) merged.push_back(mesh::merge_meshes(*machine.model));
   std::vector<render::TriangleMesh> meshes;
   for (const mesh::Mesh& m : merged) meshes.push_back({m.positions, m.indices});
   CloudFusion fusion;
   std::uint64_t frame = 0;
-  for (const double azimuth_deg : azimuths_deg) {
-    const double a = azimuth_deg * kPi / 180.0;
-    const Eigen::Vector3d eye = centre_w + Eigen::Vector3d(1.6 * std::cos(a), 1.6 * std::sin(a), kEyeHeightM);
-    const Eigen::Isometry3d w_T_c = looking_at(eye, centre_w + Eigen::Vector3d(0.0, 0.0, 0.6));
+  for (const Eigen::Isometry3d& w_T_c : w_T_cameras) {
     std::vector<render::MeshInstance> instances{{.mesh = 0, .c_T_o = w_T_c.inverse(), .object_id = 1}};
     for (std::uint32_t k = 0; k < machines.size(); ++k) {
       instances.push_back({.mesh = k + 1, .c_T_o = w_T_c.inverse() * machines[k].lab_T_machine, .object_id = k + 2});
@@ -153,6 +149,20 @@ DenseCloud map_cloud(const std::vector<Placed>& machines, const Eigen::Vector3d&
     fusion.add(measured, rays, w_T_c);
   }
   return fusion.cloud();
+}
+
+// The lab and `machines`, seen from head height, 1.6 m from `centre_w` at the azimuths
+// given (from the lab's +x), looking at a point 0.6 m above it.
+DenseCloud map_cloud(const std::vector<Placed>& machines, const Eigen::Vector3d& centre_w,
+                     const std::vector<double>& azimuths_deg) {
+  std::vector<Eigen::Isometry3d> w_T_cameras;
+  for (const double azimuth_deg : azimuths_deg) {
+    const double a = azimuth_deg * kPi / 180.0;
+    const Eigen::Vector3d eye = centre_w + Eigen::Vector3d(1.6 * std::cos(a), 1.6 * std::sin(a), kEyeHeightM);
+    w_T_cameras.push_back(looking_at(eye, centre_w + Eigen::Vector3d(0.0, 0.0, 0.6)));
+  }
+  // Half the resolution is a 3 mm spacing at 1 m: still several depth points per voxel.
+  return fused_cloud(machines, w_T_cameras, 256);
 }
 
 const mesh::Model& unwinder() {
@@ -177,6 +187,33 @@ std::vector<double> around_the_unwinder_deg() {
 const DenseCloud& fully_mapped() {
   static const DenseCloud cloud =
       map_cloud({{&unwinder(), lab_T_unwinder()}}, unwinder_centre_w(), around_the_unwinder_deg());
+  return cloud;
+}
+
+// The whole lab, its floor, walls, pillars and shelves, as a mapping walk sees it: from
+// the corners of the loop that the lab-map scenario walks (engine/sensor/
+// scenarios_static.cpp), which passes the unwinder on three sides, looking north, east,
+// south and west, 20 deg down, and, within 2.6 m of the unwinder (the depth's reach), at
+// the unwinder's middle, at a third of the resolution (still a point per voxel within
+// 1.3 m).
+const DenseCloud& whole_lab_mapped() {
+  static const DenseCloud cloud = [] {
+    const std::vector<Eigen::Vector2d> loop{{5.0, 3.5},   {5.3, 2.6},  {4.5, 2.1},   {3.5, 1.5},  {3.0, 0.0},
+                                            {3.5, -1.5},  {4.5, -2.1}, {5.3, -2.6},  {5.0, -3.5}, {3.6, -3.7},
+                                            {1.5, -3.5},  {-0.5, -3.0}, {-1.8, -1.6}, {-2.2, 0.0}, {-1.8, 1.6},
+                                            {-0.5, 3.0},  {1.5, 3.5},  {3.6, 3.7}};
+    std::vector<Eigen::Isometry3d> w_T_cameras;
+    for (const Eigen::Vector2d& p : loop) {
+      const Eigen::Vector3d eye(p.x(), p.y(), kEyeHeightM);
+      for (int k = 0; k < 4; ++k) {
+        const double a = k * kPi / 2.0;
+        w_T_cameras.push_back(looking_at(eye, eye + Eigen::Vector3d(std::cos(a), std::sin(a), -std::tan(20.0 * kPi / 180.0))));
+      }
+      const Eigen::Vector3d middle_w = unwinder_centre_w() + Eigen::Vector3d(0.0, 0.0, 0.7);
+      if ((middle_w - eye).head<2>().norm() < 2.6) w_T_cameras.push_back(looking_at(eye, middle_w));
+    }
+    return fused_cloud({{&unwinder(), lab_T_unwinder()}}, w_T_cameras, 192);
+  }();
   return cloud;
 }
 
@@ -257,6 +294,12 @@ void expect_accurate(const RegistrationResult& result) {
 
 TEST(MachineRegistration, FindsTheUnwinderInAMappedLabWithoutAGuess) {
   expect_accurate(timed_registration(fully_mapped(), {}));
+}
+
+// Walls, pillars and shelves give the model's parts many look-alikes: the global search
+// must still find the one placement where all of them fit.
+TEST(MachineRegistration, FindsTheUnwinderInAMapOfTheWholeLabWithoutAGuess) {
+  expect_accurate(timed_registration(whole_lab_mapped(), {}));
 }
 
 TEST(MachineRegistration, FindsTheUnwinderFromAGuess30cmAnd20DegOffTheSameTwice) {
