@@ -192,10 +192,12 @@ const DenseCloud& fully_mapped() {
 
 // The whole lab, its floor, walls, pillars and shelves, as a mapping walk sees it: from
 // the corners of the loop that the lab-map scenario walks (engine/sensor/
-// scenarios_static.cpp), which passes the unwinder on three sides, looking north, east,
-// south and west, 20 deg down, and, within 2.6 m of the unwinder (the depth's reach), at
-// the unwinder's middle, at a third of the resolution (still a point per voxel within
-// 1.3 m).
+// scenarios_static.cpp), which passes the unwinder on three sides, and halfway between
+// them, looking north, east, south and west, 20 deg down, and, within 2.6 m of the
+// unwinder (the depth's reach), at the unwinder's middle; 160 x 160 rays, a 2 cm spacing
+// (the voxel) at 1.5 m. With the corners alone, at 192 x 192 rays (684k points), FPFH
+// matches, which the global search used before, still found the unwinder; with the stops
+// between them too (773k), they did not, as in the map of the whole lab walk.
 const DenseCloud& whole_lab_mapped() {
   static const DenseCloud cloud = [] {
     const std::vector<Eigen::Vector2d> loop{{5.0, 3.5},   {5.3, 2.6},  {4.5, 2.1},   {3.5, 1.5},  {3.0, 0.0},
@@ -203,7 +205,12 @@ const DenseCloud& whole_lab_mapped() {
                                             {1.5, -3.5},  {-0.5, -3.0}, {-1.8, -1.6}, {-2.2, 0.0}, {-1.8, 1.6},
                                             {-0.5, 3.0},  {1.5, 3.5},  {3.6, 3.7}};
     std::vector<Eigen::Isometry3d> w_T_cameras;
-    for (const Eigen::Vector2d& p : loop) {
+    std::vector<Eigen::Vector2d> stops;
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      stops.push_back(loop[i]);
+      stops.push_back(0.5 * (loop[i] + loop[(i + 1) % loop.size()]));
+    }
+    for (const Eigen::Vector2d& p : stops) {
       const Eigen::Vector3d eye(p.x(), p.y(), kEyeHeightM);
       for (int k = 0; k < 4; ++k) {
         const double a = k * kPi / 2.0;
@@ -212,7 +219,7 @@ const DenseCloud& whole_lab_mapped() {
       const Eigen::Vector3d middle_w = unwinder_centre_w() + Eigen::Vector3d(0.0, 0.0, 0.7);
       if ((middle_w - eye).head<2>().norm() < 2.6) w_T_cameras.push_back(looking_at(eye, middle_w));
     }
-    return fused_cloud({{&unwinder(), lab_T_unwinder()}}, w_T_cameras, 192);
+    return fused_cloud({{&unwinder(), lab_T_unwinder()}}, w_T_cameras, 160);
   }();
   return cloud;
 }
