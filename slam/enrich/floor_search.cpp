@@ -127,7 +127,8 @@ std::vector<ScoredPlacement> placements_everywhere(const SurfaceSamples& model_s
         int hits = 0;
         for (const std::array<int, 3>& c : cells) hits += occupancy.occupied(i + c[0], j + c[1], c[2]) ? 1 : 0;
         const double share = double(hits) / double(cells.size());
-        ScoredPlacement& kept = best[(std::size_t(j) * std::size_t(nx) + std::size_t(i)) * std::size_t(sectors) + sector];
+        const std::size_t cell = std::size_t(j) * std::size_t(nx) + std::size_t(i);
+        ScoredPlacement& kept = best[cell * std::size_t(sectors) + sector];
         if (share > kept.score) kept = {{occupancy.centre_of(i, 0), occupancy.centre_of(j, 1), yaw_rad}, share};
       }
     }

@@ -214,7 +214,8 @@ const DenseCloud& whole_lab_mapped() {
       const Eigen::Vector3d eye(p.x(), p.y(), kEyeHeightM);
       for (int k = 0; k < 4; ++k) {
         const double a = k * kPi / 2.0;
-        w_T_cameras.push_back(looking_at(eye, eye + Eigen::Vector3d(std::cos(a), std::sin(a), -std::tan(20.0 * kPi / 180.0))));
+        const Eigen::Vector3d ahead(std::cos(a), std::sin(a), -std::tan(20.0 * kPi / 180.0));
+        w_T_cameras.push_back(looking_at(eye, eye + ahead));
       }
       const Eigen::Vector3d middle_w = unwinder_centre_w() + Eigen::Vector3d(0.0, 0.0, 0.7);
       if ((middle_w - eye).head<2>().norm() < 2.6) w_T_cameras.push_back(looking_at(eye, middle_w));
