@@ -1,6 +1,6 @@
 #pragma once
-// Open3D's ICP and FPFH run OpenMP loops whose sums (JtJ, Jtr) add up in an order that
-// varies from run to run. One thread, for the parallel regions this thread starts while
+// Open3D's ICP runs OpenMP loops whose sums (JtJ, Jtr) add up in an order that varies
+// from run to run. One thread, for the parallel regions this thread starts while
 // it lives, makes a registration repeat bit for bit; it also spares OpenMP's spinning
 // threads on loaded cores (ICP took 3x longer with two threads than with one while four
 // jobs shared this machine's two cores).
