@@ -113,11 +113,12 @@ std::vector<std::size_t> keyframe_frames(const SlamSource& source, const slam::M
 
 // The keyframes' poses refined with their depth: every second pixel's point within
 // --max-depth-m, in the SLAM's camera.
-slam::DenseRefinementStats refine_with_depth(SlamSource& source, slam::Map& map, const MapBuildOptions& o) {
+slam::DenseRefinementStats refine_with_depth(SlamSource& source, slam::Map& map, const std::vector<std::size_t>& frames,
+                                              const MapBuildOptions& o) {
   const camera::RayTable rays(source.sequence().calibration.depth);
   const Eigen::Isometry3d c_T_depth = source.input().c_T_depth();
   std::vector<std::vector<Eigen::Vector3f>> points_c;
-  for (std::size_t frame : keyframe_frames(source, map)) {
+  for (std::size_t frame : frames) {
     const std::vector<float> depth = source.masked_depth_m(frame);
     std::vector<Eigen::Vector3f>& points = points_c.emplace_back();
     for (int v = 0; v < rays.height(); v += 2) {
@@ -145,8 +146,8 @@ void move_with_keyframes(std::vector<io::StampedPose>& frames, const std::vector
 }
 
 // Fuses the depth of every keyframe at its optimized pose.
-slam::DenseCloud fuse_keyframes(SlamSource& source, const slam::Map& map, const MapBuildOptions& o) {
-  const std::vector<std::size_t> frames = keyframe_frames(source, map);
+slam::DenseCloud fuse_keyframes(SlamSource& source, const slam::Map& map, const std::vector<std::size_t>& frames,
+                                const MapBuildOptions& o) {
   const camera::RayTable rays(source.sequence().calibration.depth);
   slam::CloudFusion fusion({.voxel_m = o.voxel_m, .max_depth_m = o.max_depth_m});
   const Progress progress("fuse", int(map.keyframes.size()));
@@ -198,12 +199,14 @@ int run_map_build(const MapBuildOptions& o, const GlobalOptions& global) {
   // Every frame's pose, for the IMU's gravity, moved with the keyframes' refinement.
   std::vector<io::StampedPose> frame_trajectory = source.depth_trajectory(slam.trajectory());
 
+  // Each keyframe's frame, for its depth (the refinement keeps the keyframes' order).
+  const std::vector<std::size_t> keyframe_at = keyframe_frames(source, map);
   std::optional<slam::DenseRefinementStats> refinement;
   double refinement_ms = 0.0;
   if (!o.no_dense_refinement) {
     const std::vector<slam::Keyframe> before = map.keyframes;
     const auto refine_start = std::chrono::steady_clock::now();
-    refinement = refine_with_depth(source, map, o);
+    refinement = refine_with_depth(source, map, keyframe_at, o);
     refinement_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - refine_start).count();
     move_with_keyframes(frame_trajectory, before, map.keyframes);
   }
@@ -214,7 +217,7 @@ int run_map_build(const MapBuildOptions& o, const GlobalOptions& global) {
   std::vector<io::StampedPose> trajectory = source.depth_trajectory(keyframe_poses);
 
   const auto fuse_start = std::chrono::steady_clock::now();
-  map.enrichment.cloud = fuse_keyframes(source, map, o);
+  map.enrichment.cloud = fuse_keyframes(source, map, keyframe_at, o);
   const double fuse_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fuse_start).count();
 
   const std::optional<slam::GravityEstimate> gravity = imu_gravity(source.sequence(), frame_trajectory);
@@ -309,14 +312,6 @@ struct MapShowOptions {
 
 double yaw_deg(const Eigen::Isometry3d& pose) {
   return std::atan2(pose.linear()(1, 0), pose.linear()(0, 0)) * 180.0 / M_PI;
-}
-
-nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
-  std::vector<double> values;
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) values.push_back(pose.matrix()(r, c));
-  }
-  return values;
 }
 
 struct MapCounts {

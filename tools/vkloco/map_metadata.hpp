@@ -22,12 +22,18 @@ inline constexpr const char* kGroundTruthTMap = "groundtruth_T_map";
 // An object of the sequence's objects.txt in the ground truth's world.
 inline std::string ground_truth_object_key(const std::string& name) { return "groundtruth_T_object." + name; }
 
-inline void set_metadata_pose(slam::Map& map, const std::string& key, const Eigen::Isometry3d& pose) {
+// The 16 numbers of the pose's row-major 4x4 matrix, as the map commands' JSON prints
+// poses and the metadata keeps them.
+inline nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
   std::vector<double> values;
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) values.push_back(pose.matrix()(r, c));
   }
-  map.metadata[key] = nlohmann::json(values).dump();
+  return values;
+}
+
+inline void set_metadata_pose(slam::Map& map, const std::string& key, const Eigen::Isometry3d& pose) {
+  map.metadata[key] = pose_json(pose).dump();
 }
 
 // The pose under `key`, none where the map has no such entry; vkloco::Error naming the key
