@@ -64,6 +64,7 @@ find_program(SPIRV_DIS spirv-dis REQUIRED)
 add_subdirectory(shaders)
 add_subdirectory(engine)
 add_subdirectory(slam)
+add_subdirectory(control)
 add_subdirectory(tools)
 
 if(VKLOCO_BUILD_TESTS)

@@ -14,14 +14,15 @@ cd "$(dirname "$0")/.."
 # Build tools, the Vulkan loader and CPU driver (lavapipe), shader compiler, validation
 # layer, and the libraries vkloco builds against (OpenCV with contrib: the ICPOdometry peer of
 # `vkloco bench track`; libopencv-dev holds its CMake package; ViSP: its dense depth tracker
-# peer, optional at build time; Open3D: the enriched map's point clouds).
+# peer, optional at build time; Open3D: the enriched map's point clouds; MuJoCo: the physics
+# of a mission's simulated world; GNU parallel: the mission batch runner).
 packages=(
   cmake ninja-build g++ pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslc spirv-tools
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libtinygltf-dev libdraco-dev libpng-dev
   libopencv-dev libopencv-contrib-dev libvisp-dev
-  libceres-dev libsqlite3-dev libopen3d-dev
+  libceres-dev libsqlite3-dev libopen3d-dev libmujoco-dev parallel
   libglfw3-dev xvfb
   libgtest-dev libgmock-dev libbenchmark-dev
 )

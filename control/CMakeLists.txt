@@ -1,0 +1,15 @@
+# vkloco::control: the loco-manipulation controller (DESIGN.md, "Controller"): the FSM, the
+# actions, footstep and grasp planning, robot profiles and missions. No Vulkan, no OpenCV, no
+# physics engine: it talks to perception through Estimates and to the world through
+# Commands (vkloco/control/interfaces.hpp).
+file(GLOB vkloco_control_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/fsm/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/plan/*.cpp)
+add_library(vkloco_control STATIC ${vkloco_control_sources})
+target_include_directories(vkloco_control
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vkloco_control
+  PUBLIC vkloco_error Eigen3::Eigen
+  PRIVATE vkloco_warnings vkloco_files nlohmann_json::nlohmann_json)
+add_library(vkloco::control ALIAS vkloco_control)
+
