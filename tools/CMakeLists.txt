@@ -13,6 +13,13 @@ target_include_directories(vkloco_slam_input PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(vkloco_slam_input
   PUBLIC vkloco_slam vkloco_io vkloco_camera vkloco_gpu vkloco_mask opencv_core Eigen3::Eigen
   PRIVATE vkloco_render vkloco_track vkloco_mesh opencv_imgproc vkloco_warnings)
+# The perception of the mission loop, frame by frame: tracker, mask at the final poses, SLAM
+# in the enriched map.
+add_library(vkloco_perception STATIC perception/pipeline.cpp)
+target_include_directories(vkloco_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/perception/include)
+target_link_libraries(vkloco_perception
+  PUBLIC vkloco_track vkloco_slam vkloco_camera vkloco_gpu vkloco_io vkloco_mesh Eigen3::Eigen
+  PRIVATE vkloco_slam_input vkloco_mask vkloco_render vkloco_warnings)
 # The map seen from above, drawn with OpenCV: `vkloco slam` and, later, the enriched-map and
 # mission reports.
 add_library(vkloco_top_view STATIC top_view/top_view.cpp)

@@ -1,0 +1,120 @@
+#pragma once
+// The perception of the mission loop, frame by frame (DESIGN.md, "The tracker, step by step"
+// and "SLAM"; paper Fig. 2): the dense tracker follows every object in the captured
+// wide-angle depth, the objects are masked out of that depth at their final poses (from
+// the tracker's own id render when mask::RenderReuse allows, from a second render
+// otherwise), the masked depth is rectified to the colour camera (tools/slam_input), and
+// the SLAM localizes the camera in the enriched map while it maps a temporary layer. Each
+// object's pose in the map is then w_T_c * c_T_o.
+//
+// Objects start unplaced: place_object() gives a pose in the map (from the enriched map or
+// a mission file, or the last good pose after a loss), and the tracker starts from it,
+// seen from the camera's latest pose, at the next frame that has one.
+
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkloco/camera/calibration.hpp"
+#include "vkloco/gpu/context.hpp"
+#include "vkloco/io/image.hpp"
+#include "vkloco/mesh/mesh.hpp"
+#include "vkloco/slam/map.hpp"
+#include "vkloco/slam/slam.hpp"
+#include "vkloco/track/tracker.hpp"
+
+namespace vkloco::perception {
+
+struct TrackedObjectSpec {
+  std::string name;
+  mesh::Model model;  // as loaded from its file; subdivided for the lens here
+  // A rolling object's axis in its own frame (the bobbin's axle): its poses are kept with
+  // the axis horizontal, given gravity (Frame::gravity_depth).
+  std::optional<Eigen::Vector3d> rolling_axis_o;
+};
+
+struct PipelineOptions {
+  track::TrackerOptions tracker;
+  // The mask's margin around the silhouettes at the final poses, pixels of the depth image.
+  int mask_margin_px = 8;
+  slam::SlamOptions slam;  // its mode must suit the map: map-localize or localization with a map
+  double subdivide_nearest_m = 0.5;  // the tracked meshes' subdivision (track::tracked_mesh)
+};
+
+// One capture of the head camera.
+struct Frame {
+  double depth_time_s = 0.0;
+  io::DepthImage depth;  // the depth camera's size, the calibration's depth_scale
+  double color_time_s = 0.0;
+  io::ColorImage color;  // the colour camera's (the depth camera's where there is none)
+  // Gravity (down) in the depth camera, from the IMU; without it rolling axes are not
+  // levelled and the SLAM has no gravity prior.
+  std::optional<Eigen::Vector3d> gravity_depth;
+};
+
+struct ObjectResult {
+  track::ObjectEstimate estimate;  // in the depth camera
+  // estimate.c_T_o in the map, when the object is tracked (any state but uninitialized)
+  // and the SLAM has a pose for this frame.
+  std::optional<Eigen::Isometry3d> map_T_o;
+};
+
+struct MaskReport {
+  std::size_t objects = 0;          // objects masked (every one with a pose in the camera)
+  bool reused_render = false;       // the tracker's id render, dilated by dilation_px
+  int dilation_px = 0;
+  std::size_t zeroed_pixels = 0;    // valid depth pixels the mask removed
+};
+
+struct FrameTimesMs {
+  double track = 0.0;  // the tracker's whole frame
+  double mask = 0.0;   // reuse decision, second render where needed, dilation, zeroing
+  double slam = 0.0;   // rectification and the SLAM's frame
+};
+
+struct FrameResult {
+  slam::TrackResult slam;
+  std::optional<Eigen::Isometry3d> map_T_depth;  // the depth camera in the map
+  std::vector<ObjectResult> objects;             // in the order of the specs
+  MaskReport mask;
+  FrameTimesMs times_ms;
+};
+
+class Pipeline {
+ public:
+  // Set-up for one calibration (it must have a colour camera, or be registered), the objects
+  // and the prior map the SLAM localizes in (its camera must be the rectified colour camera
+  // of `calibration`). Throws vkloco::Error for invalid options, an empty model or a map
+  // that does not fit.
+  static Pipeline create(const gpu::Context& context, const camera::Calibration& calibration,
+                         const std::vector<TrackedObjectSpec>& objects, slam::Map prior,
+                         const PipelineOptions& options = {});
+  ~Pipeline();
+  Pipeline(Pipeline&&) noexcept;
+  Pipeline& operator=(Pipeline&&) noexcept;
+
+  // The object `index` (of the specs) is at map_T_o: the tracker restarts from there at the
+  // next frame with a camera pose. vkloco::Error for an index out of range.
+  void place_object(std::size_t index, const Eigen::Isometry3d& map_T_o);
+
+  // Tracks, masks and localizes one frame; frames come in time order. vkloco::Error for
+  // images of the wrong size.
+  FrameResult process(const Frame& frame);
+
+  // The camera of the SLAM (the rectified colour camera) and the depth camera in it.
+  const camera::Intrinsics& slam_camera() const;
+  const Eigen::Isometry3d& slam_T_depth() const;
+  // The SLAM itself: its map, counts and forget_temporary() (when the object has reached
+  // its target, as the paper forgets the layer).
+  slam::Slam& slam();
+
+ private:
+  struct State;
+  explicit Pipeline(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace vkloco::perception
