@@ -20,6 +20,14 @@ target_include_directories(vkloco_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(vkloco_perception
   PUBLIC vkloco_track vkloco_slam vkloco_camera vkloco_gpu vkloco_io vkloco_mesh Eigen3::Eigen
   PRIVATE vkloco_slam_input vkloco_mask vkloco_render vkloco_warnings)
+# The bobbin mission (issue 10): the simulated world seen through the head camera, the loop
+# that runs perception and the controller on it, and its report.
+file(GLOB vkloco_mission_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mission/*.cpp)
+add_library(vkloco_mission STATIC ${vkloco_mission_sources})
+target_include_directories(vkloco_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mission/include)
+target_link_libraries(vkloco_mission
+  PUBLIC vkloco_sensor vkloco_camera vkloco_gpu Eigen3::Eigen
+  PRIVATE vkloco_mesh vkloco_warnings)
 # The map seen from above, drawn with OpenCV: `vkloco slam` and, later, the enriched-map and
 # mission reports.
 add_library(vkloco_top_view STATIC top_view/top_view.cpp)

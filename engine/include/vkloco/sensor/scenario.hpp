@@ -37,6 +37,26 @@ struct Scenario {
   std::function<ScenarioPoses(double t_s)> poses_at;
 };
 
+// Longest edges after subdivision. Depth inside a triangle is exact whatever its size
+// (ray-plane intersection), so only silhouettes and creases follow the chords; 40 cm keeps
+// the lab, the background, at 32k triangles, which lavapipe rasterizes twice per frame
+// (depth and colour). The objects with ground truth (bobbin, unwinder, fuselage) are what
+// the tracker is measured on: their outlines must bend with the lens as the real ones do
+// (6 cm: under a pixel from 0.3 m), or the frames themselves carry a chord error of
+// several pixels that the tracker's own lens-correct render cannot match.
+inline constexpr double kSceneMaxEdgeM = 0.4;
+inline constexpr double kObjectMaxEdgeM = 0.06;
+
+// A model file of the models folder, as loaded (original) and subdivided to max_edge_m.
+ScenarioModel load_scene_model(const std::filesystem::path& models_folder, const std::string& name,
+                               double max_edge_m, bool ground_truth = false);
+// A model made in code (arms, boxes), subdivided to max_edge_m; 0 keeps it as it is.
+ScenarioModel procedural_scene_model(const std::string& name, const mesh::Model& model, double max_edge_m);
+
+// The unwinder in the lab, at the +x wall with its open end towards the room (what the
+// scenarios, the enriched map's walks and the mission's world share).
+Eigen::Isometry3d lab_T_unwinder();
+
 // "lab-walk", "bobbin-handheld", "unwinder-orbit", "fuselage-walkin", "bobbin-robot",
 // "robot-route" (bobbin-robot's route walked beforehand in the empty lab, to map it),
 // "lab-turn" (a head turning at up to 170 deg/s),
