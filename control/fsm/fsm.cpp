@@ -116,7 +116,7 @@ void Fsm::read_transitions(const nlohmann::json& transitions, const std::string&
     const auto [earlier, inserted] = first_index.emplace(key, i);
     if (!inserted)
       throw ConfigError(at, "a second transition from \"" + key.from + "\" on output \"" + key.output +
-                                "\"; the first is " + path + "[" + std::to_string(earlier->second) + "]");
+                                "\" (the first is at index " + std::to_string(earlier->second) + ")");
     transitions_.emplace(std::move(key), &to);
   }
 }
