@@ -82,12 +82,12 @@ void TickLog::add_settable_column(std::string name, Kind kind) {
 
 TickLog::Column& TickLog::settable_column(std::string_view name, Kind kind) {
   Column* column = find_column(name);
-  const std::string quoted = "TickLog: column \"" + std::string(name) + "\"";
-  if (column == nullptr) throw std::logic_error(quoted + " is not registered");
-  if (column->kind != kind)
-    throw std::logic_error(quoted + (kind == Kind::number ? " holds text" : " holds numbers"));
-  if (!column->settable)
-    throw std::logic_error(quoted + " is filled when a row is recorded, not by set()");
+  const auto misuse = [&](const char* what) {
+    return std::logic_error("TickLog: column \"" + std::string(name) + "\" " + what);
+  };
+  if (column == nullptr) throw misuse("is not registered");
+  if (column->kind != kind) throw misuse(kind == Kind::number ? "holds text" : "holds numbers");
+  if (!column->settable) throw misuse("is filled when a row is recorded, not by set()");
   return *column;
 }
 
