@@ -18,7 +18,7 @@ target_link_libraries(vkloco_slam_input
 add_library(vkloco_perception STATIC perception/pipeline.cpp)
 target_include_directories(vkloco_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/perception/include)
 target_link_libraries(vkloco_perception
-  PUBLIC vkloco_track vkloco_slam vkloco_camera vkloco_gpu vkloco_io vkloco_mesh Eigen3::Eigen
+  PUBLIC vkloco_track vkloco_slam vkloco_camera vkloco_gpu vkloco_io vkloco_mesh opencv_core Eigen3::Eigen
   PRIVATE vkloco_slam_input vkloco_mask vkloco_render vkloco_warnings)
 # The bobbin mission (issue 10): the simulated world seen through the head camera, the loop
 # that runs perception and the controller on it, and its report.
@@ -26,7 +26,7 @@ file(GLOB vkloco_mission_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/m
 add_library(vkloco_mission STATIC ${vkloco_mission_sources})
 target_include_directories(vkloco_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mission/include)
 target_link_libraries(vkloco_mission
-  PUBLIC vkloco_sensor vkloco_camera vkloco_gpu Eigen3::Eigen
+  PUBLIC vkloco_sensor vkloco_camera vkloco_gpu vkloco_control vkloco_perception Eigen3::Eigen
   PRIVATE vkloco_mesh vkloco_warnings)
 # The map seen from above, drawn with OpenCV: `vkloco slam` and, later, the enriched-map and
 # mission reports.
