@@ -26,8 +26,8 @@ file(GLOB vkloco_mission_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/m
 add_library(vkloco_mission STATIC ${vkloco_mission_sources})
 target_include_directories(vkloco_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mission/include)
 target_link_libraries(vkloco_mission
-  PUBLIC vkloco_sensor vkloco_camera vkloco_gpu vkloco_control vkloco_perception Eigen3::Eigen
-  PRIVATE vkloco_mesh vkloco_warnings)
+  PUBLIC vkloco_sensor vkloco_camera vkloco_gpu vkloco_control vkloco_perception vkloco_io Eigen3::Eigen
+  PRIVATE vkloco_mesh vkloco_error vkloco_warnings)
 # The map seen from above, drawn with OpenCV: `vkloco slam` and, later, the enriched-map and
 # mission reports.
 add_library(vkloco_top_view STATIC top_view/top_view.cpp)
