@@ -48,8 +48,8 @@ struct RobotProfile {
   double support_slip_per_turn = 0.0;
 };
 
-// Reads a profile (JSON, every field above by name in snake case, SI units as named; unknown
-// fields are errors). Throws vkloco::Error naming the file and the field that is missing,
+// Reads a profile (JSON, every field above by name in snake case, SI units as named, but
+// angles in degrees under their `_deg` / `_degps` names; unknown fields are errors). Throws vkloco::Error naming the file and the field that is missing,
 // of the wrong type or out of range.
 RobotProfile load_robot_profile(const std::filesystem::path& file);
 
