@@ -9,7 +9,7 @@ target_include_directories(vkloco_control
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vkloco_control
-  PUBLIC vkloco_error Eigen3::Eigen
-  PRIVATE vkloco_warnings vkloco_files nlohmann_json::nlohmann_json)
+  PUBLIC vkloco_error Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE vkloco_warnings vkloco_files)
 add_library(vkloco::control ALIAS vkloco_control)
 
