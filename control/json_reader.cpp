@@ -29,7 +29,7 @@ std::pair<std::size_t, std::string> line_at(const std::string& text, std::size_t
 
 std::string number_text(double value) {
   char text[32];
-  const auto end = std::to_chars(text, text + sizeof(text), value).ptr;
+  const auto end = std::to_chars(text, text + sizeof(text), value, std::chars_format::general, 6).ptr;
   return std::string(text, end);
 }
 

@@ -70,7 +70,7 @@ class Field {
 // How a JSON value reads in an error message ("the string \"x\"", "-0.3", "an object").
 std::string describe(const nlohmann::json& value);
 
-// The shortest text that reads back as `value` ("0.25", "1e-05").
+// `value` for a message, to 6 significant digits ("0.275", "1e-05").
 std::string number_text(double value);
 
 }  // namespace vkloco::control::json_reader

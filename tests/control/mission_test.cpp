@@ -120,6 +120,24 @@ TEST(Mission, DashReadsTheActionsFromStandardInput) {
   EXPECT_EQ(load_mission(kFixtures / "mission_stdin.json").action_source, ActionSource::standard_input);
 }
 
+TEST(Mission, ListedWaypointsAreReadInTheMachinesFrame) {
+  const Mission mission = load_mission(kFixtures / "mission_listed_waypoints.json");
+  ASSERT_EQ(mission.waypoints.source, WaypointSource::mission);
+  ASSERT_EQ(mission.waypoints.listed.size(), 2u);
+  const MissionWaypoint& entry = mission.waypoints.listed[0];
+  EXPECT_EQ(entry.name, "slot-entry");
+  EXPECT_EQ(entry.kind, WaypointKind::milestone);
+  EXPECT_TRUE(entry.position_m.isApprox(Eigen::Vector3d(0.9, 0.0, 0.665)));
+  EXPECT_DOUBLE_EQ(entry.tolerance_m, 0.05);
+  EXPECT_NEAR(entry.tolerance_rad, 4.4 * kRadPerDeg, 1e-12);
+  EXPECT_EQ(mission.waypoints.listed[1].kind, WaypointKind::insertion);
+}
+
+TEST(Mission, NumberBeyondDoubleIsAnError) {
+  EXPECT_THAT(load_error(kFixtures / "mission_overflow.json"),
+              AllOf(HasSubstr("mission_overflow.json: not valid JSON"), HasSubstr("9e400")));
+}
+
 TEST(Mission, MissingKeyIsNamed) {
   EXPECT_THAT(load_error(kFixtures / "mission_missing_key.json"),
               AllOf(HasSubstr("mission_missing_key.json"), HasSubstr("time_limit_s is missing")));

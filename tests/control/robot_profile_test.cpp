@@ -133,5 +133,19 @@ TEST(RobotProfile, PushLongerThanTwiceTheReachIsNamed) {
               AllOf(HasSubstr("push_length_m must be <= 2 * reach_m (1.5), got 1.6")));
 }
 
+TEST(RobotProfile, SideStepLengthWithoutSideStepIsNamed) {
+  EXPECT_THAT(load_error(kFixtures / "profile_side_step_without_turn.json"),
+              AllOf(HasSubstr("side_step_m must be in [0, 0]"), HasSubstr("got 0.3")));
+}
+
+TEST(RobotProfile, WalkFasterThanItsStepsIsNamed) {
+  EXPECT_THAT(load_error(kFixtures / "profile_walks_faster_than_steps.json"),
+              HasSubstr("walk_speed_mps must be <= step_length_m / step_duration_s (0.275 m/s)"));
+}
+
+TEST(RobotProfile, KeyGivenTwiceIsNamed) {
+  EXPECT_THAT(load_error(kFixtures / "profile_duplicate_key.json"), HasSubstr("\"reach_m\" appears twice"));
+}
+
 }  // namespace
 }  // namespace vkloco::control
