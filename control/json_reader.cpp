@@ -88,7 +88,8 @@ Field::Field(const json& value, std::filesystem::path file, std::string path)
     : value_(&value), file_(std::move(file)), path_(std::move(path)) {}
 
 void Field::fail(std::string_view problem) const {
-  throw Error(file_.string() + ": " + (path_.empty() ? std::string("the document") : path_) + " " + std::string(problem));
+  throw Error(file_.string() + ": " + (path_.empty() ? std::string("the document") : path_) + " " +
+              std::string(problem));
 }
 
 std::string Field::child(std::string_view key) const {
@@ -173,8 +174,8 @@ std::string Field::string() const {
 
 std::vector<double> Field::numbers(std::size_t count) const {
   const bool all_finite = value_->is_array() && std::all_of(value_->begin(), value_->end(), [](const json& x) {
-    return x.is_number() && std::isfinite(x.get<double>());
-  });
+                            return x.is_number() && std::isfinite(x.get<double>());
+                          });
   if (!all_finite || value_->size() != count) {
     fail("must be an array of " + std::to_string(count) + " finite numbers, got " + describe(*value_));
   }

@@ -4,16 +4,15 @@
 // be > 0, got -0.3"), the way the calibration reader does for engine/camera. Private to
 // vkloco::control.
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <filesystem>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 namespace vkloco::control::json_reader {
 

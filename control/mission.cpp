@@ -119,7 +119,8 @@ MissionWaypoints read_waypoints(const Field& field) {
     waypoints.source = WaypointSource::map;
     const Field from_map = field.member("from_map");
     if (from_map.value().is_string()) {
-      if (from_map.string() != "all") from_map.fail("must be \"all\" or a list of names, got " + json_reader::describe(from_map.value()));
+      if (from_map.string() != "all")
+        from_map.fail("must be \"all\" or a list of names, got " + json_reader::describe(from_map.value()));
       return waypoints;
     }
     for (const Field& element : from_map.elements()) {
@@ -140,9 +141,11 @@ StartDraw read_draw(const Field& field) {
   field.require_only({"object_distance_m", "heading_offset_deg", "robot_distance_m", "robot_bearing_deg",
                       "robot_yaw_offset_deg", "clearance_m", "robot_clearance_m", "floor_m", "obstacles_m"});
   StartDraw draw;
-  std::tie(draw.object_distance_min_m, draw.object_distance_max_m) = positive_range(field.member("object_distance_m"), 50.0);
+  std::tie(draw.object_distance_min_m, draw.object_distance_max_m) =
+      positive_range(field.member("object_distance_m"), 50.0);
   draw.heading_offset_max_rad = field.member("heading_offset_deg").number_within(0.0, 180.0) * kRadPerDeg;
-  std::tie(draw.robot_distance_min_m, draw.robot_distance_max_m) = positive_range(field.member("robot_distance_m"), 10.0);
+  std::tie(draw.robot_distance_min_m, draw.robot_distance_max_m) =
+      positive_range(field.member("robot_distance_m"), 10.0);
   const Field bearing = field.member("robot_bearing_deg");
   const Eigen::Vector2d bearing_deg = bearing.vector2();
   if (!(bearing_deg.x() <= bearing_deg.y() && bearing_deg.y() - bearing_deg.x() <= 360.0 &&
@@ -187,7 +190,8 @@ void read_programming(const Field& field, Mission& mission) {
     }
     return;
   }
-  if (mode_name != "interactive") mode.fail("must be \"autonomous\" or \"interactive\", got " + json_reader::describe(mode.value()));
+  if (mode_name != "interactive")
+    mode.fail("must be \"autonomous\" or \"interactive\", got " + json_reader::describe(mode.value()));
   field.require_only({"mode", "actions", "command_file"});
   mission.programming = Programming::interactive;
   if (field.require_one_of({"actions", "command_file"}) == "command_file") {
@@ -226,7 +230,8 @@ Mission read_mission(const Field& root, const std::filesystem::path& file) {
     mission.command_file = file.parent_path() / mission.command_file;
   }
   if (const auto fsm = root.optional_member("fsm")) {
-    if (!fsm->value().is_object()) fsm->fail("must be a JSON object (the FSM's configuration), got " + json_reader::describe(fsm->value()));
+    if (!fsm->value().is_object())
+      fsm->fail("must be a JSON object (the FSM's configuration), got " + json_reader::describe(fsm->value()));
     mission.fsm = fsm->value();
   }
   mission.time_limit_s = root.member("time_limit_s").positive_up_to(86400.0);
@@ -270,9 +275,8 @@ Corners box_corners(const FloorBox& box, double margin_m) {
 
 // The interval the corners cover along `axis`.
 std::pair<double, double> project(const Corners& corners, const Eigen::Vector2d& axis) {
-  const auto [lo, hi] = std::minmax_element(corners.begin(), corners.end(), [&](const auto& a, const auto& b) {
-    return axis.dot(a) < axis.dot(b);
-  });
+  const auto [lo, hi] = std::minmax_element(corners.begin(), corners.end(),
+                                            [&](const auto& a, const auto& b) { return axis.dot(a) < axis.dot(b); });
   return {axis.dot(*lo), axis.dot(*hi)};
 }
 
@@ -412,8 +416,8 @@ MissionStart draw_start(const Mission& mission, std::uint64_t seed) {
 std::optional<Action> parse_action_line(std::string_view line, std::string_view where) {
   const std::vector<std::string_view> words = split_words(line);
   if (words.empty() || words.front().front() == '#') return std::nullopt;
-  const auto syntax = std::find_if(kActions.begin(), kActions.end(),
-                                   [&](const ActionSyntax& s) { return s.name == words.front(); });
+  const auto syntax =
+      std::find_if(kActions.begin(), kActions.end(), [&](const ActionSyntax& s) { return s.name == words.front(); });
   if (syntax == kActions.end()) {
     std::string known;
     for (const ActionSyntax& s : kActions) known += (known.empty() ? "" : ", ") + std::string(s.name);
@@ -435,11 +439,13 @@ std::optional<Action> parse_action_line(std::string_view line, std::string_view 
       action.target = {numbers[0], numbers[1], wrap_angle(numbers[2] * kRadPerDeg)};
       break;
     case ActionKind::straight_object:
-      if (numbers[0] == 0.0 || std::abs(numbers[0]) > 20.0) fail_line(where, usage + ", got " + number_text(numbers[0]));
+      if (numbers[0] == 0.0 || std::abs(numbers[0]) > 20.0)
+        fail_line(where, usage + ", got " + number_text(numbers[0]));
       action.distance_m = numbers[0];
       break;
     case ActionKind::turn_object:
-      if (numbers[0] == 0.0 || std::abs(numbers[0]) > 180.0) fail_line(where, usage + ", got " + number_text(numbers[0]));
+      if (numbers[0] == 0.0 || std::abs(numbers[0]) > 180.0)
+        fail_line(where, usage + ", got " + number_text(numbers[0]));
       action.angle_rad = numbers[0] * kRadPerDeg;
       break;
     default:

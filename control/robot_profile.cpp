@@ -71,15 +71,18 @@ RobotProfile read_fields(const Field& root) {
 void check_consistency(const RobotProfile& p, const Field& root) {
   if (p.walk_speed_mps > p.step_length_m / p.step_duration_s) {
     root.member("walk_speed_mps")
-        .fail("must be <= step_length_m / step_duration_s (" + json_reader::number_text(p.step_length_m / p.step_duration_s) +
+        .fail("must be <= step_length_m / step_duration_s (" +
+              json_reader::number_text(p.step_length_m / p.step_duration_s) +
               " m/s): a mean walk is no faster than its longest steps");
   }
   if (p.foot_width_m >= p.step_width_m) {
-    root.member("foot_width_m").fail("must be < step_width_m (" + json_reader::number_text(p.step_width_m) + "): the feet would overlap");
+    root.member("foot_width_m")
+        .fail("must be < step_width_m (" + json_reader::number_text(p.step_width_m) + "): the feet would overlap");
   }
   if (p.shoulder_height_m >= p.camera_height_m) {
     root.member("shoulder_height_m")
-        .fail("must be < camera_height_m (" + json_reader::number_text(p.camera_height_m) + "): the camera is on the head");
+        .fail("must be < camera_height_m (" + json_reader::number_text(p.camera_height_m) +
+              "): the camera is on the head");
   }
 }
 

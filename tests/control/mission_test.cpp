@@ -198,8 +198,8 @@ TEST(ActionLine, BlankAndCommentLinesHaveNoAction) {
 }
 
 TEST(ActionLine, ErrorsNameTheLine) {
-  EXPECT_THAT(action_error("Jump 1"), AllOf(HasSubstr("commands.txt:3: unknown action \"Jump\""),
-                                           HasSubstr("StraightObject")));
+  EXPECT_THAT(action_error("Jump 1"),
+              AllOf(HasSubstr("commands.txt:3: unknown action \"Jump\""), HasSubstr("StraightObject")));
   EXPECT_THAT(action_error("StraightObject"), AllOf(HasSubstr("commands.txt:3"), HasSubstr("got 0 parameter")));
   EXPECT_THAT(action_error("StraightObject 0.5 1"), HasSubstr("got 2 parameter"));
   EXPECT_THAT(action_error("StraightObject 0.5m"), HasSubstr("\"0.5m\", not a finite number"));
@@ -229,7 +229,8 @@ std::vector<Eigen::Vector2d> outline(const Pose2& object, const MissionObject& s
   const double half_length_m = shape.rolling_radius_m;
   const double half_width_m = 0.5 * shape.width_m;
   for (double a = -half_length_m; a <= half_length_m + 1e-9; a += 0.01) {
-    for (const double side : {-1.0, 1.0}) points.push_back(object.position() + a * along + side * half_width_m * across);
+    for (const double side : {-1.0, 1.0})
+      points.push_back(object.position() + a * along + side * half_width_m * across);
   }
   for (double b = -half_width_m; b <= half_width_m + 1e-9; b += 0.01) {
     for (const double end : {-1.0, 1.0}) points.push_back(object.position() + end * half_length_m * along + b * across);
@@ -269,8 +270,9 @@ TEST(DrawStart, TwoHundredSeedsRespectEveryBound) {
       ASSERT_GE(distance_to_box(p, footprint), draw.clearance_m - 1e-9);
       for (const FloorBox& obstacle : draw.obstacles) ASSERT_GE(distance_to_box(p, obstacle), draw.clearance_m - 1e-9);
     }
-    for (const Eigen::Vector2d& corner : {footprint.min_m, footprint.max_m, Eigen::Vector2d(footprint.min_m.x(), footprint.max_m.y()),
-                                         Eigen::Vector2d(footprint.max_m.x(), footprint.min_m.y())}) {
+    for (const Eigen::Vector2d& corner :
+         {footprint.min_m, footprint.max_m, Eigen::Vector2d(footprint.min_m.x(), footprint.max_m.y()),
+          Eigen::Vector2d(footprint.max_m.x(), footprint.min_m.y())}) {
       EXPECT_FALSE(inside_object(corner, object, mission.object));
     }
 

@@ -7,12 +7,11 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "vkloco/control/pose2.hpp"
 
@@ -51,7 +50,7 @@ struct MissionWaypoint {
   std::string name;
   WaypointKind kind = WaypointKind::milestone;
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // of the object's origin
-  double yaw_rad = 0.0;                                   // about the machine's z
+  double yaw_rad = 0.0;                                  // about the machine's z
   double tolerance_m = 0.0;
   double tolerance_rad = 0.0;
 };
@@ -83,7 +82,7 @@ struct StartDraw {
   double heading_offset_max_rad = 0.0;  // from the direction to the slot
   double robot_distance_min_m = 0.0;    // from the object's origin
   double robot_distance_max_m = 0.0;
-  double robot_bearing_min_rad = 0.0;   // of the robot from the object, from its heading
+  double robot_bearing_min_rad = 0.0;  // of the robot from the object, from its heading
   double robot_bearing_max_rad = 0.0;
   double robot_yaw_offset_max_rad = 0.0;  // of the robot's heading from facing the object
   double clearance_m = 0.0;               // object to the machine's footprint, at least
@@ -119,7 +118,7 @@ enum class ActionSource {
 
 struct Mission {
   std::string name;
-  std::string scene;    // "lab"
+  std::string scene;  // "lab"
   MissionMachine machine;
   std::string profile;  // default robot profile (find_robot_profile)
   MissionObject object;
