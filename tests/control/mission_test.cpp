@@ -112,8 +112,9 @@ TEST(Mission, CommandFileIsBesideTheMissionAndTheFsmPassesVerbatim) {
   EXPECT_EQ(mission.action_source, ActionSource::command_file);
   EXPECT_EQ(mission.command_file, kFixtures / "wheelbarrow_commands.txt");
   EXPECT_TRUE(mission.actions.empty());
-  EXPECT_EQ(mission.fsm, nlohmann::json::parse(R"({"init": "Idle", "states": {"Idle": {"base": "Pause"}},
-                                                  "transitions": [["Idle", "OK", "Walk"]]})"));
+  EXPECT_EQ(mission.fsm, nlohmann::json::parse(R"({"initial": "Approach",
+      "states": {"Approach": {"base": "WalkRelative"}, "Grasp": {"base": "GraspObject"}},
+      "transitions": [["Approach", "OK", "Grasp"]]})"));
 }
 
 TEST(Mission, DashReadsTheActionsFromStandardInput) {
