@@ -13,3 +13,4 @@ target_link_libraries(vkloco_control
   PRIVATE vkloco_warnings vkloco_files nlohmann_json::nlohmann_json)
 add_library(vkloco::control ALIAS vkloco_control)
 
+add_subdirectory(sim)

@@ -45,6 +45,7 @@ target_compile_definitions(vkloco_slam_tests PRIVATE
   VKLOCO_SHARED_DATA_DIR="${VKLOCO_SHARED_DATA_DIR}"
   VKLOCO_ICL_DIR="${VKLOCO_SHARED_DATA_DIR}/icl_livingroom1_micro")
 vkloco_test_suite(control LIBS vkloco_control)
+vkloco_test_suite(sim LIBS vkloco_sim)
 # The tools' libraries: the SLAM's input frames and object masks, the top view.
 vkloco_test_suite(tools LIBS vkloco_slam_input vkloco_top_view)
 add_subdirectory(cli)

@@ -1,0 +1,157 @@
+#pragma once
+// The simulated world the controller drives (issue 10, DESIGN.md "Controller"): the 140 kg
+// cable bobbin rolls on the lab's floor on MuJoCo, with friction and inertia, among the
+// unwinder and the lab as static colliders; the robot is kinematic (vkloco/sim/walker.hpp)
+// and its arms act on the bobbin through forces at the grasp points. What the physics gives
+// is the imperfection the paper met: the bobbin rolls less or more than commanded (the arms'
+// force limit, coasting after release), a worn bobbin drifts sideways, a turn ends off its
+// target. The controller sees only feedback(); truth() is for rendering and judging.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "vkloco/control/interfaces.hpp"
+#include "vkloco/control/pose2.hpp"
+#include "vkloco/control/robot_profile.hpp"
+
+namespace vkloco::sim {
+
+// The cable bobbin (assets/models/README.md, "bobbin.glb"): frame at the axle's centre, y
+// along the axle. Its collision shapes are the two rims and the hubs and axle as cylinders.
+struct BobbinSpec {
+  double rim_radius_m = 0.665;
+  double rim_centre_y_m = 0.18;     // the rims' mid-planes at y = +-0.18 m
+  double rim_thickness_m = 0.04;
+  double hub_radius_m = 0.09;
+  double hub_thickness_m = 0.07;
+  double axle_radius_m = 0.03;
+  double axle_half_length_m = 0.23;
+  double mass_kg = 140.0;
+  // The inertia is that of a full bobbin: the cable wound between the rims as a solid
+  // cylinder of this radius and the rims' span, carrying the whole mass (rims, spokes and
+  // hub of a 140 kg cable bobbin weigh little beside its cable). I_axle = m r^2 / 2.
+  double winding_radius_m = 0.60;
+  // A worn bobbin (WorldSpec::worn_bobbin): one rim this much smaller in radius. The bobbin
+  // then rolls on a cone, tilted by atan(loss / rim span), and curves to the worn side on a
+  // circle of radius about rim_radius * span / loss (48 m for 5 mm): the sideways drift of
+  // the paper, from geometry and friction rather than scripted noise.
+  double worn_radius_loss_m = 0.005;
+};
+
+// Friction of the steel rims on the concrete floor and on the steel unwinder, in MuJoCo's
+// terms: sliding (Coulomb, dimensionless), torsional and rolling (a moment per newton of
+// normal force, in metres). Rolling 0.005 m is a rolling resistance of 0.75 % at the rim's
+// radius, a steel wheel on a dusty shop floor; torsional 0.01 m is a contact patch of a few cm.
+struct FrictionSpec {
+  double sliding = 0.5;
+  double torsional_m = 0.01;
+  double rolling_m = 0.005;
+  // Each world draws its floor's coefficients from its seed, scaled by a factor uniform in
+  // [1 - spread, 1 + spread]: no two floors are alike (0: exactly the values above).
+  double spread = 0.1;
+};
+
+// The arms' impedance on the held object, saturated by the profile's arm_force_n and
+// arm_torque_nm. Along the object's heading a damper tracks the commanded speed: nothing
+// pulls the object back to where it should be, so it rolls less than commanded while it
+// accelerates and more when it coasts. About the vertical a spring and damper track the
+// commanded yaw rate's integral since the hands closed: a bobbin turns only by skidding its
+// rims, so the spring must wind up past the rims' friction before it moves, and it stops
+// short of its target by about that friction over the stiffness. The spring is too soft
+// to hold a worn bobbin off its cone, as the paper's robot did not either.
+struct ArmSpec {
+  double speed_gain_n_per_mps = 2000.0;         // about 0.1 s for the 200 kg of a rolling bobbin
+  double yaw_stiffness_nm_per_rad = 1000.0;
+  double yaw_rate_gain_nm_per_radps = 150.0;    // with the stiffness, damping 0.6 on 14 kg m^2
+};
+
+struct WorldSpec {
+  control::RobotProfile profile;
+  BobbinSpec bobbin;
+  // The bobbin upright, its axle horizontal: its floor pose (heading along its rolling
+  // direction, control::rolling_floor_pose) and its roll angle about its axle.
+  control::Pose2 bobbin_start{0.0, 0.0, 0.0};
+  double bobbin_roll_rad = 0.0;
+  bool worn_bobbin = false;
+  // The unwinder in the lab (engine/sensor/scenarios_static.cpp): its slot opening towards
+  // the lab's centre.
+  Eigen::Isometry3d lab_T_unwinder =
+      Eigen::Translation3d(4.6, 0.0, 0.0) * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ());
+  control::Pose2 robot_start{0.0, 0.0, 0.0};
+  FrictionSpec friction;
+  ArmSpec arms;
+  // Draws the floor's friction within FrictionSpec::spread and which rim is worn.
+  std::uint64_t seed = 0;
+  double time_step_s = 0.002;
+  // A collision episode ends after this long without contact: a rim rubbing along a side
+  // frame, making and breaking contact, counts once.
+  double collision_gap_s = 0.25;
+};
+
+// One collision episode: when it began and the first two things that touched.
+struct Collision {
+  double time_s = 0.0;
+  std::string what;  // "robot body", "robot left_foot", "robot right_foot", "bobbin"
+  std::string with;  // the static box, "unwinder/side_plate_left", "lab/pillar2", ...
+};
+
+// The world's ground truth at one instant, in the lab's frame.
+struct Truth {
+  double time_s = 0.0;
+  Eigen::Isometry3d lab_T_object = Eigen::Isometry3d::Identity();
+  control::Pose2 object;  // control::rolling_floor_pose about its axle
+  Eigen::Vector3d object_velocity_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d object_angular_velocity_radps = Eigen::Vector3d::Zero();
+  // Its rotation about its own axle since the start (positive rolling forward).
+  double object_roll_rad = 0.0;
+  control::Pose2 base;
+  std::array<control::Pose2, 2> feet;  // left, right
+  // Each hand on its grasp point while holding, else resting ahead of its shoulder.
+  std::array<Eigen::Vector3d, 2> hands{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::array<bool, 2> holding{false, false};
+  Eigen::Isometry3d w_T_c = Eigen::Isometry3d::Identity();
+  std::vector<Collision> collisions;  // every episode so far, in order
+};
+
+// The bobbin against the unwinder's slot, in the unwinder's frame.
+struct InsertionError {
+  double lateral_m = 0.0;  // the axle's centre off the slot's centre line (+y)
+  double depth_m = 0.0;    // the axle's centre along the slot from the inserted pose (+x: out)
+  double yaw_rad = 0.0;    // the axle's yaw against the slot's cross direction, in (-pi/2, pi/2]
+  bool in_slot = false;    // the axle's centre between the side frames, portal and open end
+};
+
+class World {
+ public:
+  // Builds the MuJoCo model (an MJCF string loaded through MuJoCo's virtual file system) and
+  // places the bobbin and the robot. vkloco::Error naming the field for a spec out of range,
+  // or with MuJoCo's message when it refuses the model.
+  static World create(const WorldSpec& spec);
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+  ~World();
+
+  // Takes the controller's command: a replan replaces the steps after the current one; the
+  // hands close on their grasp points (each within reach of its shoulder) or open.
+  void apply(const control::Command& command);
+  // Advances by dt_s in substeps of the spec's time step (rounded to a whole number of them).
+  void step(double dt_s);
+
+  control::RobotFeedback feedback() const;
+  Truth truth() const;
+  InsertionError insertion_error(const Eigen::Isometry3d& lab_T_unwinder) const;
+  // The floor's friction this world drew from its seed.
+  const FrictionSpec& friction() const;
+
+ private:
+  struct State;
+  explicit World(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace vkloco::sim

@@ -1,0 +1,28 @@
+#pragma once
+// The world's MuJoCo model as MJCF text (internal to vkloco_sim).
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "vkloco/sim/scene.hpp"
+#include "vkloco/sim/world.hpp"
+
+namespace vkloco::sim {
+
+// The bobbin as built: its rims' radii (one smaller when worn) and its start pose.
+struct BobbinBuild {
+  double left_rim_radius_m = 0.0;  // the rim at +y
+  double right_rim_radius_m = 0.0;
+  Eigen::Isometry3d lab_T_bobbin = Eigen::Isometry3d::Identity();
+};
+
+inline constexpr const char* kFloorGeom = "floor";
+inline constexpr const char* kBobbinBody = "bobbin";
+
+// The MJCF: options, the floor plane, every static box as a geom named box.name(), and the
+// bobbin as a free body with its rims, hubs and axle as cylinders and a full bobbin's inertia.
+std::string world_mjcf(const WorldSpec& spec, const FrictionSpec& friction, const BobbinBuild& bobbin,
+                       const std::vector<StaticBox>& boxes);
+
+}  // namespace vkloco::sim

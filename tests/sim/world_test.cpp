@@ -1,0 +1,250 @@
+#include "vkloco/sim/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <optional>
+
+#include "sim/sim_fixtures.hpp"
+#include "vkloco/error.hpp"
+#include "vkloco/sim/scene.hpp"
+
+namespace vkloco::sim {
+namespace {
+
+using namespace testing;
+
+constexpr double kTickS = 0.02;  // the controller's tick in these tests
+constexpr double kGravity = 9.81;
+
+WorldSpec spec_at(const control::Pose2& bobbin_start) {
+  WorldSpec spec;
+  spec.profile = test_profile();
+  spec.bobbin_start = bobbin_start;
+  spec.robot_start = stance_behind(spec.profile, bobbin_start);
+  return spec;
+}
+
+// Walks the robot behind the bobbin along its start heading while the arms push it at
+// speed_mps for duration_s (yaw rate yaw_rate_radps), walking walk_m (by default as far as
+// the push at that speed), then opens the hands. A hand whose
+// grasp point the rolling rim carried out of its reach closes again behind (a re-grasp
+// without the pause a controller takes).
+void push(World& world, const WorldSpec& spec, double speed_mps, double duration_s, double yaw_rate_radps = 0.0,
+          std::optional<double> walk_m = std::nullopt) {
+  control::Command command = holding_command(rim_grasp_points_o(spec.bobbin), speed_mps, yaw_rate_radps);
+  command.replan = true;
+  command.footsteps =
+      straight_footsteps(spec.profile, world.truth().base, walk_m.value_or(speed_mps * duration_s), speed_mps);
+  world.apply(command);
+  command.replan = false;
+  for (double t = 0.0; t < duration_s - 1e-9; t += kTickS) {
+    command.grasp_points_o = rim_grasp_points_o(spec.bobbin, world.truth().object_roll_rad);
+    world.apply(command);
+    world.step(kTickS);
+  }
+  world.apply(control::Command{});
+}
+
+// Steps until the bobbin stands still (or max_s passed); returns the time it took.
+double coast(World& world, double max_s) {
+  double t = 0.0;
+  while (t < max_s) {
+    world.step(kTickS);
+    t += kTickS;
+    if (world.truth().object_velocity_mps.norm() < 1e-3) break;
+  }
+  return t;
+}
+
+// The bobbin's sideways offset from the line through `start` along its heading.
+double lateral_offset_m(const control::Pose2& start, const control::Pose2& now) {
+  return control::relative(start, now).y_m;
+}
+
+TEST(World, PushedBobbinRollsWithoutSlipThenCoastsToAStop) {
+  const control::Pose2 start{0.0, 0.0, 0.3};
+  const WorldSpec spec = spec_at(start);
+  World world = World::create(spec);
+  push(world, spec, 0.3, 2.0);
+  const Truth pushed = world.truth();
+  const double pushed_m = control::relative(start, pushed.object).x_m;
+  EXPECT_NEAR(pushed_m, 0.6, 0.15 * 0.6);
+  EXPECT_NEAR(pushed.object_roll_rad, pushed_m / spec.bobbin.rim_radius_m, 0.03 * pushed_m / spec.bobbin.rim_radius_m);
+
+  // Energy balance of the coast: the rolling friction's moment mu_r m g over the angle
+  // rolled takes the kinetic energy of the rolling bobbin, m_eff v^2 / 2.
+  const double speed_mps = pushed.object_velocity_mps.norm();
+  const double r = spec.bobbin.rim_radius_m;
+  const double m = spec.bobbin.mass_kg;
+  const double m_eff = m + 0.5 * m * spec.bobbin.winding_radius_m * spec.bobbin.winding_radius_m / (r * r);
+  const double expected_coast_m = m_eff * speed_mps * speed_mps * r / (2.0 * world.friction().rolling_m * m * kGravity);
+  const double coast_s = coast(world, 20.0);
+  const double coast_m = control::relative(pushed.object, world.truth().object).x_m;
+  std::cout << "pushed 0.3 m/s for 2 s: " << pushed_m << " m, roll " << pushed.object_roll_rad << " rad (no slip "
+            << pushed_m / r << "), release speed " << speed_mps << " m/s, coast " << coast_m << " m in " << coast_s
+            << " s (energy balance " << expected_coast_m << " m)\n";
+  EXPECT_LT(coast_s, 20.0);
+  EXPECT_NEAR(coast_m, expected_coast_m, 0.3 * expected_coast_m);
+}
+
+double drift_over_two_metres(bool worn, std::uint64_t seed) {
+  const control::Pose2 start{-2.0, -1.0, 0.0};
+  WorldSpec spec = spec_at(start);
+  spec.worn_bobbin = worn;
+  spec.seed = seed;
+  World world = World::create(spec);
+  push(world, spec, 0.3, 2.0 / 0.3);
+  return lateral_offset_m(start, world.truth().object);
+}
+
+TEST(World, WornBobbinDriftsSidewaysANewOneDoesNot) {
+  const double new_drift_m = drift_over_two_metres(false, 1);
+  const double worn_drift_m = drift_over_two_metres(true, 1);
+  std::cout << "sideways drift over a 2 m push: new " << new_drift_m << " m, worn (5 mm rim) " << worn_drift_m << " m\n";
+  EXPECT_LT(std::abs(new_drift_m), 0.005);
+  EXPECT_GT(std::abs(worn_drift_m), 0.02);
+}
+
+TEST(World, CommandedTurnTurnsTheBobbinAndEndsOffItsTarget) {
+  const control::Pose2 start{0.0, 1.0, 0.0};
+  const WorldSpec spec = spec_at(start);
+  World world = World::create(spec);
+  const double target_rad = 0.3 * 2.0;
+  push(world, spec, 0.0, 2.0, 0.3);
+  coast(world, 2.0);
+  const double turned_rad = control::wrap_angle(world.truth().object.yaw_rad - start.yaw_rad);
+  const double robot_turn_rad = control::wrap_angle(world.truth().base.yaw_rad - spec.robot_start.yaw_rad);
+  std::cout << "turn commanded " << target_rad << " rad, made " << turned_rad << " rad (off by "
+            << turned_rad - target_rad << " rad), robot slipped " << robot_turn_rad << " rad\n";
+  EXPECT_NEAR(turned_rad, target_rad, 0.25 * target_rad);
+  EXPECT_NEAR(robot_turn_rad, spec.profile.support_slip_per_turn * turned_rad, 0.01);
+}
+
+TEST(World, RobotWalkingAPlanEndsAtItsLastPose) {
+  WorldSpec spec = spec_at({0.0, 3.0, 0.0});
+  spec.robot_start = {-1.0, 0.0, 0.0};
+  World world = World::create(spec);
+  control::Command command;
+  command.replan = true;
+  for (int k = 1; k <= 6; ++k) {
+    const control::Pose2 base{-1.0 + 0.15 * k, 0.02 * k, 0.05 * k};
+    const bool left = k % 2 == 1;
+    command.footsteps.push_back({left ? control::Side::left : control::Side::right,
+                                 control::compose(base, {0.0, left ? 0.1 : -0.1, 0.0}), 0.5});
+  }
+  const control::Pose2 last{-1.0 + 0.15 * 6, 0.02 * 6, 0.05 * 6};
+  command.footsteps.push_back({control::Side::left, control::compose(last, {0.0, 0.1, 0.0}), 0.5});
+  world.apply(command);
+  EXPECT_EQ(world.feedback().steps_left, 7);
+  world.step(1.0);
+  EXPECT_EQ(world.feedback().steps_left, 5);
+  world.step(2.6);
+  EXPECT_EQ(world.feedback().steps_left, 0);
+  const control::Pose2 base = world.truth().base;
+  EXPECT_NEAR(base.x_m, last.x_m, 1e-9);
+  EXPECT_NEAR(base.y_m, last.y_m, 1e-9);
+  EXPECT_NEAR(base.yaw_rad, last.yaw_rad, 1e-9);
+  EXPECT_TRUE(world.truth().collisions.empty());
+}
+
+TEST(World, RobotWalkingIntoTheUnwinderCountsOneCollision) {
+  WorldSpec spec = spec_at({0.0, -3.0, 0.0});
+  // Beside the slot's open end (lab x = 4.1 m), walking along the side frame into it.
+  spec.robot_start = {2.6, 0.6, 0.0};
+  World world = World::create(spec);
+  control::Command command;
+  command.replan = true;
+  command.footsteps = straight_footsteps(spec.profile, spec.robot_start, 1.5, 0.25);
+  world.apply(command);
+  world.step(8.0);
+  const std::vector<Collision> collisions = world.truth().collisions;
+  ASSERT_EQ(collisions.size(), 1u);
+  EXPECT_EQ(collisions[0].what, "robot body");
+  EXPECT_EQ(collisions[0].with.rfind("unwinder/", 0), 0u) << collisions[0].with;
+  std::cout << "robot collision at " << collisions[0].time_s << " s: " << collisions[0].what << " with "
+            << collisions[0].with << "\n";
+}
+
+// The bobbin 1.5 m in front of the slot, pushed at 0.3 m/s into it and on for a second
+// against the chock by the robot standing 0.9 m behind its axle, walking no further than the
+// slot's open end; then released.
+Truth roll_into_slot(double offset_m, InsertionError& error, std::vector<Collision>& collisions) {
+  const Eigen::Isometry3d lab_T_unwinder = WorldSpec{}.lab_T_unwinder;
+  const control::Pose2 unwinder = control::floor_pose(lab_T_unwinder);
+  const control::Pose2 start = control::compose(unwinder, {1.5, offset_m, std::numbers::pi});
+  WorldSpec spec = spec_at(start);
+  spec.profile.stance_distance_m = 0.9;
+  spec.robot_start = stance_behind(spec.profile, start);
+  World world = World::create(spec);
+  const auto wall_start = std::chrono::steady_clock::now();
+  push(world, spec, 0.3, 1.5 / 0.3 + 1.0, 0.0, 1.4);
+  coast(world, 5.0);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const Truth truth = world.truth();
+  std::cout << "physics real-time factor (bobbin, lab, unwinder, robot): " << truth.time_s / wall_s
+            << " simulated s per wall s\n";
+  error = world.insertion_error(lab_T_unwinder);
+  collisions = truth.collisions;
+  return truth;
+}
+
+TEST(World, BobbinRolledStraightIntoTheSlotStopsAtTheChock) {
+  InsertionError error;
+  std::vector<Collision> collisions;
+  roll_into_slot(0.0, error, collisions);
+  std::cout << "inserted: depth " << error.depth_m << " m, lateral " << error.lateral_m << " m, yaw " << error.yaw_rad
+            << " rad\n";
+  EXPECT_TRUE(error.in_slot);
+  EXPECT_NEAR(error.depth_m, 0.0, 0.03);
+  EXPECT_NEAR(error.lateral_m, 0.0, 0.01);
+  EXPECT_NEAR(error.yaw_rad, 0.0, 0.02);
+  EXPECT_TRUE(collisions.empty()) << collisions.front().what << " with " << collisions.front().with;
+}
+
+TEST(World, BobbinTwelveCentimetresOffCentreHitsASideFrame) {
+  InsertionError error;
+  std::vector<Collision> collisions;
+  roll_into_slot(0.12, error, collisions);
+  ASSERT_FALSE(collisions.empty());
+  EXPECT_EQ(collisions[0].what, "bobbin");
+  EXPECT_EQ(collisions[0].with.rfind("unwinder/", 0), 0u) << collisions[0].with;
+  std::cout << "off-centre bobbin: " << collisions.size() << " collision(s), first with " << collisions[0].with
+            << " at " << collisions[0].time_s << " s; axle at depth " << error.depth_m << " m\n";
+}
+
+TEST(World, HandsCloseOnlyWithinReachAndLetGoOutOfIt) {
+  const WorldSpec spec = spec_at({0.0, 0.0, 0.0});
+  World world = World::create(spec);
+  std::array<Eigen::Vector3d, 2> far = rim_grasp_points_o(spec.bobbin);
+  far[1] = Eigen::Vector3d(0.64, -0.18, 0.0);  // the rim's front, beyond the right arm's reach
+  world.apply(holding_command(far, 0.0, 0.0));
+  EXPECT_EQ(world.feedback().holding, (std::array<bool, 2>{true, false}));
+
+  world.apply(holding_command(rim_grasp_points_o(spec.bobbin), 0.0, 0.0));
+  EXPECT_EQ(world.feedback().holding, (std::array<bool, 2>{true, true}));
+  control::Command walk_away = holding_command(rim_grasp_points_o(spec.bobbin), 0.0, 0.0);
+  walk_away.replan = true;
+  walk_away.footsteps = straight_footsteps(spec.profile, control::compose(spec.robot_start, {0.0, 0.0, std::numbers::pi}),
+                                           1.0, 0.3);
+  for (control::Footstep& step : walk_away.footsteps) step.foot.yaw_rad = spec.robot_start.yaw_rad;
+  world.apply(walk_away);
+  world.step(4.0);
+  EXPECT_EQ(world.feedback().holding, (std::array<bool, 2>{false, false}));
+}
+
+TEST(World, RejectsATimeStepOutOfRangeNamingTheField) {
+  WorldSpec spec = spec_at({0.0, 0.0, 0.0});
+  spec.time_step_s = -0.001;
+  try {
+    World::create(spec);
+    FAIL() << "a negative time step was accepted";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("time_step_s"), std::string::npos) << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace vkloco::sim
