@@ -131,8 +131,14 @@ struct World::State {
   // MuJoCo geom id -> index into `boxes`, -1 for the floor and the bobbin's own geoms.
   std::vector<int> geom_box;
   int chock_box = -1;
-  // The boxes the robot's footprint is tested against: those below its head.
-  std::vector<std::size_t> robot_obstacles;
+  // The boxes the robot's footprint is tested against (those below its head), their
+  // footprints, and how near the base must come for the robot to touch one.
+  struct Obstacle {
+    std::size_t box = 0;
+    FloorRectangle footprint;
+    double bounding_radius_m = 0.0;
+  };
+  std::vector<Obstacle> robot_obstacles;
 
   Walker walker;
   std::array<bool, 2> holding{false, false};
@@ -254,14 +260,22 @@ void World::State::apply_arm_wrench() {
 std::vector<Touch> World::State::robot_touches() const {
   const control::RobotProfile& p = spec.profile;
   const Pose2 base = walker.base();
+  // The robot's footprint within this of its base: its body and its soles.
+  double robot_radius_m = p.body_radius_m;
+  for (const Side side : kSides) {
+    robot_radius_m = std::max(robot_radius_m, (walker.foot(side).position() - base.position()).norm() +
+                                                  0.5 * std::hypot(p.foot_length_m, p.foot_width_m));
+  }
   std::vector<Touch> touches;
-  for (const std::size_t b : robot_obstacles) {
-    const FloorRectangle box = footprint(boxes[b]);
-    if (disc_overlaps(base.position(), p.body_radius_m, box)) touches.push_back({"robot body", boxes[b].name()});
+  for (const Obstacle& obstacle : robot_obstacles) {
+    const double distance_m = (obstacle.footprint.centre.position() - base.position()).norm();
+    if (distance_m > obstacle.bounding_radius_m + robot_radius_m) continue;
+    const std::string& name = boxes[obstacle.box].name();
+    if (disc_overlaps(base.position(), p.body_radius_m, obstacle.footprint)) touches.push_back({"robot body", name});
     for (const Side side : kSides) {
       const FloorRectangle sole{walker.foot(side), 0.5 * p.foot_length_m, 0.5 * p.foot_width_m};
-      if (rectangles_overlap(sole, box)) {
-        touches.push_back({side == Side::left ? "robot left_foot" : "robot right_foot", boxes[b].name()});
+      if (rectangles_overlap(sole, obstacle.footprint)) {
+        touches.push_back({side == Side::left ? "robot left_foot" : "robot right_foot", name});
       }
     }
   }
@@ -369,7 +383,10 @@ World World::create(const WorldSpec& spec) {
     const int geom = mj_name2id(m, mjOBJ_GEOM, state->boxes[b].name().c_str());
     state->geom_box[static_cast<std::size_t>(geom)] = static_cast<int>(b);
     if (state->boxes[b].name() == "unwinder/chock") state->chock_box = static_cast<int>(b);
-    if (state->boxes[b].bottom_z_m() < spec.profile.camera_height_m) state->robot_obstacles.push_back(b);
+    if (state->boxes[b].bottom_z_m() < spec.profile.camera_height_m) {
+      const FloorRectangle box = footprint(state->boxes[b]);
+      state->robot_obstacles.push_back({b, box, std::hypot(box.half_length_m, box.half_width_m)});
+    }
   }
   mj_forward(m, state->data.get());
   return World(std::move(state));
