@@ -98,7 +98,8 @@ BobbinBuild place_bobbin(const WorldSpec& spec, bool left_rim_worn) {
   const double loss_m = spec.worn_bobbin ? b.worn_radius_loss_m : 0.0;
   BobbinBuild build{b.rim_radius_m - (left_rim_worn ? loss_m : 0.0), b.rim_radius_m - (left_rim_worn ? 0.0 : loss_m),
                     Eigen::Isometry3d::Identity()};
-  const double tilt_rad = std::atan2(build.right_rim_radius_m - build.left_rim_radius_m, 2.0 * b.rim_centre_y_m);
+  // Negative about the heading tips the +y (left) end of the axle down.
+  const double tilt_rad = std::atan2(build.left_rim_radius_m - build.right_rim_radius_m, 2.0 * b.rim_centre_y_m);
   const double axle_height_m = 0.5 * (build.left_rim_radius_m + build.right_rim_radius_m) * std::cos(tilt_rad);
   build.lab_T_bobbin = control::to_isometry(spec.bobbin_start, axle_height_m);
   build.lab_T_bobbin.rotate(Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitX()));

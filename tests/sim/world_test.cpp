@@ -108,6 +108,20 @@ TEST(World, WornBobbinDriftsSidewaysANewOneDoesNot) {
   EXPECT_GT(std::abs(worn_drift_m), 0.02);
 }
 
+TEST(World, WornBobbinStartsRestingOnBothRims) {
+  for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    WorldSpec spec = spec_at({1.0, 2.0, 0.4});
+    spec.worn_bobbin = true;
+    spec.seed = seed;
+    World world = World::create(spec);
+    const Eigen::Vector3d start = world.truth().lab_T_object.translation();
+    world.step(0.5);
+    const Eigen::Vector3d rest = world.truth().lab_T_object.translation();
+    EXPECT_LT((rest - start).norm(), 5e-4) << "seed " << seed;
+    EXPECT_LT(world.truth().object_velocity_mps.norm(), 1e-3) << "seed " << seed;
+  }
+}
+
 TEST(World, CommandedTurnTurnsTheBobbinAndEndsOffItsTarget) {
   const control::Pose2 start{0.0, 1.0, 0.0};
   const WorldSpec spec = spec_at(start);
