@@ -167,6 +167,7 @@ struct World::State {
   void release_out_of_reach();
   void apply_arm_wrench();
   void substep();
+  void check_physics() const;
   void record_touches(const std::string& mover, const std::vector<Touch>& touches);
   std::vector<Touch> robot_touches() const;
   std::vector<Touch> bobbin_touches() const;
@@ -320,6 +321,23 @@ void World::State::record_touches(const std::string& mover, const std::vector<To
   }
 }
 
+// MuJoCo resets a simulation whose accelerations blow up and drops contacts beyond its
+// lists' sizes, warning but going on: a world that did either is no longer the one simulated.
+void World::State::check_physics() const {
+  const std::array<std::pair<int, const char*>, 5> fatal{{{mjWARN_CONTACTFULL, "too many contacts"},
+                                                          {mjWARN_CNSTRFULL, "too many constraints"},
+                                                          {mjWARN_BADQPOS, "a bad position"},
+                                                          {mjWARN_BADQVEL, "a bad velocity"},
+                                                          {mjWARN_BADQACC, "a bad acceleration"}}};
+  for (const auto& [warning, what] : fatal) {
+    if (data->warning[warning].number == 0) continue;
+    std::ostringstream message;
+    message << "sim::World: the physics failed at t = " << data->time << " s: MuJoCo found " << what
+            << " (is time_step_s = " << spec.time_step_s << " s too large?)";
+    throw Error(message.str());
+  }
+}
+
 void World::State::substep() {
   const double dt_s = model->opt.timestep;
   walker.advance(dt_s);
@@ -327,6 +345,7 @@ void World::State::substep() {
   apply_arm_wrench();
   const double yaw_before_rad = object_yaw();
   mj_step(model.get(), data.get());
+  check_physics();
   roll_rad += data->qvel[bobbin_qvel + 4] * dt_s;
   if (holding[0] && holding[1]) {
     yaw_target_rad = control::wrap_angle(yaw_target_rad + object_yaw_rate_radps * dt_s);

@@ -45,6 +45,20 @@ TEST(Walker, ReplanKeepsTheStepInProgressAndReplacesTheRest) {
   EXPECT_NEAR(walker.foot(Side::right).y_m, -0.1, 1e-12);
 }
 
+TEST(Walker, EmptyReplanStopsAfterTheStepInProgress) {
+  const control::RobotProfile profile = testing::test_profile();
+  Walker walker(profile, {0.0, 0.0, 0.0});
+  const std::vector<control::Footstep> plan = testing::straight_footsteps(profile, walker.base(), 1.0, 0.3);
+  walker.replan(plan);
+  walker.advance(0.25 * profile.step_duration_s);
+  walker.replan({});
+  EXPECT_EQ(walker.steps_left(), 1);
+  walker.advance(profile.step_duration_s);
+  EXPECT_EQ(walker.steps_left(), 0);
+  EXPECT_NEAR(walker.foot(plan[0].side).x_m, plan[0].foot.x_m, 1e-12);
+  EXPECT_NEAR(walker.foot(plan[1].side).x_m, 0.0, 1e-12);
+}
+
 TEST(Walker, HeadCameraLooksAlongTheBasePitchedDownInOpenCvAxes) {
   const control::RobotProfile profile = testing::test_profile();
   const double yaw_rad = 0.5;

@@ -90,22 +90,34 @@ TEST(World, PushedBobbinRollsWithoutSlipThenCoastsToAStop) {
   EXPECT_NEAR(coast_m, expected_coast_m, 0.3 * expected_coast_m);
 }
 
-double drift_over_two_metres(bool worn, std::uint64_t seed) {
-  const control::Pose2 start{-2.0, -1.0, 0.0};
+struct Drift {
+  double sideways_m = 0.0;     // to the bobbin's left (+y) of its start line
+  double left_end_low_m = 0.0;  // how much lower its axle's left end starts than its right end
+};
+
+Drift drift_over_two_metres(bool worn, std::uint64_t seed) {
+  const control::Pose2 start{-2.0, -1.0, 0.3};
   WorldSpec spec = spec_at(start);
   spec.worn_bobbin = worn;
   spec.seed = seed;
   World world = World::create(spec);
+  const Eigen::Vector3d axle = world.truth().lab_T_object.linear().col(1);
   push(world, spec, 0.3, 2.0 / 0.3);
-  return lateral_offset_m(start, world.truth().object);
+  return {lateral_offset_m(start, world.truth().object), -2.0 * spec.bobbin.rim_centre_y_m * axle.z()};
 }
 
-TEST(World, WornBobbinDriftsSidewaysANewOneDoesNot) {
-  const double new_drift_m = drift_over_two_metres(false, 1);
-  const double worn_drift_m = drift_over_two_metres(true, 1);
-  std::cout << "sideways drift over a 2 m push: new " << new_drift_m << " m, worn (5 mm rim) " << worn_drift_m << " m\n";
-  EXPECT_LT(std::abs(new_drift_m), 0.005);
-  EXPECT_GT(std::abs(worn_drift_m), 0.02);
+// A cone rolls about its apex, on the side of its smaller end: a worn bobbin curves towards
+// its worn rim.
+TEST(World, WornBobbinDriftsSidewaysTowardsItsWornRimANewOneDoesNot) {
+  const Drift new_drift = drift_over_two_metres(false, 1);
+  EXPECT_LT(std::abs(new_drift.sideways_m), 0.005);
+  for (const std::uint64_t seed : {1u, 2u}) {
+    const Drift worn = drift_over_two_metres(true, seed);
+    std::cout << "sideways drift over a 2 m push: new " << new_drift.sideways_m << " m, worn (5 mm rim, seed " << seed
+              << ") " << worn.sideways_m << " m, its left end " << worn.left_end_low_m << " m low\n";
+    EXPECT_GT(std::abs(worn.sideways_m), 0.02);
+    EXPECT_GT(worn.sideways_m * worn.left_end_low_m, 0.0) << "it drifts away from its worn rim";
+  }
 }
 
 TEST(World, WornBobbinStartsRestingOnBothRims) {
