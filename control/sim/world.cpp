@@ -132,8 +132,8 @@ struct World::State {
   // MuJoCo geom id -> index into `boxes`, -1 for the floor and the bobbin's own geoms.
   std::vector<int> geom_box;
   int chock_box = -1;
-  // The boxes the robot's footprint is tested against (those below its head), their
-  // footprints, and how near the base must come for the robot to touch one.
+  // The boxes the robot's footprint is tested against (those below its head): their
+  // footprints and the radius of the circle about each footprint's centre that holds it.
   struct Obstacle {
     std::size_t box = 0;
     FloorRectangle footprint;
