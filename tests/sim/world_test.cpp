@@ -241,6 +241,20 @@ TEST(World, BobbinTwelveCentimetresOffCentreHitsASideFrame) {
             << " at " << collisions[0].time_s << " s; axle at depth " << error.depth_m << " m\n";
 }
 
+TEST(World, InsertionErrorIsTheAxleInTheSlotsFrameWithTheYawModuloPi) {
+  const Eigen::Isometry3d lab_T_unwinder = WorldSpec{}.lab_T_unwinder;
+  const control::Pose2 unwinder = control::floor_pose(lab_T_unwinder);
+  const World inserted = World::create(spec_at(control::compose(unwinder, {0.0, 0.03, std::numbers::pi + 0.05})));
+  const InsertionError error = inserted.insertion_error(lab_T_unwinder);
+  EXPECT_TRUE(error.in_slot);
+  EXPECT_NEAR(error.lateral_m, 0.03, 1e-9);
+  EXPECT_NEAR(error.depth_m, 0.0, 1e-9);
+  EXPECT_NEAR(error.yaw_rad, 0.05, 1e-9);
+  const World outside = World::create(spec_at(control::compose(unwinder, {1.0, 0.0, -0.1})));
+  EXPECT_FALSE(outside.insertion_error(lab_T_unwinder).in_slot);
+  EXPECT_NEAR(outside.insertion_error(lab_T_unwinder).yaw_rad, -0.1, 1e-9);
+}
+
 TEST(World, HandsCloseOnlyWithinReachAndLetGoOutOfIt) {
   const WorldSpec spec = spec_at({0.0, 0.0, 0.0});
   World world = World::create(spec);
