@@ -440,6 +440,7 @@ Truth World::truth() const {
   for (const Side side : kSides) {
     const std::size_t i = Walker::index(side);
     truth.feet[i] = s.walker.foot(side);
+    truth.shoulders[i] = s.walker.shoulder(side);
     truth.hands[i] = s.hand(side);
   }
   truth.holding = s.holding;

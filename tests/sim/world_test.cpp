@@ -262,6 +262,10 @@ TEST(World, HandsCloseOnlyWithinReachAndLetGoOutOfIt) {
   far[1] = Eigen::Vector3d(0.64, -0.18, 0.0);  // the rim's front, beyond the right arm's reach
   world.apply(holding_command(far, 0.0, 0.0));
   EXPECT_EQ(world.feedback().holding, (std::array<bool, 2>{true, false}));
+  const Truth truth = world.truth();
+  EXPECT_TRUE(truth.hands[0].isApprox(truth.lab_T_object * far[0], 1e-12));
+  EXPECT_NEAR((truth.hands[1] - truth.shoulders[1]).norm(), std::sqrt(0.5) * spec.profile.reach_m, 1e-12);
+  EXPECT_NEAR(truth.shoulders[0].z(), spec.profile.shoulder_height_m, 1e-12);
 
   world.apply(holding_command(rim_grasp_points_o(spec.bobbin), 0.0, 0.0));
   EXPECT_EQ(world.feedback().holding, (std::array<bool, 2>{true, true}));

@@ -111,7 +111,9 @@ struct Truth {
   double object_roll_rad = 0.0;
   control::Pose2 base;
   std::array<control::Pose2, 2> feet;  // left, right
-  // Each hand on its grasp point while holding, else resting ahead of its shoulder.
+  // The arms (left, right), for rendering them: each shoulder joint, and each hand on its
+  // grasp point while holding, else resting half the reach ahead of and below its shoulder.
+  std::array<Eigen::Vector3d, 2> shoulders{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   std::array<Eigen::Vector3d, 2> hands{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   std::array<bool, 2> holding{false, false};
   Eigen::Isometry3d w_T_c = Eigen::Isometry3d::Identity();
