@@ -149,6 +149,17 @@ TEST(World, CommandedTurnTurnsTheBobbinAndEndsOffItsTarget) {
   EXPECT_NEAR(robot_turn_rad, spec.profile.support_slip_per_turn * turned_rad, 0.01);
 }
 
+// The rims skid through a turn in place: below their friction (about 137 N m, world.hpp's
+// ArmSpec) the arms only creep the bobbin round.
+TEST(World, ArmsWeakerThanTheRimsFrictionCannotTurnTheBobbin) {
+  const control::Pose2 start{0.0, 1.0, 0.0};
+  WorldSpec spec = spec_at(start);
+  spec.profile.arm_torque_nm = 100.0;
+  World world = World::create(spec);
+  push(world, spec, 0.0, 2.0, 0.3);
+  EXPECT_LT(std::abs(control::wrap_angle(world.truth().object.yaw_rad - start.yaw_rad)), 0.05);
+}
+
 TEST(World, RobotWalkingAPlanEndsAtItsLastPose) {
   WorldSpec spec = spec_at({0.0, 3.0, 0.0});
   spec.robot_start = {-1.0, 0.0, 0.0};

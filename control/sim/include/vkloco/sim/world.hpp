@@ -62,7 +62,10 @@ struct FrictionSpec {
 // accelerates and more when it coasts. About the vertical a spring and damper track the
 // commanded yaw rate's integral since the hands closed: a bobbin turns only by skidding its
 // rims, so the spring must wind up past the rims' friction before it moves, and it stops
-// short of its target by about that friction over the stiffness. The spring is too soft
+// short of its target by about that friction over the stiffness. The rims' friction is
+// about (sliding * rim_centre_y_m + torsional_m) * m g, 137 N m for the defaults (a turn in
+// place starts between 120 and 140 N m of arm torque): a profile's arm_torque_nm below it
+// cannot turn a standing bobbin, only creep it round. The spring is too soft
 // to hold a worn bobbin off its cone, as the paper's robot did not either.
 struct ArmSpec {
   double speed_gain_n_per_mps = 2000.0;         // about 0.1 s for the 200 kg of a rolling bobbin
