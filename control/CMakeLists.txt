@@ -13,3 +13,4 @@ target_link_libraries(vkloco_control
   PRIVATE vkloco_warnings vkloco_files)
 add_library(vkloco::control ALIAS vkloco_control)
 
+add_subdirectory(sim)
