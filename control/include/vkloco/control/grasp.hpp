@@ -1,0 +1,68 @@
+#pragma once
+// Grasp targets on a spoked rolling object (paper III-B, GraspObject): the hands close on
+// the rims in the free gaps between consecutive spokes, "the closest empty space between
+// two spokes", computed from the object's current estimated pose, so a bobbin that rolled
+// further or less than planned is still grasped between its spokes.
+
+#include <Eigen/Geometry>
+#include <array>
+
+#include "vkloco/control/interfaces.hpp"
+#include "vkloco/control/pose2.hpp"
+#include "vkloco/control/robot_profile.hpp"
+
+namespace vkloco::control {
+
+// A rolling object with two spoked rims, in its own frame: the axle (the rolling axis)
+// along y, the rims in planes y = +-rim_plane_y_m(), spoke k of each rim at the angle
+// 2 pi k / spoke_count from +x towards +z (assets/models/README.md, bobbin.glb).
+struct SpokedObject {
+  double rolling_radius_m = 0.665;  // the rims' outer radius
+  double width_m = 0.40;            // the rims' outer faces apart
+  int spoke_count = 8;              // per rim, at least 2
+  double rim_depth_m = 0.05;        // radial
+  double rim_thickness_m = 0.04;    // axial
+
+  // The rims' mid planes; the hands hold each rim across its thickness.
+  double rim_plane_y_m() const { return 0.5 * (width_m - rim_thickness_m); }
+  // The hands close around the rim's section, never on its outer face or on a spoke.
+  double grasp_radius_m() const { return rolling_radius_m - 0.5 * rim_depth_m; }
+};
+
+// One hand's target.
+struct HandGrasp {
+  Eigen::Vector3d point_o = Eigen::Vector3d::Zero();  // on the rim, in the object's frame
+  int gap = 0;       // between spokes gap and gap + 1 (mod spoke_count)
+  int rim_sign = 1;  // the rim at y = rim_sign * rim_plane_y_m()
+  double shoulder_distance_m = 0.0;  // from the hand's shoulder to point_o
+  bool within_reach = false;         // shoulder_distance_m <= the profile's reach_m
+};
+
+// Both hands' targets, indexed by Side (left, right), as Command::grasp_points_o.
+struct GraspTargets {
+  std::array<HandGrasp, 2> hands;
+
+  const HandGrasp& hand(Side side) const { return hands[static_cast<int>(side)]; }
+  bool within_reach() const { return hands[0].within_reach && hands[1].within_reach; }
+  std::array<Eigen::Vector3d, 2> points_o() const { return {hands[0].point_o, hands[1].point_o}; }
+};
+
+// The robot's shoulder on `side`, in the map: above the base at the profile's shoulder
+// height, half the shoulder width to that side.
+Eigen::Vector3d shoulder_position(const Pose2& base, Side side, const RobotProfile& profile);
+
+// The middle of gap `gap` (between spokes gap and gap + 1): 2 pi (gap + 1/2) / spoke_count
+// from +x towards +z.
+double gap_middle_angle_rad(const SpokedObject& object, int gap);
+
+// Each hand's closest free gap: on the rim on that hand's side (the rim plane nearer its
+// shoulder), the gap whose middle is nearest, along the rim, to the rim point nearest the
+// shoulder (where the hand reaches best). Any roll of the object about its axle: it is
+// part of map_T_object. When both hands fall on the same rim and the same gap (the robot
+// stands beside the object), the hand farther from that gap takes its next nearest one.
+// Throws vkloco::Error when the object's spoke count is below 2 or its radii are not
+// positive.
+GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map_T_object,
+                        const Pose2& base, const RobotProfile& profile);
+
+}  // namespace vkloco::control

@@ -1,0 +1,30 @@
+#pragma once
+// WalkRelative's goal (paper III-B): where the robot stands relative to the object for the
+// pair (object, next motion). The robot walks there with a footstep plan
+// (vkloco/control/footsteps.hpp) re-planned from each new estimate of the object.
+
+#include "vkloco/control/grasp.hpp"
+#include "vkloco/control/move_decision.hpp"
+#include "vkloco/control/pose2.hpp"
+#include "vkloco/control/robot_profile.hpp"
+
+namespace vkloco::control {
+
+// The robot's base pose for the next motion of `object` (its floor pose, heading = its
+// rolling direction), facing the object:
+// - StraightObject: on the rolling line, stance_distance_m from the axle on the side
+//   opposite to the push (behind it for a forward push, in front of it for a backward
+//   one), so the push goes away from the robot.
+// - TurnObjectFacing / TurnObjectAlign: beside it, on the axle's line, on the side of
+//   `robot_base`, keeping the same clearance to the object's nearest face as behind it
+//   (stance_distance_m - rolling_radius_m, beyond the half width). A profile with
+//   side_step_before_turn (HRP-2KAI-like, paper VI-D: it walks to the object's lateral
+//   side before turning it, lacking HRP-5P's waist and power) stands one side step
+//   (side_step_m) further along the robot's own lateral axis, towards the object's
+//   heading.
+// `decision` is MoveObject's next motion; Reached needs no stance and is a programming
+// error.
+Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision,
+                  const Pose2& robot_base, const RobotProfile& profile);
+
+}  // namespace vkloco::control

@@ -1,0 +1,101 @@
+#include "vkloco/control/grasp.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "vkloco/error.hpp"
+
+namespace vkloco::control {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+void check_object(const SpokedObject& object) {
+  if (object.spoke_count < 2) {
+    throw Error("spoked object: spoke_count must be >= 2 to have gaps between spokes, got " +
+                std::to_string(object.spoke_count));
+  }
+  if (!(object.grasp_radius_m() > 0.0) || !(object.rim_plane_y_m() > 0.0)) {
+    throw Error("spoked object: rolling_radius_m must exceed rim_depth_m / 2 and width_m must exceed "
+                "rim_thickness_m (got rolling_radius_m " + std::to_string(object.rolling_radius_m) +
+                ", rim_depth_m " + std::to_string(object.rim_depth_m) + ", width_m " +
+                std::to_string(object.width_m) + ", rim_thickness_m " +
+                std::to_string(object.rim_thickness_m) + ")");
+  }
+}
+
+int wrap_gap(int gap, int spoke_count) { return ((gap % spoke_count) + spoke_count) % spoke_count; }
+
+// A hand's preferred rim point, as an angle in the rim's plane and the gaps around it.
+struct GapChoice {
+  int rim_sign = 1;
+  int nearest = 0;
+  int second = 0;  // the other neighbour of the preferred angle
+};
+
+GapChoice choose_gaps(const SpokedObject& object, const Eigen::Vector3d& shoulder_o) {
+  GapChoice choice;
+  choice.rim_sign = shoulder_o.y() >= 0.0 ? 1 : -1;
+  // The rim point nearest the shoulder lies in the direction of the shoulder's projection
+  // onto the rim's plane; gap k's middle sits at k + 1/2 in units of the spoke spacing.
+  const double angle_rad = std::atan2(shoulder_o.z(), shoulder_o.x());
+  const double in_gaps = angle_rad / kTwoPi * object.spoke_count - 0.5;
+  const double nearest = std::round(in_gaps);
+  choice.nearest = wrap_gap(static_cast<int>(nearest), object.spoke_count);
+  choice.second = wrap_gap(static_cast<int>(nearest) + (in_gaps >= nearest ? 1 : -1), object.spoke_count);
+  return choice;
+}
+
+HandGrasp make_grasp(const SpokedObject& object, const Eigen::Isometry3d& map_T_object,
+                     const Eigen::Vector3d& shoulder, int rim_sign, int gap, double reach_m) {
+  HandGrasp grasp;
+  const double angle_rad = gap_middle_angle_rad(object, gap);
+  const double radius_m = object.grasp_radius_m();
+  grasp.point_o = {radius_m * std::cos(angle_rad), rim_sign * object.rim_plane_y_m(),
+                   radius_m * std::sin(angle_rad)};
+  grasp.gap = gap;
+  grasp.rim_sign = rim_sign;
+  grasp.shoulder_distance_m = (map_T_object * grasp.point_o - shoulder).norm();
+  grasp.within_reach = grasp.shoulder_distance_m <= reach_m;
+  return grasp;
+}
+
+}  // namespace
+
+Eigen::Vector3d shoulder_position(const Pose2& base, Side side, const RobotProfile& profile) {
+  const double lateral_m = (side == Side::left ? 0.5 : -0.5) * profile.shoulder_width_m;
+  const Pose2 shoulder = compose(base, {0.0, lateral_m, 0.0});
+  return {shoulder.x_m, shoulder.y_m, profile.shoulder_height_m};
+}
+
+double gap_middle_angle_rad(const SpokedObject& object, int gap) {
+  return kTwoPi * (gap + 0.5) / object.spoke_count;
+}
+
+GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map_T_object,
+                        const Pose2& base, const RobotProfile& profile) {
+  check_object(object);
+  const Eigen::Isometry3d object_T_map = map_T_object.inverse();
+  std::array<Eigen::Vector3d, 2> shoulders;
+  std::array<GapChoice, 2> choices;
+  GraspTargets targets;
+  for (const Side side : {Side::left, Side::right}) {
+    const int hand = static_cast<int>(side);
+    shoulders[hand] = shoulder_position(base, side, profile);
+    choices[hand] = choose_gaps(object, object_T_map * shoulders[hand]);
+    targets.hands[hand] = make_grasp(object, map_T_object, shoulders[hand], choices[hand].rim_sign,
+                                     choices[hand].nearest, profile.reach_m);
+  }
+  const bool same_gap = choices[0].rim_sign == choices[1].rim_sign && choices[0].nearest == choices[1].nearest;
+  if (same_gap) {
+    // One hand per gap: the hand that reaches the shared gap less well moves to its other
+    // neighbour, which is also nearer its own shoulder than any remaining gap.
+    const int yielding = targets.hands[0].shoulder_distance_m > targets.hands[1].shoulder_distance_m ? 0 : 1;
+    targets.hands[yielding] = make_grasp(object, map_T_object, shoulders[yielding], choices[yielding].rim_sign,
+                                         choices[yielding].second, profile.reach_m);
+  }
+  return targets;
+}
+
+}  // namespace vkloco::control
