@@ -1,6 +1,7 @@
 #include "vkloco/control/footsteps.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <string>
 
@@ -36,19 +37,21 @@ class FootPlacer {
 
   const Pose2& base() const { return base_; }
 
-  // Alternating gait (walking, turning): the next foot lands under `base`. With the feet
-  // together, `lead` chooses which one goes first.
+  // Alternating gait (walking, turning): the next foot lands under `base`. At the plan's
+  // start `lead` chooses which one goes first; later the feet strictly alternate.
   void alternate_to(const Pose2& base, Side lead) {
-    if (together_) next_ = lead;
+    if (steps_.empty()) next_ = lead;
     base_ = base;
     place(next_);
     next_ = other(next_);
     together_ = false;
   }
 
-  // Side / back step: `lead` lands under `base`, the other foot closes beside it.
+  // Side / back step: `lead` lands under `base`, the other foot closes beside it. Only
+  // from the feet together with `lead` free to go (the plan's start, or after a pair led
+  // by the same foot), so the feet still alternate.
   void step_and_close(const Pose2& base, Side lead) {
-    close();
+    assert(together_ && (steps_.empty() || next_ == lead));
     base_ = base;
     place(lead);
     place(other(lead));

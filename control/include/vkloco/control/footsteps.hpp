@@ -45,9 +45,10 @@ Pose2 foot_pose(const Pose2& base, Side side, double step_width_m);
 // goal, walk straight to it, turn to its heading, in equal steps each within
 // step_limits(profile); a move shorter than options.short_move_m is made instead as side /
 // back steps (the foot on the moving side leads, the other one closes beside it) and then
-// a turn on the spot. Feet alternate (a turn is led by the foot on its side), each at
-// step_width / 2 from the base line, and the plan ends with both feet together at the goal.
-// Every step lasts the profile's step_duration_s. Empty when the goal is the current pose.
+// a turn on the spot. Feet alternate (a plan that starts with a turn starts with the foot
+// on its side), each at step_width / 2 from the base line, and the plan ends with both
+// feet together at the goal. Every step lasts the profile's step_duration_s. Empty when
+// the goal is the current pose.
 std::vector<Footstep> plan_footsteps(const Pose2& base, const Pose2& goal, const RobotProfile& profile,
                                      const FootstepOptions& options = {});
 

@@ -1,0 +1,171 @@
+#include "vkloco/control/grasp.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "control/plan_test_profiles.hpp"
+#include "vkloco/control/stance.hpp"
+#include "vkloco/error.hpp"
+
+namespace vkloco::control {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// The bobbin of assets/models/README.md with `spokes` spokes per rim, its axle 0.665 m
+// above the floor, heading `object.yaw_rad` and rolled by `roll_rad` about its axle.
+Eigen::Isometry3d bobbin_pose(const Pose2& object, double roll_rad) {
+  Eigen::Isometry3d pose = to_isometry(object, 0.665);
+  pose.rotate(Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitY()));
+  return pose;
+}
+
+SpokedObject bobbin(int spokes) {
+  SpokedObject shape;
+  shape.spoke_count = spokes;
+  return shape;
+}
+
+// The angle from the point to the nearest spoke, in the rim's plane.
+double angle_to_nearest_spoke_rad(const Eigen::Vector3d& point_o, int spokes) {
+  const double angle_rad = std::atan2(point_o.z(), point_o.x());
+  double nearest_rad = kPi;
+  for (int k = 0; k < spokes; ++k) {
+    nearest_rad = std::min(nearest_rad, std::abs(wrap_angle(angle_rad - 2.0 * kPi * k / spokes)));
+  }
+  return nearest_rad;
+}
+
+// The gap middle nearest the shoulder among all gaps of one rim (a brute-force twin of
+// plan_grasp's choice).
+int nearest_gap_by_search(const SpokedObject& shape, const Eigen::Isometry3d& map_T_object,
+                          const Eigen::Vector3d& shoulder, int rim_sign) {
+  int best = -1;
+  double best_m = INFINITY;
+  for (int gap = 0; gap < shape.spoke_count; ++gap) {
+    const double angle_rad = gap_middle_angle_rad(shape, gap);
+    const Eigen::Vector3d point_o(shape.grasp_radius_m() * std::cos(angle_rad), rim_sign * shape.rim_plane_y_m(),
+                                  shape.grasp_radius_m() * std::sin(angle_rad));
+    const double distance_m = (map_T_object * point_o - shoulder).norm();
+    if (distance_m < best_m) {
+      best_m = distance_m;
+      best = gap;
+    }
+  }
+  return best;
+}
+
+MoveDecision push_forward() {
+  MoveDecision decision;
+  decision.motion = ObjectMotion::straight;
+  decision.distance_m = 0.3;
+  return decision;
+}
+
+MoveDecision turn_by(double angle_rad) {
+  MoveDecision decision;
+  decision.motion = ObjectMotion::turn_facing;
+  decision.angle_rad = angle_rad;
+  return decision;
+}
+
+TEST(Grasp, BehindTheObjectEachHandTakesTheNearestGapOfItsOwnRimForAnySpokeCountAndRoll) {
+  std::mt19937_64 random(10);
+  std::uniform_real_distribution<double> roll(-kPi, kPi);
+  std::uniform_real_distribution<double> position(-3.0, 3.0);
+  for (const RobotProfile& profile : {testing::hrp2kai_like(), testing::hrp5p_like()}) {
+    for (int spokes = 2; spokes <= 24; ++spokes) {
+      const SpokedObject shape = bobbin(spokes);
+      for (int trial = 0; trial < 20; ++trial) {
+        const Pose2 object{position(random), position(random), roll(random)};
+        const Eigen::Isometry3d map_T_object = bobbin_pose(object, roll(random));
+        const Pose2 base = stance_pose(object, shape, push_forward(), {}, profile);
+        const GraspTargets targets = plan_grasp(shape, map_T_object, base, profile);
+        for (const Side side : {Side::left, Side::right}) {
+          const HandGrasp& hand = targets.hand(side);
+          SCOPED_TRACE(::testing::Message() << profile.name << " spokes " << spokes << " trial " << trial
+                                            << (side == Side::left ? " left" : " right"));
+          EXPECT_NEAR(angle_to_nearest_spoke_rad(hand.point_o, spokes), kPi / spokes, 1e-9);
+          EXPECT_NEAR(std::hypot(hand.point_o.x(), hand.point_o.z()), 0.665 - 0.025, 1e-12);
+          // Facing the object's heading, the robot has the +y rim (the axle's +y end) on its left.
+          EXPECT_EQ(hand.rim_sign, side == Side::left ? 1 : -1);
+          EXPECT_NEAR(hand.point_o.y(), hand.rim_sign * 0.18, 1e-12);
+          const Eigen::Vector3d shoulder = shoulder_position(base, side, profile);
+          EXPECT_EQ(hand.gap, nearest_gap_by_search(shape, map_T_object, shoulder, hand.rim_sign));
+          EXPECT_NEAR(hand.shoulder_distance_m, (map_T_object * hand.point_o - shoulder).norm(), 1e-12);
+          // From 6 spokes on, a gap's middle is at most 30 deg off the best point: in reach
+          // of both profiles' arms from their stances.
+          if (spokes >= 6) {
+            EXPECT_TRUE(hand.within_reach) << hand.shoulder_distance_m;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(Grasp, BesideTheObjectBothHandsTakeDistinctGapsOfTheNearRim) {
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> roll(-kPi, kPi);
+  for (const RobotProfile& profile : {testing::hrp2kai_like(), testing::hrp5p_like()}) {
+    for (int spokes = 2; spokes <= 24; ++spokes) {
+      const SpokedObject shape = bobbin(spokes);
+      for (int trial = 0; trial < 20; ++trial) {
+        const Pose2 object{1.0, -0.5, roll(random)};
+        const Eigen::Isometry3d map_T_object = bobbin_pose(object, roll(random));
+        // The robot comes from the object's right (-y) side.
+        const Pose2 robot = compose(object, {0.0, -2.0, 0.0});
+        const Pose2 base = stance_pose(object, shape, turn_by(0.3), robot, profile);
+        const GraspTargets targets = plan_grasp(shape, map_T_object, base, profile);
+        SCOPED_TRACE(::testing::Message() << profile.name << " spokes " << spokes << " trial " << trial);
+        EXPECT_EQ(targets.hand(Side::left).rim_sign, -1);
+        EXPECT_EQ(targets.hand(Side::right).rim_sign, -1);
+        EXPECT_NE(targets.hand(Side::left).gap, targets.hand(Side::right).gap);
+        for (const HandGrasp& hand : targets.hands) {
+          EXPECT_NEAR(angle_to_nearest_spoke_rad(hand.point_o, spokes), kPi / spokes, 1e-9);
+        }
+        if (spokes >= 6) {
+          EXPECT_TRUE(targets.within_reach());
+        }
+      }
+    }
+  }
+}
+
+TEST(Grasp, TwoSpokesPointingAtTheShouldersLeaveOnlyGapsOutOfReach) {
+  // Two spokes, rolled to point from the axle at the shoulders (0.95 m behind it, 0.585 m
+  // above it): both gaps' middles are then a quarter turn off the best point, 1.29 m from
+  // the shoulders, beyond a 0.7 m reach.
+  const SpokedObject shape = bobbin(2);
+  const Pose2 object{0.0, 0.0, 0.0};
+  const double shoulder_angle_rad = std::atan2(1.25 - 0.665, -0.95);
+  // A roll by rho about +y turns +x towards -z: spoke 0 points at -rho.
+  const Eigen::Isometry3d map_T_object = bobbin_pose(object, -shoulder_angle_rad);
+  const RobotProfile profile = testing::hrp2kai_like();
+  const Pose2 base = stance_pose(object, shape, push_forward(), {}, profile);
+  const GraspTargets targets = plan_grasp(shape, map_T_object, base, profile);
+  for (const HandGrasp& hand : targets.hands) {
+    const Eigen::Vector3d point_map = map_T_object * hand.point_o;
+    const double from_spoke_rad = std::atan2(point_map.z() - 0.665, point_map.x()) - shoulder_angle_rad;
+    EXPECT_NEAR(std::abs(wrap_angle(from_spoke_rad)), 0.5 * kPi, 1e-9);
+    EXPECT_NEAR(hand.shoulder_distance_m, 1.29, 0.01);
+    EXPECT_FALSE(hand.within_reach);
+  }
+  EXPECT_FALSE(targets.within_reach());
+}
+
+TEST(Grasp, RejectsFewerThanTwoSpokes) {
+  const RobotProfile profile = testing::hrp2kai_like();
+  try {
+    plan_grasp(bobbin(1), bobbin_pose({}, 0.0), {-1.0, 0.0, 0.0}, profile);
+    FAIL() << "expected vkloco::Error";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("spoke_count"), std::string::npos) << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace vkloco::control
