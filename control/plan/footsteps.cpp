@@ -15,8 +15,8 @@ constexpr double kLimitSlack = 1e-9;
 
 void require_positive(const RobotProfile& profile, const char* field, double value) {
   if (!(value > 0.0) || !std::isfinite(value)) {
-    throw Error("robot profile '" + profile.name + "': " + field + " must be a positive number to plan footsteps, got " +
-                std::to_string(value));
+    throw Error("robot profile '" + profile.name + "': " + field +
+                " must be a positive number to plan footsteps, got " + std::to_string(value));
   }
 }
 

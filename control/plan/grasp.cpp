@@ -17,11 +17,11 @@ void check_object(const SpokedObject& object) {
                 std::to_string(object.spoke_count));
   }
   if (!(object.grasp_radius_m() > 0.0) || !(object.rim_plane_y_m() > 0.0)) {
-    throw Error("spoked object: rolling_radius_m must exceed rim_depth_m / 2 and width_m must exceed "
-                "rim_thickness_m (got rolling_radius_m " + std::to_string(object.rolling_radius_m) +
-                ", rim_depth_m " + std::to_string(object.rim_depth_m) + ", width_m " +
-                std::to_string(object.width_m) + ", rim_thickness_m " +
-                std::to_string(object.rim_thickness_m) + ")");
+    throw Error(
+        "spoked object: rolling_radius_m must exceed rim_depth_m / 2 and width_m must exceed "
+        "rim_thickness_m (got rolling_radius_m " +
+        std::to_string(object.rolling_radius_m) + ", rim_depth_m " + std::to_string(object.rim_depth_m) + ", width_m " +
+        std::to_string(object.width_m) + ", rim_thickness_m " + std::to_string(object.rim_thickness_m) + ")");
   }
 }
 
@@ -47,13 +47,12 @@ GapChoice choose_gaps(const SpokedObject& object, const Eigen::Vector3d& shoulde
   return choice;
 }
 
-HandGrasp make_grasp(const SpokedObject& object, const Eigen::Isometry3d& map_T_object,
-                     const Eigen::Vector3d& shoulder, int rim_sign, int gap, double reach_m) {
+HandGrasp make_grasp(const SpokedObject& object, const Eigen::Isometry3d& map_T_object, const Eigen::Vector3d& shoulder,
+                     int rim_sign, int gap, double reach_m) {
   HandGrasp grasp;
   const double angle_rad = gap_middle_angle_rad(object, gap);
   const double radius_m = object.grasp_radius_m();
-  grasp.point_o = {radius_m * std::cos(angle_rad), rim_sign * object.rim_plane_y_m(),
-                   radius_m * std::sin(angle_rad)};
+  grasp.point_o = {radius_m * std::cos(angle_rad), rim_sign * object.rim_plane_y_m(), radius_m * std::sin(angle_rad)};
   grasp.gap = gap;
   grasp.rim_sign = rim_sign;
   grasp.shoulder_distance_m = (map_T_object * grasp.point_o - shoulder).norm();
@@ -69,12 +68,10 @@ Eigen::Vector3d shoulder_position(const Pose2& base, Side side, const RobotProfi
   return {shoulder.x_m, shoulder.y_m, profile.shoulder_height_m};
 }
 
-double gap_middle_angle_rad(const SpokedObject& object, int gap) {
-  return kTwoPi * (gap + 0.5) / object.spoke_count;
-}
+double gap_middle_angle_rad(const SpokedObject& object, int gap) { return kTwoPi * (gap + 0.5) / object.spoke_count; }
 
-GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map_T_object,
-                        const Pose2& base, const RobotProfile& profile) {
+GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map_T_object, const Pose2& base,
+                        const RobotProfile& profile) {
   check_object(object);
   const Eigen::Isometry3d object_T_map = map_T_object.inverse();
   std::array<Eigen::Vector3d, 2> shoulders;

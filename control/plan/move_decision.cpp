@@ -46,16 +46,16 @@ MoveErrors move_errors(const Pose2& object, const MoveTarget& target, bool align
   return errors;
 }
 
-MoveDecision decide_object_motion(const Pose2& object, const MoveTarget& target,
-                                  std::optional<ObjectMotion> previous, const MoveThresholds& thresholds) {
+MoveDecision decide_object_motion(const Pose2& object, const MoveTarget& target, std::optional<ObjectMotion> previous,
+                                  const MoveThresholds& thresholds) {
   const MoveErrors errors = move_errors(object, target, thresholds.align_modulo_pi);
   // The pairs' gap is the hysteresis band: a motion goes on up to the "same type"
   // threshold, and another one starts only within the "differs" one.
   const double band_m = thresholds.same_distance_m - thresholds.change_distance_m;
   const double band_rad = thresholds.same_angle_rad - thresholds.change_angle_rad;
   const double angle_entry_rad = std::min(thresholds.change_angle_rad, target.tolerance_rad);
-  const double reach_entry_m = std::min(
-      target.align_required ? thresholds.change_distance_m : thresholds.same_distance_m, target.tolerance_m);
+  const double reach_entry_m =
+      std::min(target.align_required ? thresholds.change_distance_m : thresholds.same_distance_m, target.tolerance_m);
 
   const bool was_at_waypoint = previous == ObjectMotion::turn_align || previous == ObjectMotion::reached;
   const double reach_m = was_at_waypoint ? reach_entry_m + band_m : reach_entry_m;

@@ -15,8 +15,9 @@ constexpr double kPi = std::numbers::pi;
 double clearance_m(const SpokedObject& shape, const RobotProfile& profile) {
   const double clearance_m = profile.stance_distance_m - shape.rolling_radius_m;
   if (!(clearance_m > 0.0)) {
-    throw Error("robot profile '" + profile.name + "': stance_distance_m (" + std::to_string(profile.stance_distance_m) +
-                ") must exceed the object's rolling radius (" + std::to_string(shape.rolling_radius_m) + ")");
+    throw Error("robot profile '" + profile.name + "': stance_distance_m (" +
+                std::to_string(profile.stance_distance_m) + ") must exceed the object's rolling radius (" +
+                std::to_string(shape.rolling_radius_m) + ")");
   }
   return clearance_m;
 }
@@ -35,8 +36,8 @@ Pose2 beside(const Pose2& object, const SpokedObject& shape, const Pose2& robot_
 
 }  // namespace
 
-Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision,
-                  const Pose2& robot_base, const RobotProfile& profile) {
+Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision, const Pose2& robot_base,
+                  const RobotProfile& profile) {
   assert(decision.motion != ObjectMotion::reached && "a reached waypoint needs no stance");
   if (decision.motion == ObjectMotion::straight) return behind(object, decision.distance_m, profile);
   return beside(object, shape, robot_base, profile);

@@ -56,8 +56,7 @@ TEST(MoveDecision, FacingIsModuloPiSoTheObjectRollsBackwards) {
   EXPECT_EQ(turn.motion, ObjectMotion::turn_facing);
   EXPECT_NEAR(turn.angle_rad, 30.0 * kDeg, 1e-12);
   // Beside it: a quarter turn either way; never more.
-  EXPECT_LE(std::abs(decide_object_motion(kObject, waypoint_at(0.5 * kPi + 1e-3), std::nullopt).angle_rad),
-            0.5 * kPi);
+  EXPECT_LE(std::abs(decide_object_motion(kObject, waypoint_at(0.5 * kPi + 1e-3), std::nullopt).angle_rad), 0.5 * kPi);
 }
 
 TEST(MoveDecision, APassThroughWaypointIsReachedAtTheSameTypeDistance) {
@@ -192,15 +191,27 @@ TEST(MoveDecision, JitterAroundEachThresholdDoesNotChatter) {
       {"facing 10 deg", facing_at(10.0 * kDeg), pass_through, {ObjectMotion::straight, ObjectMotion::turn_facing}},
       {"facing 4.4 deg", facing_at(4.4 * kDeg), insertion, {ObjectMotion::turn_facing, ObjectMotion::straight}},
       {"pass through 0.12 m", aligned_at(0.12, 0.0), pass_through, {ObjectMotion::straight, ObjectMotion::reached}},
-      {"align at 0.08 m", aligned_at(0.08, 20.0 * kDeg), with_align, {ObjectMotion::straight, ObjectMotion::turn_align}},
-      {"align held to 0.12 m", aligned_at(0.12, 20.0 * kDeg), with_align,
+      {"align at 0.08 m",
+       aligned_at(0.08, 20.0 * kDeg),
+       with_align,
+       {ObjectMotion::straight, ObjectMotion::turn_align}},
+      {"align held to 0.12 m",
+       aligned_at(0.12, 20.0 * kDeg),
+       with_align,
        {ObjectMotion::turn_align, ObjectMotion::straight}},
       {"insertion at 0.05 m", aligned_at(0.05, 0.0), insertion, {ObjectMotion::straight, ObjectMotion::reached}},
-      {"aligned at 7.5 deg", aligned_at(0.0, 7.5 * kDeg), with_align,
+      {"aligned at 7.5 deg",
+       aligned_at(0.0, 7.5 * kDeg),
+       with_align,
        {ObjectMotion::turn_align, ObjectMotion::reached}},
-      {"aligned held to 10 deg", aligned_at(0.0, 10.0 * kDeg), with_align,
+      {"aligned held to 10 deg",
+       aligned_at(0.0, 10.0 * kDeg),
+       with_align,
        {ObjectMotion::reached, ObjectMotion::turn_align}},
-      {"inserted at 4.4 deg", aligned_at(0.0, 4.4 * kDeg), insertion, {ObjectMotion::turn_align, ObjectMotion::reached}},
+      {"inserted at 4.4 deg",
+       aligned_at(0.0, 4.4 * kDeg),
+       insertion,
+       {ObjectMotion::turn_align, ObjectMotion::reached}},
   };
   std::uint64_t seed = 1;
   for (const Case& c : cases) {

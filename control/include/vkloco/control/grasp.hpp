@@ -31,9 +31,10 @@ struct SpokedObject {
 
 // One hand's target.
 struct HandGrasp {
-  Eigen::Vector3d point_o = Eigen::Vector3d::Zero();  // on the rim, in the object's frame
-  int gap = 0;       // between spokes gap and gap + 1 (mod spoke_count)
-  int rim_sign = 1;  // the rim at y = rim_sign * rim_plane_y_m()
+  // On the rim, in the object's frame.
+  Eigen::Vector3d point_o = Eigen::Vector3d::Zero();
+  int gap = 0;                       // between spokes gap and gap + 1 (mod spoke_count)
+  int rim_sign = 1;                  // the rim at y = rim_sign * rim_plane_y_m()
   double shoulder_distance_m = 0.0;  // from the hand's shoulder to point_o
   bool within_reach = false;         // shoulder_distance_m <= the profile's reach_m
 };
@@ -62,7 +63,7 @@ double gap_middle_angle_rad(const SpokedObject& object, int gap);
 // stands beside the object), the hand farther from that gap takes its next nearest one.
 // Throws vkloco::Error when the object's spoke count is below 2 or its radii are not
 // positive.
-GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map_T_object,
-                        const Pose2& base, const RobotProfile& profile);
+GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map_T_object, const Pose2& base,
+                        const RobotProfile& profile);
 
 }  // namespace vkloco::control

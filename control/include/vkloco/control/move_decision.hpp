@@ -92,7 +92,7 @@ MoveErrors move_errors(const Pose2& object, const MoveTarget& target, bool align
 // The next motion for the object at `object` towards `target`. `previous`: the motion last
 // decided at this waypoint; std::nullopt at a new waypoint with the object at rest, and
 // ObjectMotion::straight when the push goes on through the waypoint before it.
-MoveDecision decide_object_motion(const Pose2& object, const MoveTarget& target,
-                                  std::optional<ObjectMotion> previous, const MoveThresholds& thresholds = {});
+MoveDecision decide_object_motion(const Pose2& object, const MoveTarget& target, std::optional<ObjectMotion> previous,
+                                  const MoveThresholds& thresholds = {});
 
 }  // namespace vkloco::control

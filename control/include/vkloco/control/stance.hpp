@@ -24,7 +24,7 @@ namespace vkloco::control {
 //   heading.
 // `decision` is MoveObject's next motion; Reached needs no stance and is a programming
 // error.
-Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision,
-                  const Pose2& robot_base, const RobotProfile& profile);
+Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision, const Pose2& robot_base,
+                  const RobotProfile& profile);
 
 }  // namespace vkloco::control
