@@ -27,16 +27,29 @@ void check_object(const SpokedObject& object) {
 
 int wrap_gap(int gap, int spoke_count) { return ((gap % spoke_count) + spoke_count) % spoke_count; }
 
+// Each hand's rim (left, right) as seen from the base: facing the tread, the rims are on
+// the robot's left and right; facing a rim's face (the axle nearer the robot's heading than
+// its lateral axis), both hands take the nearer rim.
+std::array<int, 2> rim_signs(const Eigen::Isometry3d& map_T_object, const Pose2& base) {
+  const Eigen::Vector3d axle_map = map_T_object.linear().col(1);
+  const double axle_forward = axle_map.x() * std::cos(base.yaw_rad) + axle_map.y() * std::sin(base.yaw_rad);
+  const double axle_left = -axle_map.x() * std::sin(base.yaw_rad) + axle_map.y() * std::cos(base.yaw_rad);
+  if (std::abs(axle_left) >= std::abs(axle_forward)) {
+    const int left_sign = axle_left >= 0.0 ? 1 : -1;
+    return {left_sign, -left_sign};
+  }
+  const int near_sign = axle_forward > 0.0 ? -1 : 1;
+  return {near_sign, near_sign};
+}
+
 // A hand's preferred rim point, as an angle in the rim's plane and the gaps around it.
 struct GapChoice {
-  int rim_sign = 1;
   int nearest = 0;
   int second = 0;  // the other neighbour of the preferred angle
 };
 
 GapChoice choose_gaps(const SpokedObject& object, const Eigen::Vector3d& shoulder_o) {
   GapChoice choice;
-  choice.rim_sign = shoulder_o.y() >= 0.0 ? 1 : -1;
   // The rim point nearest the shoulder lies in the direction of the shoulder's projection
   // onto the rim's plane; gap k's middle sits at k + 1/2 in units of the spoke spacing.
   const double angle_rad = std::atan2(shoulder_o.z(), shoulder_o.x());
@@ -74,6 +87,7 @@ GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map
                         const RobotProfile& profile) {
   check_object(object);
   const Eigen::Isometry3d object_T_map = map_T_object.inverse();
+  const std::array<int, 2> rims = rim_signs(map_T_object, base);
   std::array<Eigen::Vector3d, 2> shoulders;
   std::array<GapChoice, 2> choices;
   GraspTargets targets;
@@ -81,16 +95,16 @@ GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map
     const int hand = static_cast<int>(side);
     shoulders[hand] = shoulder_position(base, side, profile);
     choices[hand] = choose_gaps(object, object_T_map * shoulders[hand]);
-    targets.hands[hand] = make_grasp(object, map_T_object, shoulders[hand], choices[hand].rim_sign,
-                                     choices[hand].nearest, profile.reach_m);
+    targets.hands[hand] =
+        make_grasp(object, map_T_object, shoulders[hand], rims[hand], choices[hand].nearest, profile.reach_m);
   }
-  const bool same_gap = choices[0].rim_sign == choices[1].rim_sign && choices[0].nearest == choices[1].nearest;
+  const bool same_gap = rims[0] == rims[1] && choices[0].nearest == choices[1].nearest;
   if (same_gap) {
     // One hand per gap: the hand that reaches the shared gap less well moves to its other
     // neighbour, which is also nearer its own shoulder than any remaining gap.
     const int yielding = targets.hands[0].shoulder_distance_m > targets.hands[1].shoulder_distance_m ? 0 : 1;
-    targets.hands[yielding] = make_grasp(object, map_T_object, shoulders[yielding], choices[yielding].rim_sign,
-                                         choices[yielding].second, profile.reach_m);
+    targets.hands[yielding] =
+        make_grasp(object, map_T_object, shoulders[yielding], rims[yielding], choices[yielding].second, profile.reach_m);
   }
   return targets;
 }

@@ -135,6 +135,19 @@ TEST(Grasp, BesideTheObjectBothHandsTakeDistinctGapsOfTheNearRim) {
   }
 }
 
+TEST(Grasp, ARobotOffTheRollingLineStillHoldsOneRimWithEachHand) {
+  // 0.35 m to the object's left, both shoulders are beyond the +y rim's plane; facing the
+  // tread, the hands still take the rims on their own sides.
+  const SpokedObject shape = bobbin(8);
+  const Pose2 object{1.0, 2.0, 0.3};
+  const RobotProfile profile = testing::hrp5p_like();
+  const Pose2 base = compose(object, {-1.1, 0.35, 0.0});
+  const GraspTargets targets = plan_grasp(shape, bobbin_pose(object, 0.7), base, profile);
+  EXPECT_EQ(targets.hand(Side::left).rim_sign, 1);
+  EXPECT_EQ(targets.hand(Side::right).rim_sign, -1);
+  EXPECT_TRUE(targets.within_reach());
+}
+
 TEST(Grasp, TwoSpokesPointingAtTheShouldersLeaveOnlyGapsOutOfReach) {
   // Two spokes, rolled to point from the axle at the shoulders (0.95 m behind it, 0.585 m
   // above it): both gaps' middles are then a quarter turn off the best point, 1.29 m from

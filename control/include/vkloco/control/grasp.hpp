@@ -56,11 +56,13 @@ Eigen::Vector3d shoulder_position(const Pose2& base, Side side, const RobotProfi
 // from +x towards +z.
 double gap_middle_angle_rad(const SpokedObject& object, int gap);
 
-// Each hand's closest free gap: on the rim on that hand's side (the rim plane nearer its
-// shoulder), the gap whose middle is nearest, along the rim, to the rim point nearest the
-// shoulder (where the hand reaches best). Any roll of the object about its axle: it is
-// part of map_T_object. When both hands fall on the same rim and the same gap (the robot
-// stands beside the object), the hand farther from that gap takes its next nearest one.
+// Each hand's closest free gap: on the rim on that hand's side as the robot at `base` sees
+// the object (facing its tread, the left hand takes the rim on the robot's left; facing a
+// rim's face, beside the object, both hands take that near rim), the gap whose middle is
+// nearest, along the rim, to the rim point nearest the hand's shoulder (where the hand
+// reaches best). Any roll of the object about its axle: it is part of map_T_object. When
+// both hands fall on the same gap of the near rim, the hand farther from it takes its
+// next nearest gap.
 // Throws vkloco::Error when the object's spoke count is below 2 or its radii are not
 // positive.
 GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map_T_object, const Pose2& base,
