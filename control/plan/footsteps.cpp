@@ -103,6 +103,16 @@ void walk_straight(FootPlacer& placer, double distance_m, const StepLimits& limi
   for (int i = 1; i <= count; ++i) placer.alternate_to(compose(start, {distance_m * i / count, 0.0, 0.0}), Side::left);
 }
 
+// Turns to face `point` and walks straight to it.
+void walk_to(FootPlacer& placer, const Eigen::Vector2d& point, const StepLimits& limits,
+             const FootstepOptions& options) {
+  const Eigen::Vector2d offset = point - placer.base().position();
+  const double distance_m = offset.norm();
+  if (distance_m <= options.position_tolerance_m) return;
+  turn_on_the_spot(placer, std::atan2(offset.y(), offset.x()), limits);
+  walk_straight(placer, distance_m, limits);
+}
+
 // Side and back (or short forward) steps to `offset`, given in the base's frame.
 void shuffle(FootPlacer& placer, const Eigen::Vector2d& offset, const StepLimits& limits) {
   const Pose2 start = placer.base();
@@ -149,9 +159,21 @@ std::vector<Footstep> plan_footsteps(const Pose2& base, const Pose2& goal, const
   if (distance_m < options.short_move_m) {
     if (distance_m > options.position_tolerance_m) shuffle(placer, goal_b.position(), limits);
   } else {
-    turn_on_the_spot(placer, std::atan2(goal.y_m - base.y_m, goal.x_m - base.x_m), limits);
-    walk_straight(placer, distance_m, limits);
+    walk_to(placer, goal.position(), limits, options);
   }
+  turn_on_the_spot(placer, goal.yaw_rad, limits);
+  placer.close();
+  return steps;
+}
+
+std::vector<Footstep> plan_footsteps(const Pose2& base, const std::vector<Eigen::Vector2d>& through_m,
+                                     const Pose2& goal, const RobotProfile& profile, const FootstepOptions& options) {
+  if (through_m.empty()) return plan_footsteps(base, goal, profile, options);
+  const StepLimits limits = step_limits(profile);
+  std::vector<Footstep> steps;
+  FootPlacer placer(base, profile, steps);
+  for (const Eigen::Vector2d& point : through_m) walk_to(placer, point, limits, options);
+  walk_to(placer, goal.position(), limits, options);
   turn_on_the_spot(placer, goal.yaw_rad, limits);
   placer.close();
   return steps;

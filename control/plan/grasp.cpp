@@ -103,8 +103,8 @@ GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map
     // One hand per gap: the hand that reaches the shared gap less well moves to its other
     // neighbour, which is also nearer its own shoulder than any remaining gap.
     const int yielding = targets.hands[0].shoulder_distance_m > targets.hands[1].shoulder_distance_m ? 0 : 1;
-    targets.hands[yielding] =
-        make_grasp(object, map_T_object, shoulders[yielding], rims[yielding], choices[yielding].second, profile.reach_m);
+    targets.hands[yielding] = make_grasp(object, map_T_object, shoulders[yielding], rims[yielding],
+                                         choices[yielding].second, profile.reach_m);
   }
   return targets;
 }

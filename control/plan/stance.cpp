@@ -1,6 +1,8 @@
 #include "vkloco/control/stance.hpp"
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <numbers>
 #include <string>
 
@@ -34,6 +36,72 @@ Pose2 beside(const Pose2& object, const SpokedObject& shape, const Pose2& robot_
   return compose(object, {along_m, side_sign * axle_offset_m, -side_sign * 0.5 * kPi});
 }
 
+// The rectangle the stances lie on, in the object's frame: |x| <= half_length_m,
+// |y| <= half_width_m.
+struct StanceRing {
+  double half_length_m = 0.0;
+  double half_width_m = 0.0;
+
+  // Whether the segment a-b passes through the rectangle's inside, deeper than
+  // kRingSlackM: a walk along its sides, or from a stance a little inside it as estimated,
+  // stays clear.
+  bool cuts(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    // Liang-Barsky: the part of a + t (b - a), t in [0, 1], inside the shrunk rectangle.
+    const Eigen::Vector2d d = b - a;
+    const Eigen::Vector2d half(half_length_m - kRingSlackM, half_width_m - kRingSlackM);
+    double enter = 0.0;
+    double leave = 1.0;
+    for (int axis = 0; axis < 2; ++axis) {
+      for (const double side : {-1.0, 1.0}) {
+        // Inside the half plane side * p[axis] <= half[axis].
+        const double towards = side * d[axis];
+        const double room = half[axis] - side * a[axis];
+        if (std::abs(towards) < 1e-12) {
+          if (room < 0.0) return false;
+        } else if (towards > 0.0) {
+          leave = std::min(leave, room / towards);
+        } else {
+          enter = std::max(enter, room / towards);
+        }
+      }
+    }
+    return leave - enter > 1e-9;
+  }
+
+  bool contains(const Eigen::Vector2d& p) const {
+    return std::abs(p.x()) < half_length_m - kRingSlackM && std::abs(p.y()) < half_width_m - kRingSlackM;
+  }
+
+  // Counter-clockwise from (+, +).
+  Eigen::Vector2d corner(int index) const {
+    const int i = ((index % 4) + 4) % 4;
+    return {(i == 0 || i == 3 ? 1.0 : -1.0) * half_length_m, (i < 2 ? 1.0 : -1.0) * half_width_m};
+  }
+
+  static constexpr double kRingSlackM = 0.02;
+};
+
+double path_length_m(const Eigen::Vector2d& from, const std::vector<Eigen::Vector2d>& through,
+                     const Eigen::Vector2d& to) {
+  double length_m = 0.0;
+  Eigen::Vector2d at = from;
+  for (const Eigen::Vector2d& point : through) {
+    length_m += (point - at).norm();
+    at = point;
+  }
+  return length_m + (to - at).norm();
+}
+
+bool path_clear(const StanceRing& ring, const Eigen::Vector2d& from, const std::vector<Eigen::Vector2d>& through,
+                const Eigen::Vector2d& to) {
+  Eigen::Vector2d at = from;
+  for (const Eigen::Vector2d& point : through) {
+    if (ring.cuts(at, point)) return false;
+    at = point;
+  }
+  return !ring.cuts(at, to);
+}
+
 }  // namespace
 
 Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision, const Pose2& robot_base,
@@ -41,6 +109,32 @@ Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDeci
   assert(decision.motion != ObjectMotion::reached && "a reached waypoint needs no stance");
   if (decision.motion == ObjectMotion::straight) return behind(object, decision.distance_m, profile);
   return beside(object, shape, robot_base, profile);
+}
+
+std::vector<Eigen::Vector2d> stance_approach(const Pose2& object, const SpokedObject& shape, const Pose2& robot_base,
+                                             const Pose2& stance, const RobotProfile& profile) {
+  const StanceRing ring{profile.stance_distance_m, 0.5 * shape.width_m + clearance_m(shape, profile)};
+  const Eigen::Vector2d from = relative(object, robot_base).position();
+  const Eigen::Vector2d to = relative(object, stance).position();
+  if (ring.contains(from) || !ring.cuts(from, to)) return {};
+  // Round the rectangle through one corner, or two neighbouring ones either way round.
+  std::vector<std::vector<Eigen::Vector2d>> candidates;
+  for (int i = 0; i < 4; ++i) {
+    candidates.push_back({ring.corner(i)});
+    candidates.push_back({ring.corner(i), ring.corner(i + 1)});
+    candidates.push_back({ring.corner(i), ring.corner(i - 1)});
+  }
+  const std::vector<Eigen::Vector2d>* best = nullptr;
+  for (const std::vector<Eigen::Vector2d>& candidate : candidates) {
+    if (!path_clear(ring, from, candidate, to)) continue;
+    if (best == nullptr || path_length_m(from, candidate, to) < path_length_m(from, *best, to)) best = &candidate;
+  }
+  std::vector<Eigen::Vector2d> through_m;
+  if (best == nullptr) return through_m;
+  for (const Eigen::Vector2d& corner_o : *best) {
+    through_m.push_back(compose(object, {corner_o.x(), corner_o.y(), 0.0}).position());
+  }
+  return through_m;
 }
 
 }  // namespace vkloco::control

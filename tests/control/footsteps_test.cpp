@@ -109,6 +109,31 @@ TEST(Footsteps, TurnsOnTheSpotLedByTheFootOnTheTurnsSide) {
   }
 }
 
+TEST(Footsteps, PlansThroughPointsPassEachPointAndStayWithinTheLimits) {
+  std::mt19937_64 random(8);
+  std::uniform_real_distribution<double> coordinate(-2.0, 2.0);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  const RobotProfile profile = testing::hrp2kai_like();
+  for (int trial = 0; trial < 100; ++trial) {
+    const Pose2 base{coordinate(random), coordinate(random), angle(random)};
+    const std::vector<Eigen::Vector2d> through{{coordinate(random), coordinate(random)},
+                                               {coordinate(random), coordinate(random)}};
+    const Pose2 goal{coordinate(random), coordinate(random), angle(random)};
+    SCOPED_TRACE(::testing::Message() << "trial " << trial);
+    const std::vector<Footstep> plan = plan_footsteps(base, through, goal, profile);
+    expect_valid_plan(plan, base, goal, profile);
+    // The base passes each point: some step puts its foot beside it.
+    for (const Eigen::Vector2d& point : through) {
+      double nearest_m = INFINITY;
+      for (const Footstep& step : plan) {
+        const double to_base_m = (step.side == Side::left ? -0.5 : 0.5) * profile.step_width_m;
+        nearest_m = std::min(nearest_m, (compose(step.foot, {0.0, to_base_m, 0.0}).position() - point).norm());
+      }
+      EXPECT_NEAR(nearest_m, 0.0, 1e-9);
+    }
+  }
+}
+
 TEST(Footsteps, AGoalAtTheCurrentPoseNeedsNoStep) {
   const Pose2 base{1.0, 1.0, 1.0};
   EXPECT_TRUE(plan_footsteps(base, base, testing::hrp2kai_like()).empty());

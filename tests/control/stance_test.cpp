@@ -65,6 +65,64 @@ TEST(Stance, AProfileThatSideStepsBeforeTurningStandsOneSideStepFurther) {
                   {0.2, axle_offset_m, -0.5 * kPi});
 }
 
+// Whether the walk from `from` through `through` to `to` (map) stays out of the object's
+// footprint grown by the clearance, sampled every centimetre.
+bool walk_stays_clear(const Pose2& object, const Pose2& from, const std::vector<Eigen::Vector2d>& through,
+                      const Pose2& to, double half_length_m, double half_width_m) {
+  std::vector<Eigen::Vector2d> points{from.position()};
+  points.insert(points.end(), through.begin(), through.end());
+  points.push_back(to.position());
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const int samples = static_cast<int>((points[i + 1] - points[i]).norm() / 0.01) + 1;
+    for (int k = 0; k <= samples; ++k) {
+      const Eigen::Vector2d p = points[i] + (points[i + 1] - points[i]) * (static_cast<double>(k) / samples);
+      const Pose2 p_o = relative(object, {p.x(), p.y(), 0.0});
+      if (std::abs(p_o.x_m) < half_length_m && std::abs(p_o.y_m) < half_width_m) return false;
+    }
+  }
+  return true;
+}
+
+TEST(Stance, TheWalkFromBehindToBesideGoesRoundTheCorner) {
+  const RobotProfile profile = testing::hrp2kai_like();
+  const Pose2 behind = stance_pose(kObject, kBobbin, motion(ObjectMotion::straight, 0.3), {}, profile);
+  const Pose2 beside =
+      stance_pose(kObject, kBobbin, motion(ObjectMotion::turn_facing, 0.2), compose(kObject, {0.0, 1.0, 0.0}), profile);
+  const std::vector<Eigen::Vector2d> through = stance_approach(kObject, kBobbin, behind, beside, profile);
+  ASSERT_EQ(through.size(), 1u);
+  const Pose2 corner_o = relative(kObject, {through[0].x(), through[0].y(), 0.0});
+  EXPECT_NEAR(corner_o.x_m, -0.95, 1e-12);
+  EXPECT_NEAR(corner_o.y_m, 0.2 + 0.95 - 0.665, 1e-12);
+  // The straight line would cross the bobbin (1.33 m by 0.40 m); the corner's way clears it
+  // by more than the clearance less 2 cm.
+  EXPECT_FALSE(walk_stays_clear(kObject, behind, {}, beside, 0.665, 0.2));
+  EXPECT_TRUE(walk_stays_clear(kObject, behind, through, beside, 0.93, 0.465));
+}
+
+TEST(Stance, TheWalkFromTheFrontToBehindGoesRoundTheRobotsSide) {
+  const RobotProfile profile = testing::hrp5p_like();
+  const Pose2 front =
+      compose(stance_pose(kObject, kBobbin, motion(ObjectMotion::straight, -0.3), {}, profile), {0.0, 0.05, 0.0});
+  const Pose2 behind = stance_pose(kObject, kBobbin, motion(ObjectMotion::straight, 0.3), {}, profile);
+  const std::vector<Eigen::Vector2d> through = stance_approach(kObject, kBobbin, front, behind, profile);
+  ASSERT_EQ(through.size(), 2u);
+  // The front stance faces the object's back (-x): 5 cm to its left is the object's -y side.
+  for (const Eigen::Vector2d& point : through) {
+    EXPECT_NEAR(relative(kObject, {point.x(), point.y(), 0.0}).y_m, -(0.2 + 1.1 - 0.665), 1e-12);
+  }
+  EXPECT_TRUE(walk_stays_clear(kObject, front, through, behind, 1.08, 0.615));
+}
+
+TEST(Stance, AClearWalkNeedsNoDetour) {
+  const RobotProfile profile = testing::hrp2kai_like();
+  const Pose2 behind = stance_pose(kObject, kBobbin, motion(ObjectMotion::straight, 0.3), {}, profile);
+  EXPECT_TRUE(stance_approach(kObject, kBobbin, compose(kObject, {-3.0, 0.5, 0.0}), behind, profile).empty());
+  // Along the ring's side, from one corner's neighbourhood to the beside stance.
+  const Pose2 beside =
+      stance_pose(kObject, kBobbin, motion(ObjectMotion::turn_facing, 0.2), compose(kObject, {0.0, 1.0, 0.0}), profile);
+  EXPECT_TRUE(stance_approach(kObject, kBobbin, compose(kObject, {-0.95, 0.485, 0.0}), beside, profile).empty());
+}
+
 TEST(Stance, RejectsAStanceInsideTheObject) {
   RobotProfile profile = testing::hrp2kai_like();
   profile.stance_distance_m = 0.6;

@@ -3,6 +3,7 @@
 // current base pose to a goal pose, re-planned from the current estimate each time the
 // controller asks, so a plan is a few dozen poses computed in closed form, never a search.
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "vkloco/control/interfaces.hpp"
@@ -50,6 +51,14 @@ Pose2 foot_pose(const Pose2& base, Side side, double step_width_m);
 // feet together at the goal. Every step lasts the profile's step_duration_s. Empty when
 // the goal is the current pose.
 std::vector<Footstep> plan_footsteps(const Pose2& base, const Pose2& goal, const RobotProfile& profile,
+                                     const FootstepOptions& options = {});
+
+// The same through intermediate points (in the map, e.g. stance_approach's corners
+// around an object): turn towards each one and walk to it, then to the goal and turn to
+// its heading, the feet alternating all along and together at the goal. Through no
+// point it is the plan above.
+std::vector<Footstep> plan_footsteps(const Pose2& base, const std::vector<Eigen::Vector2d>& through_m,
+                                     const Pose2& goal, const RobotProfile& profile,
                                      const FootstepOptions& options = {});
 
 // The landing foot in the stance foot's frame, with y mirrored for a right foot so that +y

@@ -3,6 +3,9 @@
 // pair (object, next motion). The robot walks there with a footstep plan
 // (vkloco/control/footsteps.hpp) re-planned from each new estimate of the object.
 
+#include <Eigen/Core>
+#include <vector>
+
 #include "vkloco/control/grasp.hpp"
 #include "vkloco/control/move_decision.hpp"
 #include "vkloco/control/pose2.hpp"
@@ -26,5 +29,15 @@ namespace vkloco::control {
 // error.
 Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision, const Pose2& robot_base,
                   const RobotProfile& profile);
+
+// The points to walk through from `robot_base` to `stance` without crossing the object:
+// the stances lie on a rectangle around it (stance_distance_m ahead and behind, the half
+// width plus the clearance to each side, all in the object's frame), and a walk whose
+// straight line would cut into that rectangle goes round it through one or two of its
+// corners instead, the shorter way. Empty when the straight line is clear, and when the
+// robot already stands inside the rectangle (it walks straight out). Positions in the map,
+// for plan_footsteps(base, through_m, goal, ...).
+std::vector<Eigen::Vector2d> stance_approach(const Pose2& object, const SpokedObject& shape, const Pose2& robot_base,
+                                             const Pose2& stance, const RobotProfile& profile);
 
 }  // namespace vkloco::control
