@@ -15,13 +15,13 @@ constexpr double kPi = std::numbers::pi;
 
 // The robot's clearance to the object's tread when it stands behind it to push.
 double clearance_m(const SpokedObject& shape, const RobotProfile& profile) {
-  const double clearance_m = profile.stance_distance_m - shape.rolling_radius_m;
-  if (!(clearance_m > 0.0)) {
+  const double gap_m = profile.stance_distance_m - shape.rolling_radius_m;
+  if (!(gap_m > 0.0)) {
     throw Error("robot profile '" + profile.name + "': stance_distance_m (" +
                 std::to_string(profile.stance_distance_m) + ") must exceed the object's rolling radius (" +
                 std::to_string(shape.rolling_radius_m) + ")");
   }
-  return clearance_m;
+  return gap_m;
 }
 
 Pose2 behind(const Pose2& object, double push_m, const RobotProfile& profile) {
