@@ -29,9 +29,17 @@ Pose2 behind(const Pose2& object, double push_m, const RobotProfile& profile) {
   return compose(object, {-push_sign * profile.stance_distance_m, 0.0, push_m >= 0.0 ? 0.0 : kPi});
 }
 
+// The base's distance from the object's axle line when beside it. Behind it, the tread
+// curves away below and above the axle, so the stance's gap to the tread may be less than
+// the body's radius; the rims' faces are flat up to the top, so beside it the body keeps
+// its whole radius off them.
+double beside_offset_m(const SpokedObject& shape, const RobotProfile& profile) {
+  return 0.5 * shape.width_m + std::max(clearance_m(shape, profile), profile.body_radius_m);
+}
+
 Pose2 beside(const Pose2& object, const SpokedObject& shape, const Pose2& robot_base, const RobotProfile& profile) {
   const double side_sign = relative(object, robot_base).y_m >= 0.0 ? 1.0 : -1.0;
-  const double axle_offset_m = 0.5 * shape.width_m + clearance_m(shape, profile);
+  const double axle_offset_m = beside_offset_m(shape, profile);
   const double along_m = profile.side_step_before_turn ? profile.side_step_m : 0.0;
   return compose(object, {along_m, side_sign * axle_offset_m, -side_sign * 0.5 * kPi});
 }
@@ -113,7 +121,7 @@ Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDeci
 
 std::vector<Eigen::Vector2d> stance_approach(const Pose2& object, const SpokedObject& shape, const Pose2& robot_base,
                                              const Pose2& stance, const RobotProfile& profile) {
-  const StanceRing ring{profile.stance_distance_m, 0.5 * shape.width_m + clearance_m(shape, profile)};
+  const StanceRing ring{profile.stance_distance_m, beside_offset_m(shape, profile)};
   const Eigen::Vector2d from = relative(object, robot_base).position();
   const Eigen::Vector2d to = relative(object, stance).position();
   if (ring.contains(from) || !ring.cuts(from, to)) return {};

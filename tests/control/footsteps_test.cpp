@@ -104,8 +104,8 @@ TEST(Footsteps, TurnsOnTheSpotLedByTheFootOnTheTurnsSide) {
     const std::vector<Footstep> plan = plan_footsteps(base, goal, profile);
     expect_valid_plan(plan, base, goal, profile);
     EXPECT_EQ(plan.front().side, turn_rad > 0.0 ? Side::left : Side::right);
-    // 70 deg in 20 deg steps: four, then the closing one.
-    EXPECT_EQ(plan.size(), 5u);
+    // 70 deg in 15 deg steps: five, then the closing one.
+    EXPECT_EQ(plan.size(), 6u);
   }
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// Robot profiles for the planning tests, written out so the tests hold the geometry to
-// numbers they state (the assets' profiles may change): HRP-2KAI-like and HRP-5P-like
-// (paper VI-D: 5P taller, longer arms, stands further away, no side step before turning).
+// Robot profiles for the planning tests, written out so that the tests hold the geometry to
+// numbers they state: those of assets/profiles/hrp2kai.json and hrp5p.json as first
+// written (branch profiles, 2026-12-16; their README gives the sources), the fields that
+// planning reads.
 
 #include <numbers>
 
@@ -12,31 +13,34 @@ namespace vkloco::control::testing {
 inline RobotProfile hrp2kai_like() {
   RobotProfile profile;
   profile.name = "hrp2kai-test";
-  profile.step_length_m = 0.2;
+  profile.step_length_m = 0.20;
   profile.step_width_m = 0.19;
   profile.step_turn_rad = 15.0 * std::numbers::pi / 180.0;
   profile.step_duration_s = 0.8;
-  profile.reach_m = 0.7;
-  profile.shoulder_height_m = 1.25;
-  profile.shoulder_width_m = 0.4;
-  profile.stance_distance_m = 0.95;
+  profile.body_radius_m = 0.35;
+  profile.reach_m = 0.60;
+  profile.shoulder_height_m = 1.30;
+  profile.shoulder_width_m = 0.38;
+  profile.stance_distance_m = 0.85;
   profile.side_step_before_turn = true;
-  profile.side_step_m = 0.2;
+  profile.side_step_m = 0.30;
   return profile;
 }
 
 inline RobotProfile hrp5p_like() {
   RobotProfile profile;
   profile.name = "hrp5p-test";
-  profile.step_length_m = 0.25;
-  profile.step_width_m = 0.22;
-  profile.step_turn_rad = 20.0 * std::numbers::pi / 180.0;
+  profile.step_length_m = 0.22;
+  profile.step_width_m = 0.20;
+  profile.step_turn_rad = 15.0 * std::numbers::pi / 180.0;
   profile.step_duration_s = 0.8;
-  profile.reach_m = 0.85;
-  profile.shoulder_height_m = 1.35;
-  profile.shoulder_width_m = 0.45;
-  profile.stance_distance_m = 1.1;
+  profile.body_radius_m = 0.40;
+  profile.reach_m = 0.75;
+  profile.shoulder_height_m = 1.40;
+  profile.shoulder_width_m = 0.42;
+  profile.stance_distance_m = 1.00;
   profile.side_step_before_turn = false;
+  profile.side_step_m = 0.0;
   return profile;
 }
 

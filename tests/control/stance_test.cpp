@@ -34,19 +34,20 @@ const SpokedObject kBobbin;
 TEST(Stance, BeforeAPushTheRobotStandsBehindTheObjectFacingIt) {
   const RobotProfile profile = testing::hrp2kai_like();
   expect_stance_o(stance_pose(kObject, kBobbin, motion(ObjectMotion::straight, 0.3), {}, profile), kObject,
-                  {-0.95, 0.0, 0.0});
+                  {-0.85, 0.0, 0.0});
   // A backward push: from the other side, pushing towards the object's back.
   expect_stance_o(stance_pose(kObject, kBobbin, motion(ObjectMotion::straight, -0.3), {}, profile), kObject,
-                  {0.95, 0.0, kPi});
+                  {0.85, 0.0, kPi});
   // HRP-5P-like stands further away (paper VI-D).
   expect_stance_o(stance_pose(kObject, kBobbin, motion(ObjectMotion::straight, 0.3), {}, testing::hrp5p_like()),
-                  kObject, {-1.1, 0.0, 0.0});
+                  kObject, {-1.0, 0.0, 0.0});
 }
 
 TEST(Stance, BeforeATurnTheRobotStandsBesideTheObjectOnItsOwnSide) {
   const RobotProfile profile = testing::hrp5p_like();
-  // The same clearance to the object as behind it: 1.1 - 0.665 m beyond the rims' faces.
-  const double axle_offset_m = 0.2 + 1.1 - 0.665;
+  // Beyond the rims' faces by the body's 0.40 m radius, more than the 1.00 - 0.665 m gap
+  // to the tread behind it.
+  const double axle_offset_m = 0.2 + 0.40;
   const Pose2 from_left = compose(kObject, {-1.0, 1.5, 0.0});
   const Pose2 from_right = compose(kObject, {-1.0, -1.5, 0.0});
   for (const ObjectMotion turn : {ObjectMotion::turn_facing, ObjectMotion::turn_align}) {
@@ -59,10 +60,10 @@ TEST(Stance, BeforeATurnTheRobotStandsBesideTheObjectOnItsOwnSide) {
 
 TEST(Stance, AProfileThatSideStepsBeforeTurningStandsOneSideStepFurther) {
   const RobotProfile profile = testing::hrp2kai_like();
-  const double axle_offset_m = 0.2 + 0.95 - 0.665;
+  const double axle_offset_m = 0.2 + 0.35;
   const Pose2 from_left = compose(kObject, {-1.0, 1.5, 0.0});
   expect_stance_o(stance_pose(kObject, kBobbin, motion(ObjectMotion::turn_facing, 0.2), from_left, profile), kObject,
-                  {0.2, axle_offset_m, -0.5 * kPi});
+                  {0.30, axle_offset_m, -0.5 * kPi});
 }
 
 // Whether the walk from `from` through `through` to `to` (map) stays out of the object's
@@ -91,12 +92,12 @@ TEST(Stance, TheWalkFromBehindToBesideGoesRoundTheCorner) {
   const std::vector<Eigen::Vector2d> through = stance_approach(kObject, kBobbin, behind, beside, profile);
   ASSERT_EQ(through.size(), 1u);
   const Pose2 corner_o = relative(kObject, {through[0].x(), through[0].y(), 0.0});
-  EXPECT_NEAR(corner_o.x_m, -0.95, 1e-12);
-  EXPECT_NEAR(corner_o.y_m, 0.2 + 0.95 - 0.665, 1e-12);
-  // The straight line would cross the bobbin (1.33 m by 0.40 m); the corner's way clears it
-  // by more than the clearance less 2 cm.
+  EXPECT_NEAR(corner_o.x_m, -0.85, 1e-12);
+  EXPECT_NEAR(corner_o.y_m, 0.2 + 0.35, 1e-12);
+  // The straight line would cross the bobbin (1.33 m by 0.40 m); the corner's way keeps to
+  // the stances' rectangle (half sides 0.85 m and 0.55 m) up to its 2 cm slack.
   EXPECT_FALSE(walk_stays_clear(kObject, behind, {}, beside, 0.665, 0.2));
-  EXPECT_TRUE(walk_stays_clear(kObject, behind, through, beside, 0.93, 0.465));
+  EXPECT_TRUE(walk_stays_clear(kObject, behind, through, beside, 0.83, 0.53));
 }
 
 TEST(Stance, TheWalkFromTheFrontToBehindGoesRoundTheRobotsSide) {
@@ -108,9 +109,9 @@ TEST(Stance, TheWalkFromTheFrontToBehindGoesRoundTheRobotsSide) {
   ASSERT_EQ(through.size(), 2u);
   // The front stance faces the object's back (-x): 5 cm to its left is the object's -y side.
   for (const Eigen::Vector2d& point : through) {
-    EXPECT_NEAR(relative(kObject, {point.x(), point.y(), 0.0}).y_m, -(0.2 + 1.1 - 0.665), 1e-12);
+    EXPECT_NEAR(relative(kObject, {point.x(), point.y(), 0.0}).y_m, -(0.2 + 0.40), 1e-12);
   }
-  EXPECT_TRUE(walk_stays_clear(kObject, front, through, behind, 1.08, 0.615));
+  EXPECT_TRUE(walk_stays_clear(kObject, front, through, behind, 0.98, 0.58));
 }
 
 TEST(Stance, AClearWalkNeedsNoDetour) {
@@ -120,7 +121,7 @@ TEST(Stance, AClearWalkNeedsNoDetour) {
   // Along the ring's side, from one corner's neighbourhood to the beside stance.
   const Pose2 beside =
       stance_pose(kObject, kBobbin, motion(ObjectMotion::turn_facing, 0.2), compose(kObject, {0.0, 1.0, 0.0}), profile);
-  EXPECT_TRUE(stance_approach(kObject, kBobbin, compose(kObject, {-0.95, 0.485, 0.0}), beside, profile).empty());
+  EXPECT_TRUE(stance_approach(kObject, kBobbin, compose(kObject, {-0.85, 0.55, 0.0}), beside, profile).empty());
 }
 
 TEST(Stance, RejectsAStanceInsideTheObject) {

@@ -19,8 +19,9 @@ namespace vkloco::control {
 //   opposite to the push (behind it for a forward push, in front of it for a backward
 //   one), so the push goes away from the robot.
 // - TurnObjectFacing / TurnObjectAlign: beside it, on the axle's line, on the side of
-//   `robot_base`, keeping the same clearance to the object's nearest face as behind it
-//   (stance_distance_m - rolling_radius_m, beyond the half width). A profile with
+//   `robot_base`, beyond the half width by the same gap as behind it to the tread
+//   (stance_distance_m - rolling_radius_m) or by body_radius_m, whichever is larger (the
+//   rims' faces are flat up to the top, where the tread curves away). A profile with
 //   side_step_before_turn (HRP-2KAI-like, paper VI-D: it walks to the object's lateral
 //   side before turning it, lacking HRP-5P's waist and power) stands one side step
 //   (side_step_m) further along the robot's own lateral axis, towards the object's
