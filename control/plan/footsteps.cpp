@@ -132,11 +132,17 @@ StepLimits step_limits(const RobotProfile& profile) {
   require_positive(profile, "step_width_m", profile.step_width_m);
   require_positive(profile, "step_turn_rad", profile.step_turn_rad);
   require_positive(profile, "step_duration_s", profile.step_duration_s);
+  require_positive(profile, "foot_width_m", profile.foot_width_m);
+  if (profile.foot_width_m >= profile.step_width_m) {
+    throw Error("robot profile '" + profile.name + "': foot_width_m (" + std::to_string(profile.foot_width_m) +
+                ") must be below step_width_m (" + std::to_string(profile.step_width_m) +
+                ") for the feet to stand side by side");
+  }
   StepLimits limits;
   limits.forward_m = profile.step_length_m;
   limits.backward_m = 0.5 * profile.step_length_m;
   limits.outward_m = 0.5 * profile.step_length_m;
-  limits.inward_m = 0.25 * profile.step_width_m;
+  limits.inward_m = 0.5 * (profile.step_width_m - profile.foot_width_m);
   limits.turn_rad = profile.step_turn_rad;
   limits.width_m = profile.step_width_m;
   return limits;

@@ -151,7 +151,9 @@ TEST(Footsteps, LimitsRejectBadSteps) {
   EXPECT_FALSE(step_within_limits(right, left_at({0.21, 0.0, 0.0}), limits));
   EXPECT_FALSE(step_within_limits(right, left_at({-0.11, 0.0, 0.0}), limits));
   EXPECT_FALSE(step_within_limits(right, left_at({0.0, 0.11, 0.0}), limits));
-  EXPECT_FALSE(step_within_limits(right, left_at({0.0, -0.05, 0.0}), limits));
+  // Inward at most half the 5 cm between the soles (0.19 m apart, 0.14 m wide).
+  EXPECT_TRUE(step_within_limits(right, left_at({0.0, -0.024, 0.0}), limits));
+  EXPECT_FALSE(step_within_limits(right, left_at({0.0, -0.026, 0.0}), limits));
   EXPECT_FALSE(step_within_limits(right, left_at({0.0, 0.0, 16.0 * kDeg}), limits));
   EXPECT_FALSE(step_within_limits(right, Footstep{Side::right, right.foot, 0.8}, limits));
 }
@@ -165,6 +167,17 @@ TEST(Footsteps, RejectsAProfileWithoutAStepLength) {
   } catch (const Error& error) {
     EXPECT_NE(std::string(error.what()).find("step_length_m"), std::string::npos) << error.what();
     EXPECT_NE(std::string(error.what()).find("hrp2kai-test"), std::string::npos) << error.what();
+  }
+}
+
+TEST(Footsteps, RejectsSolesWiderThanTheStepWidth) {
+  RobotProfile profile = testing::hrp2kai_like();
+  profile.foot_width_m = 0.2;
+  try {
+    step_limits(profile);
+    FAIL() << "expected vkloco::Error";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("foot_width_m"), std::string::npos) << error.what();
   }
 }
 

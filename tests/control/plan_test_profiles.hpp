@@ -17,6 +17,7 @@ inline RobotProfile hrp2kai_like() {
   profile.step_width_m = 0.19;
   profile.step_turn_rad = 15.0 * std::numbers::pi / 180.0;
   profile.step_duration_s = 0.8;
+  profile.foot_width_m = 0.14;
   profile.body_radius_m = 0.35;
   profile.reach_m = 0.60;
   profile.shoulder_height_m = 1.30;
@@ -34,6 +35,7 @@ inline RobotProfile hrp5p_like() {
   profile.step_width_m = 0.20;
   profile.step_turn_rad = 15.0 * std::numbers::pi / 180.0;
   profile.step_duration_s = 0.8;
+  profile.foot_width_m = 0.15;
   profile.body_radius_m = 0.40;
   profile.reach_m = 0.75;
   profile.shoulder_height_m = 1.40;

@@ -25,9 +25,10 @@ struct StepLimits {
 
 // The profile's limits: forward and turn as the profile says; back steps and side steps at
 // most half a forward step (humanoids step sideways and backwards about half as far as
-// forwards); inward a quarter of the step width, enough for turning on the spot by up to
-// 60 deg per step and still far from the feet touching. Throws vkloco::Error naming the
-// profile's field when one that planning needs is not positive.
+// forwards); inward half the free space between the soles standing side by side
+// (step_width - foot_width), which turning on the spot by a profile's 15 deg per step
+// uses a small part of. Throws vkloco::Error naming the profile's field when one that
+// planning needs is not positive, or the soles do not fit side by side.
 StepLimits step_limits(const RobotProfile& profile);
 
 // The footstep planner's choices.
