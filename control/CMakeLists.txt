@@ -3,7 +3,8 @@
 # physics engine: it talks to perception through Estimates and to the world through
 # Commands (vkloco/control/interfaces.hpp).
 file(GLOB vkloco_control_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/fsm/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/plan/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/fsm/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/plan/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/actions/*.cpp)
 add_library(vkloco_control STATIC ${vkloco_control_sources})
 target_include_directories(vkloco_control
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "vkloco/error.hpp"
@@ -103,13 +104,28 @@ void walk_straight(FootPlacer& placer, double distance_m, const StepLimits& limi
   for (int i = 1; i <= count; ++i) placer.alternate_to(compose(start, {distance_m * i / count, 0.0, 0.0}), Side::left);
 }
 
+// A point this little off the heading is walked to without turning first, each step
+// drifting sideways by its share: a turn of a fraction of a degree would take a step in
+// place (and a plan made again at every estimate would never get past it).
+constexpr double kWalkWithoutTurningRad = 3.0 * std::numbers::pi / 180.0;
+
 // Turns to face `point` and walks straight to it.
 void walk_to(FootPlacer& placer, const Eigen::Vector2d& point, const StepLimits& limits,
              const FootstepOptions& options) {
-  const Eigen::Vector2d offset = point - placer.base().position();
+  const Pose2 start = placer.base();
+  const Eigen::Vector2d offset = point - start.position();
   const double distance_m = offset.norm();
   if (distance_m <= options.position_tolerance_m) return;
-  turn_on_the_spot(placer, std::atan2(offset.y(), offset.x()), limits);
+  const double heading_rad = std::atan2(offset.y(), offset.x());
+  if (std::abs(wrap_angle(heading_rad - start.yaw_rad)) <= kWalkWithoutTurningRad) {
+    const Pose2 point_b = relative(start, {point.x(), point.y(), start.yaw_rad});
+    const int count = step_count(distance_m, limits.forward_m);
+    for (int i = 1; i <= count; ++i) {
+      placer.alternate_to(compose(start, {point_b.x_m * i / count, point_b.y_m * i / count, 0.0}), Side::left);
+    }
+    return;
+  }
+  turn_on_the_spot(placer, heading_rad, limits);
   walk_straight(placer, distance_m, limits);
 }
 

@@ -116,6 +116,11 @@ Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDeci
                   const RobotProfile& profile) {
   assert(decision.motion != ObjectMotion::reached && "a reached waypoint needs no stance");
   if (decision.motion == ObjectMotion::straight) return behind(object, decision.distance_m, profile);
+  if (!profile.side_step_before_turn) {
+    // Turned from the end of its rolling line the robot stands at: a push's stance, forward
+    // or backward.
+    return behind(object, relative(object, robot_base).x_m <= 0.0 ? 1.0 : -1.0, profile);
+  }
   return beside(object, shape, robot_base, profile);
 }
 

@@ -120,7 +120,10 @@ TEST(Grasp, BesideTheObjectBothHandsTakeDistinctGapsOfTheNearRim) {
         const Eigen::Isometry3d map_T_object = bobbin_pose(object, roll(random));
         // The robot comes from the object's right (-y) side.
         const Pose2 robot = compose(object, {0.0, -2.0, 0.0});
-        const Pose2 base = stance_pose(object, shape, turn_by(0.3), robot, profile);
+        // Beside it, as a robot that walks to the lateral side before a turn stands.
+        RobotProfile walking_beside = profile;
+        walking_beside.side_step_before_turn = true;
+        const Pose2 base = stance_pose(object, shape, turn_by(0.3), robot, walking_beside);
         const GraspTargets targets = plan_grasp(shape, map_T_object, base, profile);
         SCOPED_TRACE(::testing::Message() << profile.name << " spokes " << spokes << " trial " << trial);
         EXPECT_EQ(targets.hand(Side::left).rim_sign, -1);

@@ -81,9 +81,9 @@ TEST(Mission, InsertionStartsNearTheSlotEntryForAboutAMinute) {
   const Mission mission = load_mission(kMissions / "bobbin-insertion.json");
   EXPECT_EQ(mission.waypoints.map_names, (std::vector<std::string>{"slot-entry", "inserted"}));
   EXPECT_FALSE(mission.draw.has_value());
-  // assets/waypoints/unwinder.json: slot-entry at x = 0.9 m, y = 0.
+  // assets/waypoints/unwinder.json: slot-entry at x = 1.25 m, y = 0.
   const MissionStart start = draw_start(mission, 7);
-  EXPECT_NEAR(start.object.x_m, 0.9, 0.6);
+  EXPECT_NEAR(start.object.x_m, 1.25, 0.6);
   EXPECT_NEAR(start.object.y_m, 0.0, 0.1);
   EXPECT_NEAR(start.object.yaw_rad, -176.0 * kRadPerDeg, 1e-12);
   EXPECT_GE(mission.time_limit_s, 60.0);

@@ -43,11 +43,24 @@ TEST(Stance, BeforeAPushTheRobotStandsBehindTheObjectFacingIt) {
                   kObject, {-1.0, 0.0, 0.0});
 }
 
-TEST(Stance, BeforeATurnTheRobotStandsBesideTheObjectOnItsOwnSide) {
+TEST(Stance, AProfileThatTurnsWithoutSideSteppingTurnsFromTheEndOfTheRollingLine) {
+  // HRP-5P-like (paper VI-D): it turns the bobbin from where it stands for a push.
   const RobotProfile profile = testing::hrp5p_like();
-  // Beyond the rims' faces by the body's 0.40 m radius, more than the 1.00 - 0.665 m gap
+  const Pose2 from_behind = compose(kObject, {-1.2, 0.3, 0.0});
+  const Pose2 from_the_front = compose(kObject, {1.2, -0.3, kPi});
+  for (const ObjectMotion turn : {ObjectMotion::turn_facing, ObjectMotion::turn_align}) {
+    expect_stance_o(stance_pose(kObject, kBobbin, motion(turn, 0.2), from_behind, profile), kObject, {-1.0, 0.0, 0.0});
+    expect_stance_o(stance_pose(kObject, kBobbin, motion(turn, -0.2), from_the_front, profile), kObject,
+                    {1.0, 0.0, kPi});
+  }
+}
+
+TEST(Stance, BeforeATurnASideSteppingRobotStandsBesideTheObjectOnItsOwnSide) {
+  RobotProfile profile = testing::hrp2kai_like();
+  profile.side_step_m = 0.0;  // the side step itself is the next test's
+  // Beyond the rims' faces by the body's 0.35 m radius, more than the 0.85 - 0.665 m gap
   // to the tread behind it.
-  const double axle_offset_m = 0.2 + 0.40;
+  const double axle_offset_m = 0.2 + 0.35;
   const Pose2 from_left = compose(kObject, {-1.0, 1.5, 0.0});
   const Pose2 from_right = compose(kObject, {-1.0, -1.5, 0.0});
   for (const ObjectMotion turn : {ObjectMotion::turn_facing, ObjectMotion::turn_align}) {

@@ -18,14 +18,16 @@ namespace vkloco::control {
 // - StraightObject: on the rolling line, stance_distance_m from the axle on the side
 //   opposite to the push (behind it for a forward push, in front of it for a backward
 //   one), so the push goes away from the robot.
-// - TurnObjectFacing / TurnObjectAlign: beside it, on the axle's line, on the side of
+// - TurnObjectFacing / TurnObjectAlign, for a profile with side_step_before_turn
+//   (HRP-2KAI-like, paper VI-D: it walks to the object's lateral side before turning it,
+//   lacking HRP-5P's waist DoF and power): beside it, on the axle's line, on the side of
 //   `robot_base`, beyond the half width by the same gap as behind it to the tread
 //   (stance_distance_m - rolling_radius_m) or by body_radius_m, whichever is larger (the
-//   rims' faces are flat up to the top, where the tread curves away). A profile with
-//   side_step_before_turn (HRP-2KAI-like, paper VI-D: it walks to the object's lateral
-//   side before turning it, lacking HRP-5P's waist and power) stands one side step
+//   rims' faces are flat up to the top, where the tread curves away), and one side step
 //   (side_step_m) further along the robot's own lateral axis, towards the object's
-//   heading.
+//   heading. For a profile without (HRP-5P-like, which "does not have to walk on the
+//   lateral side before initiating the action"): where it stands for a push, at the end of
+//   the rolling line nearer to `robot_base`.
 // `decision` is MoveObject's next motion; Reached needs no stance and is a programming
 // error.
 Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision, const Pose2& robot_base,

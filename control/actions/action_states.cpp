@@ -1,0 +1,529 @@
+// The task templates as FSM states (vkloco/control/actions.hpp).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkloco/control/actions.hpp"
+#include "vkloco/control/footsteps.hpp"
+#include "vkloco/control/stance.hpp"
+#include "vkloco/error.hpp"
+
+namespace vkloco::control {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+bool estimates_good(const Estimates& e) {
+  return e.localization == Quality::good && e.object_quality == Quality::good;
+}
+
+bool holding(const RobotFeedback& feedback) { return feedback.holding[0] && feedback.holding[1]; }
+
+void stop_walking(Command& command) {
+  command.replan = true;
+  command.footsteps.clear();
+}
+
+void hold_still(Command& command) {
+  command.object_speed_mps = 0.0;
+  command.object_yaw_rate_radps = 0.0;
+}
+
+double number(const nlohmann::json& config, const char* key, double fallback) {
+  return config.contains(key) ? config.at(key).get<double>() : fallback;
+}
+
+// A state that counts the time since its start.
+class TimedState : public State {
+ public:
+  using State::State;
+  void start(Tick& tick) override { start_s_ = tick.time_s; }
+
+ protected:
+  double elapsed_s(const Tick& tick) const { return tick.time_s - start_s_; }
+
+ private:
+  double start_s_ = 0.0;
+};
+
+// Stands still until the object and the localization have been good for a few ticks.
+class LookAtObject : public TimedState {
+ public:
+  LookAtObject(const std::string& name, const nlohmann::json& config)
+      : TimedState(name, config),
+        ticks_needed_(config.value("good_ticks", 3)),
+        timeout_s_(number(config, "timeout_s", 20.0)) {}
+
+  void start(Tick& tick) override {
+    TimedState::start(tick);
+    good_ticks_ = 0;
+    stop_walking(tick.command);
+    hold_still(tick.command);
+  }
+
+  bool run(Tick& tick) override {
+    good_ticks_ = estimates_good(tick.estimates) ? good_ticks_ + 1 : 0;
+    if (good_ticks_ >= ticks_needed_) {
+      set_output("Ready");
+      return true;
+    }
+    if (elapsed_s(tick) > timeout_s_) {
+      set_output("Timeout");
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  int ticks_needed_;
+  double timeout_s_;
+  int good_ticks_ = 0;
+};
+
+// Walks the base to a goal, re-planning the footsteps from each new estimate.
+class GoalWalk : public TimedState {
+ public:
+  GoalWalk(const std::string& name, const nlohmann::json& config, ActionContext& context)
+      : TimedState(name, config),
+        context_(context),
+        replan_shift_m_(number(config, "replan_shift_m", 0.03)),
+        replan_shift_rad_(number(config, "replan_shift_deg", 3.0) * kDegToRad),
+        position_tolerance_m_(number(config, "position_tolerance_m", 0.04)),
+        angle_tolerance_rad_(number(config, "angle_tolerance_deg", 4.0) * kDegToRad),
+        timeout_s_(number(config, "timeout_s", 90.0)) {}
+
+  void start(Tick& tick) override {
+    TimedState::start(tick);
+    planned_goal_.reset();
+  }
+
+  bool run(Tick& tick) override {
+    if (!usable(tick.estimates)) {
+      stop_walking(tick.command);
+      ++context_.counts.stops_on_lost;
+      set_output("Lost");
+      return true;
+    }
+    const Pose2 goal = goal_pose(tick.estimates);
+    const Pose2 off = relative(tick.estimates.base, goal);
+    const bool there = std::hypot(off.x_m, off.y_m) <= position_tolerance_m_ &&
+                       std::abs(off.yaw_rad) <= angle_tolerance_rad_;
+    if (there && tick.feedback.steps_left == 0) {
+      set_output("Arrived");
+      return true;
+    }
+    if (elapsed_s(tick) > timeout_s_) {
+      stop_walking(tick.command);
+      set_output("Stuck");
+      return true;
+    }
+    // The plan is made again when the goal has moved (the object's estimate changed), or
+    // when the robot stands short of it; not at every estimate, whose noise and the head's
+    // sway would restart the plan's first steps again and again.
+    const bool goal_moved = !planned_goal_ || std::hypot(goal.x_m - planned_goal_->x_m, goal.y_m - planned_goal_->y_m) >
+                                                      replan_shift_m_ ||
+                            std::abs(wrap_angle(goal.yaw_rad - planned_goal_->yaw_rad)) > replan_shift_rad_;
+    if (goal_moved || tick.feedback.steps_left == 0) {
+      tick.command.replan = true;
+      tick.command.footsteps = plan_footsteps(tick.estimates.base, via(tick.estimates, goal), goal, context_.profile);
+      planned_goal_ = goal;
+    }
+    return false;
+  }
+
+ protected:
+  virtual bool usable(const Estimates& e) const = 0;
+  virtual Pose2 goal_pose(const Estimates& e) const = 0;
+  // Points to walk through on the way (round the object).
+  virtual std::vector<Eigen::Vector2d> via(const Estimates&, const Pose2&) const { return {}; }
+  ActionContext& context_;
+
+ private:
+  double replan_shift_m_;
+  double replan_shift_rad_;
+  double position_tolerance_m_;
+  double angle_tolerance_rad_;
+  double timeout_s_;
+  std::optional<Pose2> planned_goal_;
+};
+
+// Walk: free hands, to a pose in the map ("goal": {"x_m", "y_m", "yaw_deg"}).
+class Walk : public GoalWalk {
+ public:
+  Walk(const std::string& name, const nlohmann::json& config, ActionContext& context)
+      : GoalWalk(name, config, context),
+        goal_{config.at("goal").at("x_m").get<double>(), config.at("goal").at("y_m").get<double>(),
+              config.at("goal").at("yaw_deg").get<double>() * kDegToRad} {}
+  void start(Tick& tick) override {
+    GoalWalk::start(tick);
+    ++context_.counts.started["Walk"];
+  }
+
+ protected:
+  bool usable(const Estimates& e) const override { return e.localization == Quality::good; }
+  Pose2 goal_pose(const Estimates&) const override { return goal_; }
+
+ private:
+  Pose2 goal_;
+};
+
+// WalkRelative: to the stance for the decided motion of the object (stance.hpp). The side
+// of the object it stands on is chosen once, from where the robot stood at the start: a
+// robot near the object's axis would otherwise flip sides with the estimates' noise.
+class WalkRelative : public GoalWalk {
+ public:
+  using GoalWalk::GoalWalk;
+  void start(Tick& tick) override {
+    GoalWalk::start(tick);
+    start_base_ = tick.estimates.base;
+    ++context_.counts.started["WalkRelative"];
+  }
+
+ protected:
+  bool usable(const Estimates& e) const override { return estimates_good(e); }
+  Pose2 goal_pose(const Estimates& e) const override {
+    return stance_pose(e.object, context_.object, context_.decision, start_base_, context_.profile);
+  }
+  std::vector<Eigen::Vector2d> via(const Estimates& e, const Pose2& goal) const override {
+    return stance_approach(e.object, context_.object, e.base, goal, context_.profile);
+  }
+
+ private:
+  Pose2 start_base_;
+};
+
+class GraspObject : public TimedState {
+ public:
+  GraspObject(const std::string& name, const nlohmann::json& config, ActionContext& context)
+      : TimedState(name, config), context_(context) {}
+
+  void start(Tick& tick) override {
+    TimedState::start(tick);
+    ++context_.counts.started["GraspObject"];
+    hold_still(tick.command);
+  }
+
+  bool run(Tick& tick) override {
+    if (!closing_) {
+      if (!estimates_good(tick.estimates)) return stop_on_loss();
+      const GraspTargets targets =
+          plan_grasp(context_.object, tick.estimates.map_T_object, tick.estimates.base, context_.profile);
+      if (!targets.within_reach()) {
+        set_output("OutOfReach");
+        return true;
+      }
+      tick.command.close_hands = true;
+      tick.command.grasp_points_o = targets.points_o();
+      closing_ = true;
+      return false;
+    }
+    if (holding(tick.feedback) && elapsed_s(tick) >= 0.5 * context_.profile.regrasp_time_s) {
+      if (!estimates_good(tick.estimates)) return stop_on_loss();
+      context_.hold_offset = relative(tick.estimates.object, tick.estimates.base);
+      context_.counts.regrasps += context_.counts.grasps > 0 ? 1 : 0;
+      ++context_.counts.grasps;
+      set_output("Grasped");
+      return true;
+    }
+    if (elapsed_s(tick) > 1.5 * context_.profile.regrasp_time_s) {
+      tick.command.close_hands = false;
+      set_output("Missed");
+      return true;
+    }
+    return false;
+  }
+
+  void teardown(Tick&) override { closing_ = false; }
+
+ private:
+  bool stop_on_loss() {
+    ++context_.counts.stops_on_lost;
+    set_output("Lost");
+    return true;
+  }
+
+  ActionContext& context_;
+  bool closing_ = false;
+};
+
+class ReleaseObject : public TimedState {
+ public:
+  ReleaseObject(const std::string& name, const nlohmann::json& config, ActionContext& context)
+      : TimedState(name, config), context_(context) {}
+
+  void start(Tick& tick) override {
+    TimedState::start(tick);
+    ++context_.counts.started["ReleaseObject"];
+    hold_still(tick.command);
+    stop_walking(tick.command);
+    tick.command.close_hands = false;
+  }
+
+  bool run(Tick& tick) override {
+    if (!tick.feedback.holding[0] && !tick.feedback.holding[1] &&
+        elapsed_s(tick) >= 0.5 * context_.profile.regrasp_time_s) {
+      set_output("Released");
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  ActionContext& context_;
+};
+
+// MoveObject's choice for the current waypoint (move_decision.hpp): outputs the motion's
+// name, "Reached" when the waypoint is (the next one becomes current) or "Done" after the
+// last one.
+class MoveObjectDecision : public State {
+ public:
+  MoveObjectDecision(const std::string& name, const nlohmann::json& config, ActionContext& context)
+      : State(name, config), context_(context) {}
+
+  bool run(Tick& tick) override {
+    if (context_.waypoint >= context_.waypoints.size()) {
+      set_output("Done");
+      return true;
+    }
+    if (!estimates_good(tick.estimates)) {
+      set_output("Lost");
+      return true;
+    }
+    const MoveTarget& target = context_.waypoints[context_.waypoint].target;
+    context_.decision = decide_object_motion(tick.estimates.object, target, context_.previous_motion, context_.thresholds);
+    if (context_.decision.motion == ObjectMotion::reached) {
+      ++context_.waypoint;
+      // The push that reached it goes on through it; any other motion leaves the object at rest.
+      context_.previous_motion = context_.previous_motion == ObjectMotion::straight
+                                     ? std::optional<ObjectMotion>(ObjectMotion::straight)
+                                     : std::nullopt;
+      set_output(context_.waypoint >= context_.waypoints.size() ? "Done" : "Reached");
+      return true;
+    }
+    context_.previous_motion = context_.decision.motion;
+    set_output(std::string(to_string(context_.decision.motion)));
+    return true;
+  }
+
+ private:
+  ActionContext& context_;
+};
+
+// StraightObject / TurnObjectFacing / TurnObjectAlign, as decided: one grasp's push or turn
+// at most, the arms' speed ramped down near the end, the base following the object at the
+// offset it had when the hands closed; done when the object has settled.
+class MoveObject : public TimedState {
+ public:
+  MoveObject(const std::string& name, const nlohmann::json& config, ActionContext& context)
+      : TimedState(name, config),
+        context_(context),
+        braking_mps2_(number(config, "braking_mps2", 0.15)),
+        braking_radps2_(number(config, "braking_radps2", 0.15)),
+        tolerance_m_(number(config, "tolerance_m", 0.005)),
+        tolerance_rad_(number(config, "tolerance_deg", 0.3) * kDegToRad),
+        settle_s_(number(config, "settle_s", 1.0)),
+        follow_tolerance_m_(number(config, "follow_tolerance_m", 0.03)),
+        stall_s_(number(config, "stall_s", 3.0)) {}
+
+  void start(Tick& tick) override {
+    TimedState::start(tick);
+    const MoveDecision& d = context_.decision;
+    straight_ = d.motion == ObjectMotion::straight;
+    target_ = straight_ ? std::clamp(d.distance_m, -context_.profile.push_length_m, context_.profile.push_length_m)
+                        : std::clamp(d.angle_rad, -context_.profile.turn_per_grasp_rad, context_.profile.turn_per_grasp_rad);
+    start_object_ = tick.estimates.object;
+    settling_since_s_.reset();
+    planned_ = false;
+    stall_progress_ = 0.0;
+    stall_since_s_ = tick.time_s;
+    context_.moving = to_string(d.motion);
+    ++context_.counts.started[context_.moving];
+    tick.log.add_number("move_target");
+    tick.log.add_number("move_progress");
+  }
+
+  bool run(Tick& tick) override {
+    Command& command = tick.command;
+    if (!estimates_good(tick.estimates)) {
+      hold_still(command);
+      stop_walking(command);
+      ++context_.counts.stops_on_lost;
+      set_output("Lost");
+      return true;
+    }
+    if (!holding(tick.feedback)) {
+      hold_still(command);
+      stop_walking(command);
+      set_output("Slipped");
+      return true;
+    }
+    const Pose2& object = tick.estimates.object;
+    progress_ = straight_ ? (object.position() - start_object_.position())
+                                .dot(Eigen::Vector2d(std::cos(start_object_.yaw_rad), std::sin(start_object_.yaw_rad)))
+                          : wrap_angle(object.yaw_rad - start_object_.yaw_rad);
+    tick.log.set("move_target", target_);
+    tick.log.set("move_progress", progress_);
+    // The object not following the arms (blocked by a machine, wedged): stop pushing.
+    if (std::abs(progress_ - stall_progress_) > (straight_ ? 0.01 : 0.5 * kDegToRad)) {
+      stall_progress_ = progress_;
+      stall_since_s_ = tick.time_s;
+    } else if (!settling_since_s_ && tick.time_s - stall_since_s_ > stall_s_) {
+      hold_still(command);
+      stop_walking(command);
+      set_output("Stalled");
+      return true;
+    }
+    const double remaining = target_ - progress_;
+    const double direction = target_ >= 0.0 ? 1.0 : -1.0;
+    const bool done = direction * remaining <= (straight_ ? tolerance_m_ : tolerance_rad_);
+    if (done && !settling_since_s_) settling_since_s_ = tick.time_s;
+    if (settling_since_s_) {
+      hold_still(command);
+      if (tick.time_s - *settling_since_s_ >= settle_s_) {
+        set_output("Done");
+        return true;
+      }
+    } else if (straight_) {
+      command.object_speed_mps =
+          direction * std::min(context_.profile.object_speed_mps, std::sqrt(2.0 * braking_mps2_ * std::abs(remaining)));
+      command.object_yaw_rate_radps = 0.0;
+    } else {
+      command.object_speed_mps = 0.0;
+      command.object_yaw_rate_radps =
+          direction * std::min(context_.profile.object_turn_rate_radps, std::sqrt(2.0 * braking_radps2_ * std::abs(remaining)));
+    }
+    follow(tick, remaining);
+    return false;
+  }
+
+  void teardown(Tick& tick) override {
+    hold_still(tick.command);
+    context_.moving.clear();
+  }
+
+ private:
+  // Slows the steps that carry the base (a foot that moves, not one closing where it
+  // stands) to share `motion_s` between them.
+  void pace(std::vector<Footstep>& steps, const Pose2& base, double motion_s) const {
+    std::array<Pose2, 2> feet{foot_pose(base, Side::left, context_.profile.step_width_m),
+                              foot_pose(base, Side::right, context_.profile.step_width_m)};
+    std::vector<Footstep*> carrying;
+    for (Footstep& step : steps) {
+      Pose2& before = feet[step.side == Side::left ? 0 : 1];
+      const Pose2 move = relative(before, step.foot);
+      if (std::hypot(move.x_m, move.y_m) > 0.01 || std::abs(move.yaw_rad) > 1.0 * kDegToRad) carrying.push_back(&step);
+      before = step.foot;
+    }
+    for (Footstep* step : carrying) {
+      step->duration_s = std::max(step->duration_s, motion_s / double(carrying.size()));
+    }
+  }
+
+  // The base keeps the offset it had from the object when the hands closed, or they lose
+  // their grip (a few cm of reach to spare). It walks to where the object will be at the
+  // motion's end, its steps slowed to last as long as the motion: in step with the
+  // object. When that walk is over and the base is more than follow_tolerance_m off (the
+  // object rolled more than planned), it is planned again from the estimates.
+  void follow(Tick& tick, double remaining) {
+    const Pose2& object = tick.estimates.object;
+    const Pose2 wanted = compose(object, context_.hold_offset);
+    const bool off = std::hypot(wanted.x_m - tick.estimates.base.x_m, wanted.y_m - tick.estimates.base.y_m) >
+                     follow_tolerance_m_;
+    // A plan made while a step is under way would start again from the feet assumed side
+    // by side, and small corrections become turns on the spot: the plan in progress is let
+    // run to its end first.
+    if (planned_ && (!off || tick.feedback.steps_left > 0)) return;
+    const Pose2 end_object =
+        straight_ ? Pose2{object.x_m + remaining * std::cos(object.yaw_rad), object.y_m + remaining * std::sin(object.yaw_rad),
+                          object.yaw_rad}
+                  : Pose2{object.x_m, object.y_m, wrap_angle(object.yaw_rad + remaining)};
+    std::vector<Footstep> steps = plan_footsteps(tick.estimates.base, compose(end_object, context_.hold_offset),
+                                                 context_.profile);
+    // The object's motion lasts about remaining / speed, plus the ramp down at its end.
+    const double speed = straight_ ? context_.profile.object_speed_mps : context_.profile.object_turn_rate_radps;
+    const double braking = straight_ ? braking_mps2_ : braking_radps2_;
+    const double motion_s = std::abs(remaining) / std::max(speed, 1e-6) + 0.5 * speed / braking;
+    pace(steps, tick.estimates.base, motion_s);
+    tick.command.replan = true;
+    tick.command.footsteps = std::move(steps);
+    planned_ = true;
+  }
+
+  ActionContext& context_;
+  double braking_mps2_;
+  double braking_radps2_;
+  double tolerance_m_;
+  double tolerance_rad_;
+  double settle_s_;
+  double follow_tolerance_m_;
+  double stall_s_;
+  double stall_progress_ = 0.0;
+  double stall_since_s_ = 0.0;
+  bool straight_ = true;
+  double target_ = 0.0;
+  double progress_ = 0.0;
+  Pose2 start_object_;
+  std::optional<double> settling_since_s_;
+  bool planned_ = false;
+};
+
+template <class T>
+void add_bound(StateFactory& factory, const std::string& type, ActionContext& context) {
+  factory.add(type, [&context](const std::string& name, const nlohmann::json& config, const StateFactory&) {
+    return std::make_unique<T>(name, config, context);
+  });
+}
+
+}  // namespace
+
+void register_actions(StateFactory& factory, ActionContext& context) {
+  factory.add<LookAtObject>("LookAtObject");
+  add_bound<Walk>(factory, "Walk", context);
+  add_bound<WalkRelative>(factory, "WalkRelative", context);
+  add_bound<GraspObject>(factory, "GraspObject", context);
+  add_bound<ReleaseObject>(factory, "ReleaseObject", context);
+  add_bound<MoveObjectDecision>(factory, "MoveObjectDecision", context);
+  add_bound<MoveObject>(factory, "MoveObject", context);
+}
+
+nlohmann::json waypoint_mission_fsm() {
+  return nlohmann::json::parse(R"({
+    "initial": "Look",
+    "states": {
+      "Look": {"base": "LookAtObject"},
+      "Decide": {"base": "MoveObjectDecision"},
+      "Approach": {"base": "WalkRelative"},
+      "Grasp": {"base": "GraspObject"},
+      "Move": {"base": "MoveObject"},
+      "Release": {"base": "ReleaseObject"},
+      "ReleaseAfterLoss": {"base": "ReleaseObject"}
+    },
+    "transitions": [
+      ["Look", "Ready", "Decide"],
+      ["Decide", "StraightObject", "Approach"],
+      ["Decide", "TurnObjectFacing", "Approach"],
+      ["Decide", "TurnObjectAlign", "Approach"],
+      ["Decide", "Reached", "Decide"],
+      ["Decide", "Lost", "Look"],
+      ["Approach", "Arrived", "Grasp"],
+      ["Approach", "Lost", "Look"],
+      ["Grasp", "Grasped", "Move"],
+      ["Grasp", "OutOfReach", "Approach"],
+      ["Grasp", "Missed", "Approach"],
+      ["Grasp", "Lost", "ReleaseAfterLoss"],
+      ["Move", "Done", "Release"],
+      ["Move", "Lost", "ReleaseAfterLoss"],
+      ["Move", "Slipped", "ReleaseAfterLoss"],
+      ["Move", "Stalled", "Release"],
+      ["Release", "Released", "Decide"],
+      ["ReleaseAfterLoss", "Released", "Look"]
+    ]
+  })");
+}
+
+}  // namespace vkloco::control

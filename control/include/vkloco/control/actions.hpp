@@ -1,0 +1,66 @@
+#pragma once
+// The paper's task templates as FSM states (section III-B): WalkRelative, GraspObject,
+// ReleaseObject and MoveObject, whose decision (StraightObject, TurnObjectFacing,
+// TurnObjectAlign or Reached, vkloco/control/move_decision.hpp) and execution are two
+// states, plus Walk (to a pose in the map) and LookAtObject (stand still until perception
+// supports the estimates). Every state acts only on good estimates: when the object or the
+// robot's localization is lost or degraded it stops the robot where it is and ends with
+// the output "Lost", and the mission's FSM makes it release, look again and re-grasp.
+//
+// The states share an ActionContext (the robot, the object, the waypoints in the map, the
+// progress and the counts): register_actions() registers them in a StateFactory bound to
+// one context, which must outlive the FSM.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "vkloco/control/fsm.hpp"
+#include "vkloco/control/grasp.hpp"
+#include "vkloco/control/move_decision.hpp"
+#include "vkloco/control/robot_profile.hpp"
+
+namespace vkloco::control {
+
+struct NamedTarget {
+  std::string name;
+  MoveTarget target;  // in the map
+};
+
+struct ActionCounts {
+  std::map<std::string, int> started;  // by the paper's action name (StraightObject, ...)
+  int grasps = 0;
+  int regrasps = 0;    // grasps after the first
+  int stops_on_lost = 0;  // actions stopped because an estimate was lost or degraded
+};
+
+struct ActionContext {
+  RobotProfile profile;
+  SpokedObject object;
+  MoveThresholds thresholds;
+  std::vector<NamedTarget> waypoints;
+
+  // Progress, written by the states.
+  std::size_t waypoint = 0;                     // the one the object is moved to
+  std::optional<ObjectMotion> previous_motion;  // decided last at this waypoint
+  MoveDecision decision;                        // the motion being made
+  Pose2 hold_offset;  // the base in the object's floor frame since the grasp
+  std::string moving;  // the motion MoveObject is making ("StraightObject", ...), empty when none
+  ActionCounts counts;
+};
+
+// Registers "LookAtObject", "Walk", "WalkRelative", "GraspObject", "ReleaseObject",
+// "MoveObjectDecision" and "MoveObject" in `factory`, bound to `context`.
+void register_actions(StateFactory& factory, ActionContext& context);
+
+// The autonomous mission's FSM (paper VI-C2): look, then for each waypoint decide the
+// object's next motion, walk to its stance, grasp, move, release, until the last waypoint
+// is reached (output "Done"). A loss stops the motion, releases, looks again and decides
+// anew; a missed grasp walks to the stance again; an object that stops following the arms
+// (blocked) is released and the motion decided anew.
+nlohmann::json waypoint_mission_fsm();
+
+}  // namespace vkloco::control
