@@ -26,8 +26,9 @@ file(GLOB vkloco_mission_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/m
 add_library(vkloco_mission STATIC ${vkloco_mission_sources})
 target_include_directories(vkloco_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mission/include)
 target_link_libraries(vkloco_mission
-  PUBLIC vkloco_sensor vkloco_camera vkloco_gpu vkloco_control vkloco_perception vkloco_io Eigen3::Eigen
-  PRIVATE vkloco_mesh vkloco_error vkloco_warnings)
+  PUBLIC vkloco_sensor vkloco_camera vkloco_gpu vkloco_control vkloco_perception vkloco_io vkloco_slam
+         nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE vkloco_sim vkloco_top_view vkloco_mesh vkloco_files vkloco_error vkloco_warnings)
 # The map seen from above, drawn with OpenCV: `vkloco slam` and, later, the enriched-map and
 # mission reports.
 add_library(vkloco_top_view STATIC top_view/top_view.cpp)
@@ -37,7 +38,7 @@ target_link_libraries(vkloco_top_view PUBLIC vkloco_io vkloco_mesh Eigen3::Eigen
 add_executable(vkloco ${vkloco_cli_sources})
 target_link_libraries(vkloco PRIVATE vkloco::engine CLI11::CLI11 spdlog::spdlog
                                      nlohmann_json::nlohmann_json opencv_core opencv_rgbd opencv_imgproc opencv_imgcodecs
-                                     vkloco_slam vkloco_slam_input vkloco_top_view glfw OpenGL::GL
+                                     vkloco_slam vkloco_slam_input vkloco_top_view vkloco_mission vkloco_control glfw OpenGL::GL
                                      vkloco_warnings)
 target_compile_definitions(vkloco PRIVATE
   VKLOCO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"

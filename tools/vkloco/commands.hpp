@@ -25,6 +25,7 @@ void add_eval_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_slam_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_import_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_map_command(CLI::App& app, const GlobalOptions& global, Run& run);
+void add_mission_command(CLI::App& app, const GlobalOptions& global, Run& run);
 // `vkloco bench slam`, a subcommand of `bench`.
 void add_bench_slam_command(CLI::App& bench, const GlobalOptions& global, Run& run);
 

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   vkloco::cli::add_slam_command(app, global, run);
   vkloco::cli::add_import_command(app, global, run);
   vkloco::cli::add_map_command(app, global, run);
+  vkloco::cli::add_mission_command(app, global, run);
   allow_global_options_anywhere(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,363 @@
+#include "vkloco/mission/mission_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+#include "vkloco/control/fsm.hpp"
+#include "vkloco/control/move_decision.hpp"
+#include "vkloco/control/pose2.hpp"
+#include "vkloco/error.hpp"
+#include "vkloco/mesh/load_model.hpp"
+#include "vkloco/mission/estimates.hpp"
+#include "vkloco/mission/scene_camera.hpp"
+#include "vkloco/perception/pipeline.hpp"
+#include "vkloco/sensor/scenario.hpp"
+#include "vkloco/sim/world.hpp"
+#include "vkloco/slam/enrichment.hpp"
+
+namespace vkloco::mission {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// The insertion's tolerances (paper V): +-5 cm laterally, +-4.4 deg, and the axle within
+// 5 cm of its inserted pose along the slot (against the chock).
+constexpr double kLateralToleranceM = 0.05;
+constexpr double kAngleToleranceDeg = 4.4;
+constexpr double kDepthToleranceM = 0.05;
+// A lost object is placed again at its last good pose after this long.
+constexpr double kReacquireAfterS = 1.0;
+
+// The machine's registered pose and the waypoints in the map, from the enriched map or,
+// for the oracle without one, from the machine's true pose and its waypoint file.
+struct MapTargets {
+  Eigen::Isometry3d map_T_machine = Eigen::Isometry3d::Identity();
+  std::vector<control::NamedTarget> waypoints;
+};
+
+control::NamedTarget named_target(const std::string& name, const Eigen::Isometry3d& map_T_waypoint, double tolerance_m,
+                                  double tolerance_rad) {
+  return {.name = name,
+          .target = {.pose = control::floor_pose(map_T_waypoint),
+                     .tolerance_m = tolerance_m,
+                     .tolerance_rad = tolerance_rad,
+                     .align_required = true}};
+}
+
+MapTargets map_targets(const MissionSetup& setup, const Eigen::Isometry3d& lab_T_machine) {
+  const control::Mission& mission = setup.mission;
+  slam::Map map;
+  if (setup.map) {
+    map = *setup.map;
+  } else {
+    if (setup.perception != PerceptionMode::oracle) throw Error("mission: the real perception needs an enriched map");
+    slam::set_machine(map, {.name = mission.machine.name, .model = mission.machine.model.string(),
+                            .map_T_machine = setup.lab_T_map.inverse() * lab_T_machine});
+    slam::set_waypoints(map, slam::read_waypoints(setup.machine_waypoints));
+  }
+  const auto machine = std::find_if(map.enrichment.machines.begin(), map.enrichment.machines.end(),
+                                    [&](const slam::Machine& m) { return m.name == mission.machine.name; });
+  if (machine == map.enrichment.machines.end()) {
+    throw Error("mission " + mission.name + ": the map has no machine \"" + mission.machine.name +
+                "\" (register it with vkloco map register)");
+  }
+  MapTargets targets{.map_T_machine = machine->map_T_machine, .waypoints = {}};
+  switch (mission.waypoints.source) {
+    case control::WaypointSource::none: break;
+    case control::WaypointSource::mission:
+      for (const control::MissionWaypoint& w : mission.waypoints.listed) {
+        const Eigen::Isometry3d machine_T_waypoint =
+            Eigen::Translation3d(w.position_m) * Eigen::AngleAxisd(w.yaw_rad, Eigen::Vector3d::UnitZ());
+        targets.waypoints.push_back(
+            named_target(w.name, targets.map_T_machine * machine_T_waypoint, w.tolerance_m, w.tolerance_rad));
+      }
+      break;
+    case control::WaypointSource::map: {
+      std::vector<const slam::Waypoint*> ordered;
+      for (const slam::Waypoint& w : map.enrichment.waypoints) {
+        if (w.machine == mission.machine.name) ordered.push_back(&w);
+      }
+      if (!mission.waypoints.map_names.empty()) {
+        std::vector<const slam::Waypoint*> named;
+        for (const std::string& name : mission.waypoints.map_names) {
+          const auto it = std::find_if(ordered.begin(), ordered.end(), [&](const slam::Waypoint* w) { return w->name == name; });
+          if (it == ordered.end()) {
+            throw Error("mission " + mission.name + ": the map has no waypoint \"" + name + "\" of " + mission.machine.name);
+          }
+          named.push_back(*it);
+        }
+        ordered = named;
+      }
+      for (const slam::Waypoint* w : ordered) {
+        targets.waypoints.push_back(named_target(w->name, w->map_T_waypoint, w->tolerance_m, w->tolerance_rad));
+      }
+      break;
+    }
+  }
+  return targets;
+}
+
+sim::WorldSpec world_spec(const MissionSetup& setup, const control::MissionStart& start_machine,
+                          const Eigen::Isometry3d& lab_T_machine) {
+  const control::Pose2 lab_machine = control::floor_pose(lab_T_machine);
+  sim::WorldSpec spec;
+  spec.profile = setup.profile;
+  spec.bobbin.rim_radius_m = setup.mission.object.rolling_radius_m;
+  spec.bobbin.mass_kg = setup.mission.object.mass_kg;
+  spec.bobbin_start = control::compose(lab_machine, start_machine.object);
+  spec.robot_start = control::compose(lab_machine, start_machine.robot);
+  spec.worn_bobbin = setup.worn_bobbin;
+  spec.lab_T_unwinder = lab_T_machine;
+  spec.seed = setup.seed;
+  return spec;
+}
+
+// The real perception in the loop: the head camera renders the world, the pipeline tracks,
+// masks and localizes.
+class RealPerception {
+ public:
+  RealPerception(const gpu::Context& context, const MissionSetup& setup, const Eigen::Isometry3d& map_T_object_start)
+      : setup_(setup),
+        camera_(SceneCamera::create(context, setup.calibration,
+                                    {.lab = setup.models_folder / "lab.glb",
+                                     .machine = setup.models_folder / setup.mission.machine.model,
+                                     .machine_name = setup.mission.machine.name,
+                                     .object = setup.models_folder / setup.mission.object.model,
+                                     .object_name = "object"},
+                                    {.seed = setup.seed})),
+        pipeline_(perception::Pipeline::create(
+            context, setup.calibration,
+            {{.name = "object", .model = mesh::load_model(setup.models_folder / setup.mission.object.model),
+              .rolling_axis_o = setup.mission.object.rolling_axis_o}},
+            *setup.map, pipeline_options())),
+        start_map_T_object_(map_T_object_start) {}
+
+  control::Estimates estimate(std::uint64_t frame_index, double time_s, const sim::Truth& truth,
+                              const Eigen::Isometry3d& lab_T_machine) {
+    SceneState scene{.frame_index = frame_index,
+                     .lab_T_camera = truth.w_T_c,
+                     .lab_T_machine = lab_T_machine,
+                     .lab_T_object = truth.lab_T_object,
+                     .arms = {}};
+    for (std::size_t hand = 0; hand < 2; ++hand) {
+      const double outward = hand == 0 ? 1.0 : -1.0;
+      const Eigen::Vector3d outward_w =
+          control::to_isometry(truth.base).linear() * Eigen::Vector3d(0.0, outward, -1.0);
+      scene.arms.push_back({.shoulder_w = truth.shoulders[hand], .hand_w = truth.hands[hand], .elbow_towards_w = outward_w});
+    }
+    const sensor::SensorFrame frame = camera_.capture(scene);
+    const Eigen::Vector3d gravity_depth = truth.w_T_c.linear().transpose() * -Eigen::Vector3d::UnitZ();
+    const perception::FrameResult result =
+        pipeline_.process({.depth_time_s = time_s, .depth = frame.depth, .color_time_s = time_s,
+                           .color = *frame.rgb, .gravity_depth = gravity_depth});
+    if (!placed_ && result.map_T_depth) {
+      pipeline_.place_object(0, start_map_T_object_);
+      placed_ = true;
+    }
+    const control::Estimates e =
+        estimates_from(result, time_s, 0, setup_.mission.object.rolling_axis_o, setup_.profile);
+    if (e.object_quality == control::Quality::good) {
+      last_good_map_T_object_ = e.map_T_object;
+      last_good_s_ = time_s;
+    } else if (placed_ && last_good_map_T_object_ && time_s - last_good_s_ > kReacquireAfterS) {
+      // Re-acquired from its last pose in the map, seen from the camera's current pose.
+      pipeline_.place_object(0, *last_good_map_T_object_);
+      last_good_s_ = time_s;
+    }
+    return e;
+  }
+
+  void finish() { pipeline_.slam().forget_temporary(); }
+
+ private:
+  static perception::PipelineOptions pipeline_options() {
+    perception::PipelineOptions options;
+    options.slam.mode = slam::Mode::map_localize;
+    options.slam.deterministic = true;
+    return options;
+  }
+
+  const MissionSetup& setup_;
+  SceneCamera camera_;
+  perception::Pipeline pipeline_;
+  Eigen::Isometry3d start_map_T_object_;
+  bool placed_ = false;
+  std::optional<Eigen::Isometry3d> last_good_map_T_object_;
+  double last_good_s_ = 0.0;
+};
+
+// The tick log's columns that the loop fills (the FSM adds "state", the actions theirs).
+void add_columns(control::TickLog& log) {
+  for (const char* column :
+       {"est_base_x_m", "est_base_y_m", "est_base_yaw_deg", "est_object_x_m", "est_object_y_m", "est_object_yaw_deg",
+        "true_base_x_m", "true_base_y_m", "true_base_yaw_deg", "true_object_x_m", "true_object_y_m",
+        "true_object_yaw_deg", "waypoint", "distance_m", "lateral_m", "facing_deg", "align_deg", "true_distance_m",
+        "true_facing_deg", "true_align_deg", "speed_cmd_mps", "yaw_rate_cmd_degps", "steps_left", "holding",
+        "collisions"}) {
+    log.add_number(column);
+  }
+  log.add_text("localization");
+  log.add_text("object_quality");
+}
+
+void log_pose(control::TickLog& log, const std::string& prefix, const control::Pose2& pose) {
+  log.set(prefix + "x_m", pose.x_m);
+  log.set(prefix + "y_m", pose.y_m);
+  log.set(prefix + "yaw_deg", pose.yaw_rad * kRadToDeg);
+}
+
+std::string collision_text(const sim::Collision& c) {
+  std::ostringstream text;
+  text.precision(1);
+  text << std::fixed << c.time_s << " s: " << c.what << " with " << c.with;
+  return text.str();
+}
+
+}  // namespace
+
+MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup, control::TickLog& log) {
+  const control::Mission& mission = setup.mission;
+  if (mission.programming != control::Programming::autonomous) {
+    throw Error("mission " + mission.name + ": only autonomous missions run in the simulated world so far");
+  }
+  if (setup.perception == PerceptionMode::real && (context == nullptr || !setup.map)) {
+    throw Error("mission " + mission.name + ": the real perception needs a GPU device and an enriched map");
+  }
+  const auto wall_start = std::chrono::steady_clock::now();
+  const Eigen::Isometry3d lab_T_machine = sensor::lab_T_unwinder();
+  const Eigen::Isometry3d map_T_lab = setup.lab_T_map.inverse();
+  const MapTargets targets = map_targets(setup, lab_T_machine);
+  const control::MissionStart start = control::draw_start(mission, setup.seed);
+  sim::World world = sim::World::create(world_spec(setup, start, lab_T_machine));
+
+  control::ActionContext actions;
+  actions.profile = setup.profile;
+  actions.object = {.rolling_radius_m = mission.object.rolling_radius_m,
+                    .width_m = mission.object.width_m,
+                    .spoke_count = mission.object.spoke_count};
+  actions.waypoints = targets.waypoints;
+  control::StateFactory factory;
+  control::register_actions(factory, actions);
+  control::Fsm fsm(mission.fsm.is_null() ? control::waypoint_mission_fsm() : mission.fsm, factory, mission.name + ": fsm");
+  fsm.add_state_column(log);
+  add_columns(log);
+
+  const Eigen::Isometry3d map_T_object_start =
+      targets.map_T_machine * control::to_isometry(start.object, mission.object.rolling_radius_m);
+  std::unique_ptr<RealPerception> real;
+  std::unique_ptr<OraclePerception> oracle;
+  if (setup.perception == PerceptionMode::real) {
+    real = std::make_unique<RealPerception>(*context, setup, map_T_object_start);
+  } else {
+    oracle = std::make_unique<OraclePerception>(map_T_lab, mission.object.rolling_axis_o, setup.profile,
+                                                OracleNoise{.seed = setup.seed});
+  }
+
+  MissionResult result;
+  result.waypoints = targets.waypoints;
+  result.map_T_machine = targets.map_T_machine;
+  const double dt_s = 1.0 / mission.camera_rate_hz;
+  control::Command command;
+  std::uint64_t frame = 0;
+  double t = 0.0;
+  for (; t <= mission.time_limit_s && !fsm.finished(); t += dt_s, ++frame) {
+    const sim::Truth truth = world.truth();
+    control::Estimates estimates = real ? real->estimate(frame, t, truth, lab_T_machine)
+                                        : oracle->estimate(t, truth.w_T_c, truth.lab_T_object);
+    if (setup.inject_loss && t >= setup.inject_loss->start_s && t < setup.inject_loss->start_s + setup.inject_loss->duration_s) {
+      estimates.object_quality = control::Quality::lost;
+    }
+    const control::RobotFeedback feedback = world.feedback();
+    control::Tick tick{.time_s = t, .estimates = estimates, .feedback = feedback, .command = command, .log = log};
+    fsm.run(tick);
+
+    const control::Pose2 true_object = control::floor_pose(map_T_lab * control::to_isometry(truth.object));
+    const control::Pose2 true_base = control::floor_pose(map_T_lab * control::to_isometry(truth.base));
+    log_pose(log, "est_base_", estimates.base);
+    log_pose(log, "est_object_", estimates.object);
+    log_pose(log, "true_base_", true_base);
+    log_pose(log, "true_object_", true_object);
+    log.set("localization", control::to_string(estimates.localization));
+    log.set("object_quality", control::to_string(estimates.object_quality));
+    log.set("waypoint", double(actions.waypoint));
+    TickSample sample{.time_s = t, .waypoint = actions.waypoint, .moving = actions.moving};
+    if (!targets.waypoints.empty()) {
+      const control::MoveTarget& target =
+          targets.waypoints[std::min(actions.waypoint, targets.waypoints.size() - 1)].target;
+      const control::MoveErrors estimated = control::move_errors(estimates.object, target);
+      const control::MoveErrors real_errors = control::move_errors(true_object, target);
+      const bool seen = estimates.object_quality != control::Quality::lost;
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      sample.distance_m = seen ? estimated.distance_m : nan;
+      sample.facing_deg = seen ? estimated.facing_rad * kRadToDeg : nan;
+      sample.align_deg = seen ? estimated.align_rad * kRadToDeg : nan;
+      sample.true_distance_m = real_errors.distance_m;
+      sample.true_facing_deg = real_errors.facing_rad * kRadToDeg;
+      sample.true_align_deg = real_errors.align_rad * kRadToDeg;
+      log.set("distance_m", estimated.distance_m);
+      log.set("lateral_m", estimated.lateral_m);
+      log.set("facing_deg", estimated.facing_rad * kRadToDeg);
+      log.set("align_deg", estimated.align_rad * kRadToDeg);
+      log.set("true_distance_m", real_errors.distance_m);
+      log.set("true_facing_deg", real_errors.facing_rad * kRadToDeg);
+      log.set("true_align_deg", real_errors.align_rad * kRadToDeg);
+    }
+    log.set("speed_cmd_mps", command.object_speed_mps);
+    log.set("yaw_rate_cmd_degps", command.object_yaw_rate_radps * kRadToDeg);
+    log.set("steps_left", double(feedback.steps_left));
+    log.set("holding", double(int(feedback.holding[0]) + int(feedback.holding[1])));
+    log.set("collisions", double(truth.collisions.size()));
+    log.record_row(t);
+    result.history.push_back(sample);
+    result.base_path_map.push_back(control::to_isometry(true_base).translation());
+    result.object_path_map.push_back(control::to_isometry(true_object).translation());
+    if (estimates.object_quality == control::Quality::good) {
+      result.estimated_object_path_map.push_back(control::to_isometry(estimates.object).translation());
+    }
+    if (setup.on_tick) setup.on_tick(t, fsm.current_state());
+
+    world.apply(command);
+    command.replan = false;
+    world.step(dt_s);
+  }
+  if (real) real->finish();
+
+  const sim::Truth truth = world.truth();
+  const sim::InsertionError insertion = world.insertion_error(lab_T_machine);
+  result.frames = int(frame);
+  result.mission_time_s = t;
+  result.fsm_output = fsm.finished() ? fsm.output() : "";
+  result.lateral_error_m = insertion.lateral_m;
+  result.angle_error_deg = insertion.yaw_rad * kRadToDeg;
+  result.depth_error_m = insertion.depth_m;
+  result.regrasps = actions.counts.regrasps;
+  result.stops_on_lost = actions.counts.stops_on_lost;
+  result.actions = actions.counts.started;
+  for (const sim::Collision& c : truth.collisions) result.collisions.push_back(collision_text(c));
+  const bool within = insertion.in_slot && std::abs(insertion.lateral_m) <= kLateralToleranceM &&
+                      std::abs(result.angle_error_deg) <= kAngleToleranceDeg &&
+                      std::abs(insertion.depth_m) <= kDepthToleranceM;
+  result.inserted = within;
+  if (!fsm.finished()) {
+    result.failure = "the time limit of " + std::to_string(int(mission.time_limit_s)) + " s was reached in " +
+                     fsm.current_state();
+  } else if (fsm.output() != "Done") {
+    result.failure = "the controller stopped: " + fsm.output() + " in " + fsm.current_state();
+  } else if (!insertion.in_slot) {
+    result.failure = "the object is not in the slot";
+  } else if (!within) {
+    std::ostringstream why;
+    why.precision(3);
+    why << "outside the tolerance: lateral " << insertion.lateral_m << " m, angle " << result.angle_error_deg
+        << " deg, depth " << insertion.depth_m << " m";
+    result.failure = why.str();
+  }
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace vkloco::mission
