@@ -110,6 +110,10 @@ class GoalWalk : public TimedState {
       return true;
     }
     const Pose2 goal = goal_pose(tick.estimates);
+    for (const char* column : {"walk_goal_x_m", "walk_goal_y_m", "walk_goal_yaw_deg"}) tick.log.add_number(column);
+    tick.log.set("walk_goal_x_m", goal.x_m);
+    tick.log.set("walk_goal_y_m", goal.y_m);
+    tick.log.set("walk_goal_yaw_deg", goal.yaw_rad / kDegToRad);
     const Pose2 off = relative(tick.estimates.base, goal);
     const bool there = std::hypot(off.x_m, off.y_m) <= position_tolerance_m_ &&
                        std::abs(off.yaw_rad) <= angle_tolerance_rad_;
@@ -172,29 +176,28 @@ class Walk : public GoalWalk {
   Pose2 goal_;
 };
 
-// WalkRelative: to the stance for the decided motion of the object (stance.hpp). The side
-// of the object it stands on is chosen once, from where the robot stood at the start: a
-// robot near the object's axis would otherwise flip sides with the estimates' noise.
+// WalkRelative: to the stance for the decided motion of the object (stance.hpp). The stance
+// is chosen once, at the start, and then kept in the object's frame: a robot near the
+// object's axis would otherwise flip from one side to the other with the estimates' noise.
 class WalkRelative : public GoalWalk {
  public:
   using GoalWalk::GoalWalk;
   void start(Tick& tick) override {
     GoalWalk::start(tick);
-    start_base_ = tick.estimates.base;
+    const Estimates& e = tick.estimates;
+    stance_o_ = relative(e.object, stance_pose(e.object, context_.object, context_.decision, e.base, context_.profile));
     ++context_.counts.started["WalkRelative"];
   }
 
  protected:
   bool usable(const Estimates& e) const override { return estimates_good(e); }
-  Pose2 goal_pose(const Estimates& e) const override {
-    return stance_pose(e.object, context_.object, context_.decision, start_base_, context_.profile);
-  }
+  Pose2 goal_pose(const Estimates& e) const override { return compose(e.object, stance_o_); }
   std::vector<Eigen::Vector2d> via(const Estimates& e, const Pose2& goal) const override {
     return stance_approach(e.object, context_.object, e.base, goal, context_.profile);
   }
 
  private:
-  Pose2 start_base_;
+  Pose2 stance_o_;
 };
 
 class GraspObject : public TimedState {
