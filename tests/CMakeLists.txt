@@ -46,7 +46,7 @@ target_compile_definitions(vkloco_slam_tests PRIVATE
   VKLOCO_ICL_DIR="${VKLOCO_SHARED_DATA_DIR}/icl_livingroom1_micro")
 vkloco_test_suite(control LIBS vkloco_control)
 vkloco_test_suite(sim LIBS vkloco_sim)
-vkloco_test_suite(mission LIBS vkloco_mission vkloco_camera)
+vkloco_test_suite(mission LIBS vkloco_mission vkloco_camera nlohmann_json::nlohmann_json)
 # The tools' libraries: the SLAM's input frames and object masks, the top view.
 vkloco_test_suite(tools LIBS vkloco_slam_input vkloco_top_view vkloco_perception vkloco_sensor)
 add_subdirectory(cli)

@@ -541,3 +541,39 @@ vkloco_cli_test(MapBuildRefusesToReplaceAFile
 vkloco_cli_test(MapBuildMissingSequence
                 ARGS map build --sequence /nonexistent/seq --out ${CMAKE_CURRENT_BINARY_DIR}/never_map.db
                 EXPECT_RC 1 EXPECT_OUTPUT "/nonexistent/seq")
+
+# vkloco mission, the README's main job, with the oracle perception (the simulation's truth
+# plus noise: seconds here; the real perception's run is the benchmark): the insertion
+# mission's bobbin ends in the slot, its report folder holds every file; an estimate lost
+# in the middle of a push stops the robot; bad options and files are clear errors.
+set(mission_out ${CMAKE_CURRENT_BINARY_DIR}/mission)
+vkloco_cli_test(MissionOracleInsertsTheBobbin
+                ARGS mission --perception oracle --out ${mission_out}/oracle --overwrite
+                EXPECT_RC 0 EXPECT_OUTPUT "mission: INSERTED after .*insertion error: lateral .*collisions 0.*report: ")
+set_tests_properties(cli.MissionOracleInsertsTheBobbin PROPERTIES FIXTURES_SETUP mission_oracle)
+add_test(NAME cli.MissionReportHoldsEveryFile
+         COMMAND sh -c "cd ${mission_out}/oracle && test -s index.html && test -s ticks.csv && test -s top_view.png && test -s distance.svg && test -s facing.svg && test -s align.svg && grep -q '\"inserted\": true' summary.json && grep -q '\"failure\": null' summary.json && grep -q '<svg' index.html")
+set_tests_properties(cli.MissionReportHoldsEveryFile PROPERTIES FIXTURES_REQUIRED mission_oracle)
+vkloco_cli_test(MissionLossMidPushStopsTheRobot
+                ARGS mission --perception oracle --inject-loss 20,3 --out ${mission_out}/loss --overwrite
+                EXPECT_RC 0 EXPECT_OUTPUT "INSERTED.*stops on a lost estimate [1-9]")
+vkloco_cli_test(MissionJsonSummary
+                ARGS --json mission --perception oracle --out ${mission_out}/json --overwrite
+                EXPECT_RC 0 EXPECT_OUTPUT "\"angle_error_deg\":.*\"inserted\":true")
+vkloco_cli_test(MissionRefusesToOverwriteAReport
+                ARGS mission --perception oracle --out ${mission_out}/oracle
+                EXPECT_RC 1 EXPECT_OUTPUT "a mission report is there; choose another --out or pass --overwrite")
+set_tests_properties(cli.MissionRefusesToOverwriteAReport PROPERTIES FIXTURES_REQUIRED mission_oracle)
+vkloco_cli_test(MissionBadInjectedLoss ARGS mission --perception oracle --inject-loss 5,-1 --out ${mission_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "--inject-loss takes START,DURATION")
+vkloco_cli_test(MissionUnknownPerception ARGS mission --perception psychic --out ${mission_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "--perception must be real or oracle, got 'psychic'")
+vkloco_cli_test(MissionMalformedFileNamesTheKey
+                ARGS mission ${PROJECT_SOURCE_DIR}/tests/data/control/mission_missing_key.json --perception oracle
+                     --out ${mission_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "mission_missing_key.json.*time_limit_s is missing")
+vkloco_cli_test(MissionUnknownProfile ARGS mission --perception oracle --profile asimo --out ${mission_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "asimo")
+vkloco_cli_test(MissionMapWithoutGroundTruth
+                ARGS mission --map ${PROJECT_SOURCE_DIR}/tests/data/maps/version1.vklm --out ${mission_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "version1.vklm: the map has no groundtruth_T_map")
