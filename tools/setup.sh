@@ -15,14 +15,15 @@ cd "$(dirname "$0")/.."
 # layer, and the libraries vkloco builds against (OpenCV with contrib: the ICPOdometry peer of
 # `vkloco bench track`; libopencv-dev holds its CMake package; ViSP: its dense depth tracker
 # peer, optional at build time; Open3D: the enriched map's point clouds; MuJoCo: the physics
-# of a mission's simulated world; GNU parallel: the mission batch runner).
+# of a mission's simulated world; GNU parallel: the mission batch runner; Chromium: a test
+# opens the mission report's page headless).
 packages=(
   cmake ninja-build g++ pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslc spirv-tools
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libtinygltf-dev libdraco-dev libpng-dev
   libopencv-dev libopencv-contrib-dev libvisp-dev
-  libceres-dev libsqlite3-dev libopen3d-dev libmujoco-dev parallel
+  libceres-dev libsqlite3-dev libopen3d-dev libmujoco-dev parallel chromium
   libglfw3-dev xvfb
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -554,6 +554,12 @@ set_tests_properties(cli.MissionOracleInsertsTheBobbin PROPERTIES FIXTURES_SETUP
 add_test(NAME cli.MissionReportHoldsEveryFile
          COMMAND sh -c "cd ${mission_out}/oracle && test -s index.html && test -s ticks.csv && test -s top_view.png && test -s distance.svg && test -s facing.svg && test -s align.svg && grep -q '\"inserted\": true' summary.json && grep -q '\"failure\": null' summary.json && grep -q '<svg' index.html")
 set_tests_properties(cli.MissionReportHoldsEveryFile PROPERTIES FIXTURES_REQUIRED mission_oracle)
+# The page as a browser reads it, with no network: headless Chromium's DOM holds the summary
+# table, the three plots and the top view (Debian's chromium; tools/setup.sh installs it).
+find_program(CHROMIUM chromium REQUIRED)
+add_test(NAME cli.MissionReportOpensInHeadlessChromium
+         COMMAND sh -c "${CHROMIUM} --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=${mission_out}/chromium-profile --dump-dom file://${mission_out}/oracle/index.html 2>/dev/null > ${mission_out}/dom.html && test $(grep -o '<svg' ${mission_out}/dom.html | wc -l) -eq 3 && grep -q '<table id=\"summary\">' ${mission_out}/dom.html && grep -q '<img alt=\"Top view' ${mission_out}/dom.html")
+set_tests_properties(cli.MissionReportOpensInHeadlessChromium PROPERTIES FIXTURES_REQUIRED mission_oracle)
 vkloco_cli_test(MissionLossMidPushStopsTheRobot
                 ARGS mission --perception oracle --inject-loss 20,3 --out ${mission_out}/loss --overwrite
                 EXPECT_RC 0 EXPECT_OUTPUT "INSERTED.*stops on a lost estimate [1-9]")
