@@ -12,6 +12,7 @@
 #include "vkloco/control/move_decision.hpp"
 #include "vkloco/control/pose2.hpp"
 #include "vkloco/error.hpp"
+#include "vkloco/io/sequence.hpp"
 #include "vkloco/mesh/load_model.hpp"
 #include "vkloco/mission/estimates.hpp"
 #include "vkloco/mission/scene_camera.hpp"
@@ -127,14 +128,18 @@ class RealPerception {
                                      .machine = setup.models_folder / setup.mission.machine.model,
                                      .machine_name = setup.mission.machine.name,
                                      .object = setup.models_folder / setup.mission.object.model,
-                                     .object_name = "object"},
+                                     .object_name = setup.mission.object.model.stem().string()},
                                     {.seed = setup.seed})),
         pipeline_(perception::Pipeline::create(
             context, setup.calibration,
-            {{.name = "object", .model = mesh::load_model(setup.models_folder / setup.mission.object.model),
+            {{.name = setup.mission.object.model.stem().string(), .model = mesh::load_model(setup.models_folder / setup.mission.object.model),
               .rolling_axis_o = setup.mission.object.rolling_axis_o}},
             *setup.map, pipeline_options())),
-        start_map_T_object_(map_T_object_start) {}
+        start_map_T_object_(map_T_object_start) {
+    if (!setup.record_folder.empty()) {
+      recorder_.emplace(io::SequenceWriter::create(setup.record_folder, setup.calibration, {.overwrite = true}));
+    }
+  }
 
   control::Estimates estimate(std::uint64_t frame_index, double time_s, const sim::Truth& truth,
                               const Eigen::Isometry3d& lab_T_machine) {
@@ -150,6 +155,7 @@ class RealPerception {
       scene.arms.push_back({.shoulder_w = truth.shoulders[hand], .hand_w = truth.hands[hand], .elbow_towards_w = outward_w});
     }
     const sensor::SensorFrame frame = camera_.capture(scene);
+    if (recorder_) record(time_s, frame);
     const Eigen::Vector3d gravity_depth = truth.w_T_c.linear().transpose() * -Eigen::Vector3d::UnitZ();
     const perception::FrameResult result =
         pipeline_.process({.depth_time_s = time_s, .depth = frame.depth, .color_time_s = time_s,
@@ -171,7 +177,10 @@ class RealPerception {
     return e;
   }
 
-  void finish() { pipeline_.slam().forget_temporary(); }
+  void finish() {
+    pipeline_.slam().forget_temporary();
+    if (recorder_) recorder_->finish();
+  }
 
  private:
   static perception::PipelineOptions pipeline_options() {
@@ -181,7 +190,15 @@ class RealPerception {
     return options;
   }
 
+  void record(double time_s, const sensor::SensorFrame& frame) {
+    recorder_->add_depth(time_s, frame.depth);
+    if (frame.rgb) recorder_->add_rgb(time_s, *frame.rgb);
+    recorder_->add_groundtruth(time_s, frame.w_T_c);
+    for (const sensor::ObjectTruth& object : frame.objects) recorder_->add_object(time_s, object.name, object.c_T_o);
+  }
+
   const MissionSetup& setup_;
+  std::optional<io::SequenceWriter> recorder_;
   SceneCamera camera_;
   perception::Pipeline pipeline_;
   Eigen::Isometry3d start_map_T_object_;

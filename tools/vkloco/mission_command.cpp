@@ -35,6 +35,7 @@ struct MissionOptions {
   std::string calibration = VKLOCO_DEFAULT_CALIBRATION;
   bool worn_bobbin = false;
   std::vector<double> inject_loss;  // start s, duration s
+  std::string record;
   bool overwrite = false;
 };
 
@@ -157,6 +158,10 @@ int run_mission_command(const MissionOptions& o, const GlobalOptions& global) {
   setup.perception = perception_mode(o.perception);
   setup.worn_bobbin = o.worn_bobbin;
   setup.inject_loss = injected_loss(o.inject_loss);
+  setup.record_folder = o.record;
+  if (!o.record.empty() && setup.perception != mission::PerceptionMode::real) {
+    throw Error("--record writes the head camera's frames, which only the real perception renders");
+  }
   setup.models_folder = VKLOCO_ASSETS_DIR "/models";
   setup.machine_waypoints = fs::path(VKLOCO_ASSETS_DIR "/waypoints") / (setup.mission.machine.name + ".json");
   const fs::path map_file = !o.map.empty() ? fs::path(o.map)
@@ -220,6 +225,8 @@ void add_mission_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   cmd->add_option("--inject-loss", o->inject_loss, "START,DURATION: the object's estimate lost for that time")
       ->delimiter(',')
       ->expected(2);
+  cmd->add_option("--record", o->record,
+                  "also write the head camera's frames and their ground truth there (a sequence folder)");
   cmd->add_flag("--overwrite", o->overwrite, "replace an existing report in --out");
   cmd->callback([&run, &global, o] { run = [&global, o] { return run_mission_command(*o, global); }; });
 }

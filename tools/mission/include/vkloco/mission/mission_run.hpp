@@ -48,6 +48,10 @@ struct MissionSetup {
   // Oracle without a map: the map is the lab, the machine at its true pose, and the
   // waypoints those of this file (assets/waypoints/<machine>.json).
   std::filesystem::path machine_waypoints;
+  // Real perception: also write the head camera's frames there as a sequence folder (depth,
+  // colour, the camera's and the objects' ground truth in the lab), to replay them through
+  // `vkloco track` or `vkloco slam`. Empty: none.
+  std::filesystem::path record_folder;
   // Called after every tick with the time and the FSM's state (progress bars).
   std::function<void(double time_s, const std::string& state)> on_tick;
 };
