@@ -1,5 +1,7 @@
 #include "vkloco/sim/walker.hpp"
 
+#include "vkloco/control/head_camera.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -90,20 +92,9 @@ double Walker::sway_m() const {
 }
 
 Eigen::Isometry3d Walker::w_T_c() const {
-  const Pose2 b = base();
-  const Eigen::Vector3d forward(std::cos(b.yaw_rad), std::sin(b.yaw_rad), 0.0);
-  const Eigen::Vector3d left(-forward.y(), forward.x(), 0.0);
-  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  const double pitch = profile_.camera_pitch_rad;
-  Eigen::Matrix3d w_R_c;
-  w_R_c.col(0) = -left;
-  w_R_c.col(2) = std::cos(pitch) * forward - std::sin(pitch) * up;
-  w_R_c.col(1) = w_R_c.col(2).cross(w_R_c.col(0));
-  Eigen::Isometry3d w_T_c = Eigen::Isometry3d::Identity();
-  w_T_c.linear() = w_R_c;
-  w_T_c.translation() = Eigen::Vector3d(b.x_m, b.y_m, profile_.camera_height_m) +
-                        profile_.camera_forward_m * forward + sway_m() * left;
-  return w_T_c;
+  // The head's kinematics (control::base_T_camera), swayed sideways over the support foot.
+  const Eigen::Isometry3d lab_T_base = control::to_isometry(base());
+  return lab_T_base * Eigen::Translation3d(0.0, sway_m(), 0.0) * control::base_T_camera(profile_);
 }
 
 }  // namespace vkloco::sim

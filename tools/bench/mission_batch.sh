@@ -3,7 +3,8 @@
 # one process each, addressed by its seed (the start's draw, the floor's friction, the
 # sensor's noise), run by GNU parallel, then tabulated per profile: inserted, inserted
 # without a collision, mission time (simulated), re-grasps, wall time. Every run's report
-# folder stays in OUT/PROFILE-SEED; OUT/results.jsonl holds one summary line per run.
+# folder stays in OUT/PROFILE-SEED; OUT/results.jsonl holds one summary line per run, and
+# OUT/joblog.txt parallel's record of each process (exit status, wall time).
 # Usage: tools/bench/mission_batch.sh [BUILD_DIR] [STARTS] [PERCEPTION] [MISSION] [JOBS] [OUT]
 #   (default build/release, 10 starts, oracle, assets/missions/bobbin.json, one job per core,
 #    OUT a new temporary folder)
@@ -22,7 +23,7 @@ command -v parallel >/dev/null || { echo "mission_batch: GNU parallel is missing
 mkdir -p "$out"
 # Missions with the real perception share the lab's enriched map: build it once, first.
 if [ "$perception" = real ]; then "$vkloco" mission "$mission" --seed 0 --out "$out/warm-up" --overwrite >/dev/null 2>&1 || true; fi
-parallel --jobs "$jobs" --halt never \
+parallel --jobs "$jobs" --halt never --joblog "$out/joblog.txt" \
   "'$vkloco' --json mission '$mission' --perception $perception --profile {1} --seed {2} --out '$out/{1}-{2}' --overwrite 2>/dev/null | grep '^{' | sed 's/^{/{\"run_profile\":\"{1}\",\"run_seed\":{2},/'" \
   ::: hrp5p hrp2kai ::: $(seq 0 $((starts - 1))) > "$out/results.jsonl" || true
 json_field() { sed -n "s/.*\"$1\":\([^,}]*\).*/\1/p"; }
