@@ -10,7 +10,7 @@ namespace vkloco::sensor {
 const std::vector<std::string>& scenario_names() {
   static const std::vector<std::string> names{"lab-walk",     "bobbin-handheld", "unwinder-orbit", "fuselage-walkin",
                                               "bobbin-robot", "robot-route",     "blocks-approach", "bobbin-insertion", "lab-turn",
-                                              "lab-map",      "lab-map-partial"};
+                                              "lab-map",      "lab-map-partial", "lab-mission-map"};
   return names;
 }
 
@@ -34,6 +34,7 @@ Scenario make_scenario(std::string_view name, const std::filesystem::path& model
   if (name == "lab-turn") return make_lab_turn(models_folder);
   if (name == "lab-map") return make_lab_map(models_folder);
   if (name == "lab-map-partial") return make_lab_map_partial(models_folder);
+  if (name == "lab-mission-map") return make_lab_mission_map(models_folder);
   if (name == "bobbin-handheld") return make_bobbin_handheld(models_folder);
   if (name == "unwinder-orbit") return make_unwinder_orbit(models_folder);
   if (name == "fuselage-walkin") return make_fuselage_walkin(models_folder);

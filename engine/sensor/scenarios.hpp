@@ -11,6 +11,7 @@ namespace vkloco::sensor {
 Scenario make_lab_walk(const std::filesystem::path& models_folder);
 Scenario make_lab_map(const std::filesystem::path& models_folder);
 Scenario make_lab_map_partial(const std::filesystem::path& models_folder);
+Scenario make_lab_mission_map(const std::filesystem::path& models_folder);
 Scenario make_unwinder_orbit(const std::filesystem::path& models_folder);
 Scenario make_fuselage_walkin(const std::filesystem::path& models_folder);
 Scenario make_bobbin_handheld(const std::filesystem::path& models_folder);

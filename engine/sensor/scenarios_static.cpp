@@ -108,6 +108,23 @@ Scenario make_lab_map_partial(const std::filesystem::path& models_folder) {
                        {-2.2, 0.0}, {-1.8, 1.8}});
 }
 
+Scenario make_lab_mission_map(const std::filesystem::path& models_folder) {
+  // The walk a mission's enriched map is built from. The map must hold the machine from
+  // every side it can be seen from (to register it) and the ground in front of it where the
+  // robot starts and rolls the bobbin, seen as a robot facing the slot sees it (paper
+  // III-C1: the map covers "the surroundings of the robot start pose and of the object start
+  // and targeted poses"); lab-map's loop looks at that ground only from beside it. This
+  // walk (16.9 m, 31 s) follows lab-map along the unwinder's north side, then goes west down
+  // the slot's axis 1.2 m north of it to 0.3 m beyond the lab's centre, turns, comes back
+  // east 1.2 m south of it, its gaze on the machine from 4.2 m on, and ends along the
+  // unwinder's south side.
+  return mapping_walk(models_folder, "lab-mission-map",
+                      {{5.0, 3.5}, {5.3, 2.6}, {4.5, 2.1}, {3.5, 1.5}, {2.2, 1.3}, {0.6, 1.2}, {-0.3, 0.4},
+                       {-0.3, -0.4}, {0.6, -1.2}, {2.2, -1.3}, {3.5, -1.5}, {4.5, -2.1}, {5.3, -2.6}, {5.0, -3.5},
+                       {3.6, -3.7}, {1.5, -3.5}, {-0.5, -3.0}, {-1.8, -1.6}, {-2.2, 0.0}, {-1.8, 1.6},
+                       {-0.5, 3.0}, {1.5, 3.5}, {3.6, 3.7}});
+}
+
 Scenario make_lab_turn(const std::filesystem::path& models_folder) {
   Scenario s{.name = "lab-turn"};
   s.models.push_back(load_scene_model(models_folder, "lab", kSceneMaxEdgeM));
