@@ -4,6 +4,7 @@
 #include <cmath>
 #include <chrono>
 #include <future>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -893,6 +894,28 @@ struct Slam::Impl {
 
   // ---- Layers and export -------------------------------------------------------------
 
+  // The camera is about at `w_T_c`: the next frame is tracked from there against the
+  // keyframes nearest it, as from the last pose of a frame tracked there.
+  void set_pose_prior(const Eigen::Isometry3d& w_T_c) {
+    finish_background();
+    if (keyframes.empty()) return;
+    KeyframeId nearest = keyframes.begin()->first;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [id, entry] : keyframes) {
+      const Eigen::Isometry3d& kf = entry.keyframe.w_T_c;
+      // Nearness in place and in view: a metre counts as much as 60 deg of view.
+      const double view_rad = std::acos(std::clamp(kf.linear().col(2).dot(w_T_c.linear().col(2)), -1.0, 1.0));
+      const double score = (kf.translation() - w_T_c.translation()).norm() + view_rad;
+      if (score < best) best = score, nearest = id;
+    }
+    reference = nearest;
+    last_points.clear();
+    last_w_T_c = w_T_c;
+    velocity = Eigen::Isometry3d::Identity();
+    velocity_s = 0.0;
+    has_pose = true;
+  }
+
   void forget_temporary() {
     finish_background();
     waiting_keyframe = -1;
@@ -1027,6 +1050,7 @@ Slam& Slam::operator=(Slam&&) noexcept = default;
 
 TrackResult Slam::track(const RgbdFrame& frame) { return impl_->track(frame); }
 void Slam::forget_temporary() { impl_->forget_temporary(); }
+void Slam::set_pose_prior(const Eigen::Isometry3d& w_T_c) { impl_->set_pose_prior(w_T_c); }
 void Slam::optimize() {
   if (impl_->options.mode != Mode::localization) impl_->global_bundle_adjustment();
 }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "vkloco/control/fsm.hpp"
+#include "vkloco/control/head_camera.hpp"
 #include "vkloco/control/move_decision.hpp"
 #include "vkloco/control/pose2.hpp"
 #include "vkloco/error.hpp"
@@ -32,6 +33,11 @@ constexpr double kAngleToleranceDeg = 4.4;
 constexpr double kDepthToleranceM = 0.05;
 // A lost object is placed again at its last good pose after this long.
 constexpr double kReacquireAfterS = 1.0;
+// What the camera may move between two accepted poses beyond the base's walk: the head's
+// sway and the estimates' own error, and a head's turn.
+constexpr double kJumpMarginM = 0.15;
+constexpr double kJumpMarginRad = 10.0 * std::numbers::pi / 180.0;
+constexpr double kHeadTurnRadps = 60.0 * std::numbers::pi / 180.0;
 
 // The machine's registered pose and the waypoints in the map, from the enriched map or,
 // for the oracle without one, from the machine's true pose and its waypoint file.
@@ -121,7 +127,8 @@ sim::WorldSpec world_spec(const MissionSetup& setup, const control::MissionStart
 // masks and localizes.
 class RealPerception {
  public:
-  RealPerception(const gpu::Context& context, const MissionSetup& setup, const Eigen::Isometry3d& map_T_object_start)
+  RealPerception(const gpu::Context& context, const MissionSetup& setup, const Eigen::Isometry3d& map_T_object_start,
+                 const Eigen::Isometry3d& map_T_camera_start)
       : setup_(setup),
         camera_(SceneCamera::create(context, setup.calibration,
                                     {.lab = setup.models_folder / "lab.glb",
@@ -136,6 +143,8 @@ class RealPerception {
               .rolling_axis_o = setup.mission.object.rolling_axis_o}},
             *setup.map, pipeline_options())),
         start_map_T_object_(map_T_object_start) {
+    // Where the mission says the robot starts: the SLAM looks for the camera there first.
+    pipeline_.set_camera_prior(map_T_camera_start);
     if (!setup.record_folder.empty()) {
       recorder_.emplace(io::SequenceWriter::create(setup.record_folder, setup.calibration, {.overwrite = true}));
     }
@@ -157,9 +166,10 @@ class RealPerception {
     const sensor::SensorFrame frame = camera_.capture(scene);
     if (recorder_) record(time_s, frame);
     const Eigen::Vector3d gravity_depth = truth.w_T_c.linear().transpose() * -Eigen::Vector3d::UnitZ();
-    const perception::FrameResult result =
+    perception::FrameResult result =
         pipeline_.process({.depth_time_s = time_s, .depth = frame.depth, .color_time_s = time_s,
                            .color = *frame.rgb, .gravity_depth = gravity_depth});
+    gate_jumps(time_s, result);
     if (!placed_ && result.map_T_depth) {
       pipeline_.place_object(0, start_map_T_object_);
       placed_ = true;
@@ -176,6 +186,33 @@ class RealPerception {
     }
     return e;
   }
+
+  // A camera pose far from the last accepted one, farther than the robot can walk or turn
+  // its head in the time between, is a relocalization gone wrong (repeated texture matched
+  // elsewhere): the frame counts as lost, and the SLAM is sent back to look for the camera
+  // where it last was.
+  void gate_jumps(double time_s, perception::FrameResult& result) {
+    if (!result.map_T_depth) return;
+    if (last_accepted_) {
+      const double dt_s = time_s - last_accepted_s_;
+      const Eigen::Isometry3d step = last_accepted_->inverse() * *result.map_T_depth;
+      const double allowed_m = kJumpMarginM + 2.0 * setup_.profile.walk_speed_mps * dt_s;
+      const double allowed_rad = kJumpMarginRad + kHeadTurnRadps * dt_s;
+      if (step.translation().norm() > allowed_m || Eigen::AngleAxisd(step.linear()).angle() > allowed_rad) {
+        ++rejected_jumps_;
+        result.map_T_depth.reset();
+        result.slam.w_T_c.reset();
+        result.slam.state = slam::TrackingState::lost;
+        for (perception::ObjectResult& object : result.objects) object.map_T_o.reset();
+        pipeline_.set_camera_prior(*last_accepted_);
+        return;
+      }
+    }
+    last_accepted_ = result.map_T_depth;
+    last_accepted_s_ = time_s;
+  }
+
+  int rejected_jumps() const { return rejected_jumps_; }
 
   void finish() {
     pipeline_.slam().forget_temporary();
@@ -205,6 +242,9 @@ class RealPerception {
   bool placed_ = false;
   std::optional<Eigen::Isometry3d> last_good_map_T_object_;
   double last_good_s_ = 0.0;
+  std::optional<Eigen::Isometry3d> last_accepted_;
+  double last_accepted_s_ = 0.0;
+  int rejected_jumps_ = 0;
 };
 
 // The tick log's columns that the loop fills (the FSM adds "state", the actions theirs).
@@ -247,6 +287,7 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
   const auto wall_start = std::chrono::steady_clock::now();
   const Eigen::Isometry3d lab_T_machine = sensor::lab_T_unwinder();
   const Eigen::Isometry3d map_T_lab = setup.lab_T_map.inverse();
+  const control::Pose2 lab_map = control::floor_pose(setup.lab_T_map);  // the map's floor frame in the lab
   const MapTargets targets = map_targets(setup, lab_T_machine);
   const control::MissionStart start = control::draw_start(mission, setup.seed);
   sim::World world = sim::World::create(world_spec(setup, start, lab_T_machine));
@@ -268,7 +309,9 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
   std::unique_ptr<RealPerception> real;
   std::unique_ptr<OraclePerception> oracle;
   if (setup.perception == PerceptionMode::real) {
-    real = std::make_unique<RealPerception>(*context, setup, map_T_object_start);
+    const Eigen::Isometry3d map_T_camera_start =
+        targets.map_T_machine * control::to_isometry(start.robot) * control::base_T_camera(setup.profile);
+    real = std::make_unique<RealPerception>(*context, setup, map_T_object_start, map_T_camera_start);
   } else {
     oracle = std::make_unique<OraclePerception>(map_T_lab, mission.object.rolling_axis_o, setup.profile,
                                                 OracleNoise{.seed = setup.seed});
@@ -337,11 +380,17 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
     }
     if (setup.on_tick) setup.on_tick(t, fsm.current_state());
 
-    world.apply(command);
+    // The controller plans in the map, the world walks in the lab.
+    control::Command lab_command = command;
+    for (control::Footstep& step : lab_command.footsteps) step.foot = control::compose(lab_map, step.foot);
+    world.apply(lab_command);
     command.replan = false;
     world.step(dt_s);
   }
-  if (real) real->finish();
+  if (real) {
+    real->finish();
+    result.rejected_camera_jumps = real->rejected_jumps();
+  }
 
   const sim::Truth truth = world.truth();
   const sim::InsertionError insertion = world.insertion_error(lab_T_machine);

@@ -89,6 +89,10 @@ void Pipeline::place_object(std::size_t index, const Eigen::Isometry3d& map_T_o)
   state_->objects[index].pending_map_T_o = map_T_o;
 }
 
+void Pipeline::set_camera_prior(const Eigen::Isometry3d& map_T_depth) {
+  state_->slam.set_pose_prior(map_T_depth * state_->input.c_T_depth().inverse());
+}
+
 namespace {
 
 // Zeroes `depth` on the objects' silhouettes at their final poses, dilated by the margin

@@ -120,6 +120,12 @@ class Slam {
 
   // Drops the temporary layer (map-localize): its keyframes, points and links.
   void forget_temporary();
+  // Where the camera about is, in the map (e.g. a robot's start pose from its mission): the
+  // next frame is tracked from there, against the keyframes nearest that pose in place and
+  // view, before relocalization by place recognition is tried. Relocalization needs a view
+  // like a keyframe's; a prior tolerates a camera farther from the keyframes, as a robot's
+  // head is from a hand-held mapping walk. Nothing in an empty map.
+  void set_pose_prior(const Eigen::Isometry3d& w_T_c);
 
   // Waits for pending optimizations, then: the map, every tracked frame's pose with the
   // optimized keyframes, and the counts.

@@ -77,6 +77,8 @@ struct MissionResult {
   double wall_time_s = 0.0;
   int regrasps = 0;
   int stops_on_lost = 0;
+  // Real perception: camera poses refused because they jumped farther than the robot moves.
+  int rejected_camera_jumps = 0;
   std::vector<std::string> collisions;  // "time: what with what"
   std::map<std::string, int> actions;   // started, by the paper's names
   int frames = 0;

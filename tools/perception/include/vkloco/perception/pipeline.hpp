@@ -100,6 +100,10 @@ class Pipeline {
   // next frame with a camera pose. vkloco::Error for an index out of range.
   void place_object(std::size_t index, const Eigen::Isometry3d& map_T_o);
 
+  // The depth camera is about at map_T_depth (a robot's start pose from its mission): the
+  // SLAM tracks the next frame from there (slam::Slam::set_pose_prior).
+  void set_camera_prior(const Eigen::Isometry3d& map_T_depth);
+
   // Tracks, masks and localizes one frame; frames come in time order. vkloco::Error for
   // images of the wrong size.
   FrameResult process(const Frame& frame);
