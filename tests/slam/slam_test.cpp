@@ -189,6 +189,39 @@ TEST_F(SlamOnIcl, LocalizesFromAnyStartWithoutChangingTheMap) {
   EXPECT_EQ(map_bytes(local.slam.map(), "local"), map_bytes(prior, "prior"));
 }
 
+// A pose prior (a robot's start from its mission): the first frame is tracked from it, not
+// relocalized, within a centimetre of where mapping put it; a prior 3.6 m off misleads
+// nothing (the PnP against its keyframes' points, or relocalization, finds the camera).
+TEST_F(SlamOnIcl, TracksTheFirstFrameFromAPosePrior) {
+  SlamRun mapping = run(Slam::create(icl_camera(), deterministic()), 0, 210);
+  const Map prior = mapping.slam.map();
+  const std::vector<FramePose> mapped = mapping.slam.trajectory();
+  const auto pose_at = [&](double timestamp_s) {
+    return std::find_if(mapped.begin(), mapped.end(), [&](const FramePose& m) { return m.timestamp_s == timestamp_s; });
+  };
+  const double first_s = icl_frame(150, false).timestamp_s;
+  ASSERT_NE(pose_at(first_s), mapped.end());
+  Eigen::Isometry3d near = pose_at(first_s)->w_T_c;
+  near.translate(Eigen::Vector3d(0.05, -0.03, 0.04));
+  near.rotate(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()));
+  Eigen::Isometry3d far = near;
+  far.pretranslate(Eigen::Vector3d(3.0, 0.0, 2.0));
+  for (const Eigen::Isometry3d& prior_pose : {near, far}) {
+    Slam slam = Slam::create(icl_camera(), deterministic(Mode::localization), prior);
+    slam.set_pose_prior(prior_pose);
+    SlamRun local = run(std::move(slam), 150, 180, 3);
+    if (prior_pose.isApprox(near)) {
+      EXPECT_EQ(local.results.front().state, TrackingState::tracking);
+    }
+    EXPECT_EQ(count_state(local.results, TrackingState::lost), 0u);
+    for (const FramePose& p : local.slam.trajectory()) {
+      ASSERT_NE(pose_at(p.timestamp_s), mapped.end());
+      EXPECT_LT((pose_at(p.timestamp_s)->w_T_c.translation() - p.w_T_c.translation()).norm(), 0.01)
+          << "t = " << p.timestamp_s;
+    }
+  }
+}
+
 // Mapping while localizing: frames beyond the prior map add temporary keyframes, the
 // prior's keyframes never move, not even in a whole-map optimization, its enrichment
 // stays as it was, and forget_temporary() gives the prior back exactly.
