@@ -4,7 +4,7 @@
 # that are missing: directly as root, through sudo otherwise.
 set -euo pipefail
 
-usage() { echo "usage: tools/setup.sh run|test [extra arguments for vkloco selfcheck]" >&2; exit 2; }
+usage() { echo "usage: tools/setup.sh run|test [extra arguments for vkloco mission]" >&2; exit 2; }
 [ $# -ge 1 ] || usage
 mode=$1; shift
 case "$mode" in run|test) ;; *) usage ;; esac
@@ -52,6 +52,6 @@ cmake --preset release ${VKLOCO_SHARED_DATA:+-DVKLOCO_SHARED_DATA_DIR="$VKLOCO_S
 cmake --build --preset release
 
 case "$mode" in
-  run) exec ./build/release/tools/vkloco selfcheck "$@" ;;
+  run) exec ./build/release/tools/vkloco mission "$@" ;;
   test) exec ctest --preset release ;;
 esac
