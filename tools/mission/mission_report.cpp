@@ -19,7 +19,7 @@ std::vector<PlotBand> motion_bands(const std::vector<TickSample>& history) {
   for (std::size_t i = 0; i < history.size(); ++i) {
     if (history[i].moving.empty()) continue;
     const bool forward = history[i].moving == "StraightObject";
-    const std::string label = forward ? "forward (StraightObject)" : "turn (TurnObject*)";
+    const std::string label = forward ? "forward" : "turn";
     if (!bands.empty() && bands.back().label == label && i > 0 && history[i - 1].moving == history[i].moving) {
       bands.back().end_s = history[i].time_s;
       continue;
@@ -100,7 +100,7 @@ void write_mission_report(const std::filesystem::path& folder, const MissionResu
   files::write_file_atomically(folder / "summary.json", summary_json(r, setup).dump(2) + "\n");
   log.write_csv(folder / "ticks.csv");
   const std::vector<TimePlot> plots{
-      error_plot(r, "Distance of the object to its waypoint (paper Fig. 12's threshold: Delta_d)", "distance (m)",
+      error_plot(r, "Distance of the object to its waypoint; forward: StraightObject, turn: TurnObject*", "distance (m)",
                  &TickSample::distance_m, &TickSample::true_distance_m,
                  {{.value = 0.12, .label = "0.12 m"}, {.value = 0.08, .label = "0.08 m"}}),
       error_plot(r, "Facing angle: rolling direction to the waypoint (paper Fig. 13)", "angle (deg)",

@@ -13,7 +13,7 @@ namespace vkloco::mission {
 namespace {
 
 constexpr double kLeftPx = 70.0;
-constexpr double kRightPx = 160.0;  // the legend
+constexpr double kRightPx = 170.0;  // the legend
 constexpr double kTopPx = 30.0;
 constexpr double kBottomPx = 45.0;
 
