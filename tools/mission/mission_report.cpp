@@ -47,6 +47,7 @@ io::ColorImage top_view_image(const MissionResult& r, const MissionSetup& setup,
   top_view::TopViewScene scene;
   scene.title = setup.mission.name + ", seed " + std::to_string(setup.seed) + ", " + setup.profile.name;
   scene.trajectory_w = r.base_path_map;
+  scene.trajectory_label = "robot base (true)";
   scene.reference_w = r.object_path_map;
   scene.reference_label = "object (true)";
   if (map != nullptr) scene.cloud_w = map->enrichment.cloud.points_w;

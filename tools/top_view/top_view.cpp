@@ -207,9 +207,10 @@ io::ColorImage draw_top_view(const TopViewScene& scene, const TopViewOptions& op
   }
   if (!scene.outlines.empty()) legend("machines (" + std::to_string(scene.outlines.size()) + ")", kOutline, false);
   if (!scene.cloud_w.empty()) legend("dense cloud (" + std::to_string(scene.cloud_w.size()) + " points)", kCloudLow, true);
-  legend("keyframes (" + std::to_string(scene.keyframes_w.size()) + ")", kKeyframe, true);
+  if (!scene.keyframes_w.empty()) legend("keyframes (" + std::to_string(scene.keyframes_w.size()) + ")", kKeyframe, true);
   if (!scene.trajectory_w.empty()) {
-    legend("trajectory (" + std::to_string(scene.trajectory_w.size()) + " poses, square: start)", kTrajectory, false);
+    legend(scene.trajectory_label + " (" + std::to_string(scene.trajectory_w.size()) + " poses, square: start)",
+           kTrajectory, false);
   }
   // Scale bar, bottom right.
   const int bar_px = int(std::lround(bar_m * px_per_m));

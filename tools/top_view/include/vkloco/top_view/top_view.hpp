@@ -32,6 +32,7 @@ struct TopViewWaypoint {
 struct TopViewScene {
   std::string title;                             // top-left line, e.g. the sequence and mode
   std::vector<Eigen::Vector3d> trajectory_w;     // camera positions in time order (a line)
+  std::string trajectory_label = "trajectory";
   std::vector<Eigen::Vector3d> keyframes_w;      // keyframe positions (dots)
   std::vector<Eigen::Vector3d> temporary_keyframes_w;  // a second layer of dots (map-localize)
   std::vector<Eigen::Vector3d> reference_w;      // e.g. ground truth aligned onto the map
