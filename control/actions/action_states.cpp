@@ -100,6 +100,7 @@ class GoalWalk : public TimedState {
   void start(Tick& tick) override {
     TimedState::start(tick);
     planned_goal_.reset();
+    for (const char* column : {"walk_goal_x_m", "walk_goal_y_m", "walk_goal_yaw_deg"}) tick.log.add_number(column);
   }
 
   bool run(Tick& tick) override {
@@ -110,7 +111,6 @@ class GoalWalk : public TimedState {
       return true;
     }
     const Pose2 goal = goal_pose(tick.estimates);
-    for (const char* column : {"walk_goal_x_m", "walk_goal_y_m", "walk_goal_yaw_deg"}) tick.log.add_number(column);
     tick.log.set("walk_goal_x_m", goal.x_m);
     tick.log.set("walk_goal_y_m", goal.y_m);
     tick.log.set("walk_goal_yaw_deg", goal.yaw_rad / kDegToRad);

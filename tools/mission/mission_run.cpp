@@ -57,15 +57,15 @@ control::NamedTarget named_target(const std::string& name, const Eigen::Isometry
 
 MapTargets map_targets(const MissionSetup& setup, const Eigen::Isometry3d& lab_T_machine) {
   const control::Mission& mission = setup.mission;
-  slam::Map map;
-  if (setup.map) {
-    map = *setup.map;
-  } else {
+  // The enriched map's layers only (its keyframes and cloud are not needed here).
+  slam::Map oracle_map;
+  if (!setup.map) {
     if (setup.perception != PerceptionMode::oracle) throw Error("mission: the real perception needs an enriched map");
-    slam::set_machine(map, {.name = mission.machine.name, .model = mission.machine.model.string(),
-                            .map_T_machine = setup.lab_T_map.inverse() * lab_T_machine});
-    slam::set_waypoints(map, slam::read_waypoints(setup.machine_waypoints));
+    slam::set_machine(oracle_map, {.name = mission.machine.name, .model = mission.machine.model.string(),
+                                   .map_T_machine = setup.lab_T_map.inverse() * lab_T_machine});
+    slam::set_waypoints(oracle_map, slam::read_waypoints(setup.machine_waypoints));
   }
+  const slam::Map& map = setup.map ? *setup.map : oracle_map;
   const auto machine = std::find_if(map.enrichment.machines.begin(), map.enrichment.machines.end(),
                                     [&](const slam::Machine& m) { return m.name == mission.machine.name; });
   if (machine == map.enrichment.machines.end()) {
