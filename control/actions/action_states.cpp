@@ -156,15 +156,27 @@ class GoalWalk : public TimedState {
   std::optional<Pose2> planned_goal_;
 };
 
-// Walk: free hands, to a pose in the map ("goal": {"x_m", "y_m", "yaw_deg"}).
+std::optional<Pose2> configured_goal(const nlohmann::json& config) {
+  if (!config.contains("goal")) return std::nullopt;
+  const nlohmann::json& goal = config.at("goal");
+  return Pose2{goal.at("x_m").get<double>(), goal.at("y_m").get<double>(), goal.at("yaw_deg").get<double>() * kDegToRad};
+}
+
+// Walk: free hands, to a pose in the map ("goal": {"x_m", "y_m", "yaw_deg"}), or without
+// one to the current operator action's.
 class Walk : public GoalWalk {
  public:
   Walk(const std::string& name, const nlohmann::json& config, ActionContext& context)
-      : GoalWalk(name, config, context),
-        goal_{config.at("goal").at("x_m").get<double>(), config.at("goal").at("y_m").get<double>(),
-              config.at("goal").at("yaw_deg").get<double>() * kDegToRad} {}
+      : GoalWalk(name, config, context), configured_(configured_goal(config)) {}
   void start(Tick& tick) override {
     GoalWalk::start(tick);
+    if (configured_) {
+      goal_ = *configured_;
+    } else if (context_.action && context_.action->kind == ActionKind::walk) {
+      goal_ = context_.action->target;
+    } else {
+      throw Error("Walk state " + name() + ": no \"goal\" in its configuration and no operator Walk action to take it from");
+    }
     ++context_.counts.started["Walk"];
   }
 
@@ -173,6 +185,7 @@ class Walk : public GoalWalk {
   Pose2 goal_pose(const Estimates&) const override { return goal_; }
 
  private:
+  std::optional<Pose2> configured_;
   Pose2 goal_;
 };
 
@@ -340,6 +353,7 @@ class MoveObject : public TimedState {
     target_ = straight_ ? std::clamp(d.distance_m, -context_.profile.push_length_m, context_.profile.push_length_m)
                         : std::clamp(d.angle_rad, -context_.profile.turn_per_grasp_rad, context_.profile.turn_per_grasp_rad);
     start_object_ = tick.estimates.object;
+    progress_ = 0.0;
     settling_since_s_.reset();
     planned_ = false;
     stall_progress_ = 0.0;
@@ -407,6 +421,7 @@ class MoveObject : public TimedState {
   void teardown(Tick& tick) override {
     hold_still(tick.command);
     context_.moving.clear();
+    context_.motion_made = progress_;
   }
 
  private:
@@ -475,6 +490,80 @@ class MoveObject : public TimedState {
   bool planned_ = false;
 };
 
+MoveDecision decision_for(const Action& motion) {
+  MoveDecision decision;
+  decision.motion = motion.kind == ActionKind::straight_object ? ObjectMotion::straight : ObjectMotion::turn_facing;
+  decision.distance_m = motion.distance_m;
+  decision.angle_rad = motion.angle_rad;
+  return decision;
+}
+
+// Hands out the operator's next action (ActionContext::feed) as its output: "Walk",
+// "WalkRelative", "GraspObject", "ReleaseObject", "StraightObject", "TurnObject", or "Done"
+// when there is none left. A motion that MoveObject made only part of (one grasp's push or
+// turn is shorter, or a loss stopped it) is continued first: released if still held, the
+// stance walked to, grasped again, the rest made; unless "give_up_rest" is set (after a
+// blocked motion). A rest within 2 cm / 1 deg, or past the target, is not continued.
+class OperatorAction : public State {
+ public:
+  OperatorAction(const std::string& name, const nlohmann::json& config, ActionContext& context)
+      : State(name, config), context_(context), give_up_rest_(config.value("give_up_rest", false)) {}
+
+  bool run(Tick& tick) override {
+    if (context_.feed == nullptr) {
+      throw Error("OperatorAction state " + name() + ": the mission has no operator actions (it is not interactive)");
+    }
+    continue_motion(tick.feedback);
+    context_.action = context_.feed->next();
+    if (!context_.action) {
+      set_output("Done");
+      return true;
+    }
+    const Action& action = *context_.action;
+    switch (action.kind) {
+      case ActionKind::walk: set_output("Walk"); break;
+      case ActionKind::walk_relative: {
+        // The stance is the next motion's; without one, where a forward push starts.
+        const std::optional<Action> motion = context_.feed->next_motion();
+        context_.decision = decision_for(motion ? *motion : Action{.kind = ActionKind::straight_object});
+        set_output("WalkRelative");
+        break;
+      }
+      case ActionKind::grasp_object: set_output("GraspObject"); break;
+      case ActionKind::release_object: set_output("ReleaseObject"); break;
+      case ActionKind::straight_object:
+      case ActionKind::turn_object:
+        context_.decision = decision_for(action);
+        set_output(std::string(to_string(action.kind)));
+        break;
+    }
+    return true;
+  }
+
+ private:
+  void continue_motion(const RobotFeedback& feedback) {
+    if (!context_.motion_made) return;
+    const double made = *context_.motion_made;
+    context_.motion_made.reset();
+    const MoveDecision& decision = context_.decision;
+    const bool straight = decision.motion == ObjectMotion::straight;
+    const double planned = straight ? decision.distance_m : decision.angle_rad;
+    const double rest = planned - made;
+    const bool worth_it = rest * planned > 0.0 && std::abs(rest) > (straight ? 0.02 : 1.0 * kDegToRad);
+    if (give_up_rest_ || !worth_it) return;
+    std::vector<Action> first;
+    if (holding(feedback)) first.push_back({.kind = ActionKind::release_object});
+    first.push_back({.kind = ActionKind::walk_relative});
+    first.push_back({.kind = ActionKind::grasp_object});
+    first.push_back(straight ? Action{.kind = ActionKind::straight_object, .distance_m = rest}
+                             : Action{.kind = ActionKind::turn_object, .angle_rad = rest});
+    context_.feed->put_first(first);
+  }
+
+  ActionContext& context_;
+  bool give_up_rest_;
+};
+
 template <class T>
 void add_bound(StateFactory& factory, const std::string& type, ActionContext& context) {
   factory.add(type, [&context](const std::string& name, const nlohmann::json& config, const StateFactory&) {
@@ -492,6 +581,7 @@ void register_actions(StateFactory& factory, ActionContext& context) {
   add_bound<ReleaseObject>(factory, "ReleaseObject", context);
   add_bound<MoveObjectDecision>(factory, "MoveObjectDecision", context);
   add_bound<MoveObject>(factory, "MoveObject", context);
+  add_bound<OperatorAction>(factory, "OperatorAction", context);
 }
 
 nlohmann::json waypoint_mission_fsm() {
@@ -525,6 +615,54 @@ nlohmann::json waypoint_mission_fsm() {
       ["Move", "Stalled", "Release"],
       ["Release", "Released", "Decide"],
       ["ReleaseAfterLoss", "Released", "Look"]
+    ]
+  })");
+}
+
+nlohmann::json interactive_mission_fsm() {
+  return nlohmann::json::parse(R"({
+    "initial": "Look",
+    "states": {
+      "Look": {"base": "LookAtObject"},
+      "Next": {"base": "OperatorAction"},
+      "NextAfterBlock": {"base": "OperatorAction", "give_up_rest": true},
+      "Walk": {"base": "Walk"},
+      "Approach": {"base": "WalkRelative"},
+      "Grasp": {"base": "GraspObject"},
+      "Move": {"base": "MoveObject"},
+      "Release": {"base": "ReleaseObject"},
+      "ReleaseAfterLoss": {"base": "ReleaseObject"},
+      "ReleaseAfterBlock": {"base": "ReleaseObject"}
+    },
+    "transitions": [
+      ["Look", "Ready", "Next"],
+      ["Next", "Walk", "Walk"],
+      ["Next", "WalkRelative", "Approach"],
+      ["Next", "GraspObject", "Grasp"],
+      ["Next", "StraightObject", "Move"],
+      ["Next", "TurnObject", "Move"],
+      ["Next", "ReleaseObject", "Release"],
+      ["NextAfterBlock", "Walk", "Walk"],
+      ["NextAfterBlock", "WalkRelative", "Approach"],
+      ["NextAfterBlock", "GraspObject", "Grasp"],
+      ["NextAfterBlock", "StraightObject", "Move"],
+      ["NextAfterBlock", "TurnObject", "Move"],
+      ["NextAfterBlock", "ReleaseObject", "Release"],
+      ["Walk", "Arrived", "Next"],
+      ["Walk", "Lost", "Look"],
+      ["Approach", "Arrived", "Next"],
+      ["Approach", "Lost", "Look"],
+      ["Grasp", "Grasped", "Next"],
+      ["Grasp", "OutOfReach", "Approach"],
+      ["Grasp", "Missed", "Approach"],
+      ["Grasp", "Lost", "ReleaseAfterLoss"],
+      ["Move", "Done", "Next"],
+      ["Move", "Lost", "ReleaseAfterLoss"],
+      ["Move", "Slipped", "ReleaseAfterLoss"],
+      ["Move", "Stalled", "ReleaseAfterBlock"],
+      ["Release", "Released", "Next"],
+      ["ReleaseAfterLoss", "Released", "Look"],
+      ["ReleaseAfterBlock", "Released", "NextAfterBlock"]
     ]
   })");
 }

@@ -67,6 +67,12 @@ MoveDecision decide_object_motion(const Pose2& object, const MoveTarget& target,
   }
   const double facing_limit_rad = previous == ObjectMotion::straight ? angle_entry_rad + band_rad : angle_entry_rad;
   if (std::abs(errors.facing_rad) <= facing_limit_rad) return straight(errors.along_m, errors);
+  // Close to the waypoint a large facing angle can be a small lateral offset: a push to the
+  // waypoint's foot on the rolling line then ends within reach, and turning there (in a
+  // machine's slot, between its guides) would only add an align error.
+  // Half the threshold: beyond the threshold the push is then at least 0.87 of it long, never
+  // a push of nothing that ends where it began, and it has room to end long or short.
+  if (std::abs(errors.lateral_m) <= 0.5 * reach_entry_m) return straight(errors.along_m, errors);
   return turn(ObjectMotion::turn_facing, errors.facing_rad, errors);
 }
 

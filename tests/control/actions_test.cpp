@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "vkloco/control/grasp.hpp"
+#include "vkloco/error.hpp"
 
 namespace vkloco::control {
 namespace {
@@ -199,6 +200,64 @@ TEST(Actions, NoActionStartsOnALostEstimate) {
   EXPECT_EQ(run.states, std::vector<std::string>{"Look"});
   EXPECT_TRUE(run.world.plan.empty());
   EXPECT_FALSE(run.command.close_hands);
+}
+
+TEST(Actions, AnOperatorsActionsAreCarriedOutAndALongPushIsContinuedAfterARegrasp) {
+  MissionRun run;
+  setup(run, {0.0, 0.0, 0.0}, {-1.2, 0.5, 0.0}, {});
+  // 1.0 m forward is more than one grasp's 0.638 m push; the turn needs its own stance.
+  ActionFeed feed({{.kind = ActionKind::walk_relative},
+                   {.kind = ActionKind::grasp_object},
+                   {.kind = ActionKind::straight_object, .distance_m = 1.0},
+                   {.kind = ActionKind::release_object},
+                   {.kind = ActionKind::walk_relative},
+                   {.kind = ActionKind::grasp_object},
+                   {.kind = ActionKind::turn_object, .angle_rad = 20.0 * kDegToRad},
+                   {.kind = ActionKind::release_object},
+                   {.kind = ActionKind::walk, .target = {-0.5, 1.5, 0.5 * std::numbers::pi}}},
+                  Pose2{0.5, 0.0, 0.0});
+  run.context.feed = &feed;
+  Fsm fsm(interactive_mission_fsm(), run.factory, "mission");
+  EXPECT_EQ(drive(run, fsm, 600.0, [](double) { return false; }), "Done");
+  EXPECT_NEAR(run.world.object.x_m, 1.0, 0.02);
+  EXPECT_NEAR(run.world.object.y_m, 0.0, 1e-9);
+  EXPECT_NEAR(run.world.object.yaw_rad, 20.0 * kDegToRad, 1.0 * kDegToRad);
+  EXPECT_EQ(run.context.counts.started["StraightObject"], 2);
+  EXPECT_EQ(run.context.counts.started["TurnObjectFacing"], 1);
+  EXPECT_EQ(run.context.counts.grasps, 3);
+  // The walk's target is in the machine's frame, the machine at x = 0.5 in the map.
+  EXPECT_NEAR(run.world.base.x_m, 0.0, 0.05);
+  EXPECT_NEAR(run.world.base.y_m, 1.5, 0.05);
+}
+
+TEST(Actions, AnOperatorsPushStoppedByALossIsContinuedAfterLookingAgain) {
+  MissionRun run;
+  setup(run, {0.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {});
+  ActionFeed feed({{.kind = ActionKind::walk_relative},
+                   {.kind = ActionKind::grasp_object},
+                   {.kind = ActionKind::straight_object, .distance_m = 0.5},
+                   {.kind = ActionKind::release_object}},
+                  Pose2{});
+  run.context.feed = &feed;
+  Fsm fsm(interactive_mission_fsm(), run.factory, "mission");
+  double loss_start_s = -1.0;
+  const auto lost = [&](double t) {
+    if (loss_start_s < 0.0 && fsm.current_state() == "Move" && run.world.object.x_m > 0.2) loss_start_s = t;
+    return loss_start_s >= 0.0 && t < loss_start_s + 2.0;
+  };
+  EXPECT_EQ(drive(run, fsm, 300.0, lost), "Done");
+  ASSERT_GT(loss_start_s, 0.0);
+  EXPECT_NEAR(run.world.object.x_m, 0.5, 0.02);
+  EXPECT_GE(run.context.counts.stops_on_lost, 1);
+  EXPECT_EQ(run.context.counts.grasps, 2);
+  EXPECT_EQ(run.context.counts.started["StraightObject"], 2);
+}
+
+TEST(Actions, AnOperatorStateInAnAutonomousMissionIsAClearError) {
+  MissionRun run;
+  setup(run, {0.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {});
+  Fsm fsm(interactive_mission_fsm(), run.factory, "mission");
+  EXPECT_THROW(drive(run, fsm, 10.0, [](double) { return false; }), Error);
 }
 
 }  // namespace

@@ -98,6 +98,21 @@ TEST(MoveDecision, NearTheWaypointOnlyTheAlignmentCounts) {
   EXPECT_NEAR(align.angle_rad, -12.0 * kDeg, 1e-12);
 }
 
+TEST(MoveDecision, ASmallLateralOffsetNearTheWaypointIsPushedNotTurned) {
+  // 9 cm short of the insertion, 2 cm to the side: a 12.5 deg facing angle, but the push to
+  // the waypoint's foot ends 2 cm from it, within the insertion's 5 cm.
+  MoveTarget insertion = waypoint_at(0.0, 0.0, true);
+  insertion.tolerance_m = 0.05;
+  insertion.tolerance_rad = 4.4 * kDeg;
+  const Pose2 object{-0.09, 0.02, 0.0};
+  const MoveDecision push = decide_object_motion(object, insertion, std::nullopt);
+  EXPECT_EQ(push.motion, ObjectMotion::straight);
+  EXPECT_NEAR(push.distance_m, 0.09, 1e-12);
+  // 3 cm to the side (over half the tolerance) the object turns to face.
+  const MoveDecision turn = decide_object_motion(Pose2{-0.09, 0.03, 0.0}, insertion, std::nullopt);
+  EXPECT_EQ(turn.motion, ObjectMotion::turn_facing);
+}
+
 TEST(MoveDecision, AlignIsModuloPiForASymmetricObjectOnly) {
   MoveTarget target = waypoint_at(0.0, 0.05, true);
   target.pose.yaw_rad = kPi - 3.0 * kDeg;
@@ -129,7 +144,7 @@ TEST(MoveDecision, AWaypointsToleranceTightensTheThresholdsNeverLoosens) {
   far.tolerance_rad = 4.4 * kDeg;
   EXPECT_EQ(decide_object_motion(kObject, far, std::nullopt).motion, ObjectMotion::turn_facing);
 
-  MoveTarget loose = waypoint_at(9.0 * kDeg, 0.1, true);
+  MoveTarget loose = waypoint_at(9.0 * kDeg, 1.0, true);
   loose.tolerance_m = 0.5;
   loose.tolerance_rad = 30.0 * kDeg;
   EXPECT_EQ(decide_object_motion(kObject, loose, std::nullopt).motion, ObjectMotion::turn_facing);

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vkloco/control/action_feed.hpp"
 #include "vkloco/control/fsm.hpp"
 #include "vkloco/control/grasp.hpp"
 #include "vkloco/control/move_decision.hpp"
@@ -49,11 +50,20 @@ struct ActionContext {
   MoveDecision decision;                        // the motion being made
   Pose2 hold_offset;  // the base in the object's floor frame since the grasp
   std::string moving;  // the motion MoveObject is making ("StraightObject", ...), empty when none
+  // How much of the decided motion MoveObject made (m or rad, signed as the decision), set
+  // when it ends, cleared by whoever takes it (an interactive mission continues the rest).
+  std::optional<double> motion_made;
   ActionCounts counts;
+
+  // Interactive programming: the operator's actions (not owned; null for an autonomous
+  // mission) and the one being carried out.
+  ActionFeed* feed = nullptr;
+  std::optional<Action> action;
 };
 
 // Registers "LookAtObject", "Walk", "WalkRelative", "GraspObject", "ReleaseObject",
-// "MoveObjectDecision" and "MoveObject" in `factory`, bound to `context`.
+// "MoveObjectDecision", "MoveObject" and "OperatorAction" in `factory`, bound to `context`.
+// A Walk without a "goal" in its configuration walks to the current operator action's.
 void register_actions(StateFactory& factory, ActionContext& context);
 
 // The autonomous mission's FSM (paper VI-C2): look, then for each waypoint decide the
@@ -62,5 +72,13 @@ void register_actions(StateFactory& factory, ActionContext& context);
 // anew; a missed grasp walks to the stance again; an object that stops following the arms
 // (blocked) is released and the motion decided anew.
 nlohmann::json waypoint_mission_fsm();
+
+// The interactive mission's FSM (paper III-B, VI-C1): look, then carry out the operator's
+// actions one after the other (OperatorAction hands them out from ActionContext::feed)
+// until there are none left (output "Done"). A motion longer than one grasp's push or turn
+// is continued after a re-grasp; one stopped by a loss is released, looked at again and
+// continued the same way; one blocked (the object stopped following) is released and
+// given up.
+nlohmann::json interactive_mission_fsm();
 
 }  // namespace vkloco::control

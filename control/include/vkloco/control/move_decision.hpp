@@ -17,6 +17,11 @@
 //   (0.04 m) beyond that: the same hysteresis as for facing. Below the distance threshold
 //   the object-to-waypoint vector is estimation noise (paper VI-C2, Fig. 13), so there
 //   only the alignment counts.
+// - Lateral. Beyond the distance threshold but with the waypoint's lateral offset within
+//   half of it, the push to the waypoint's foot on the rolling line ends within reach
+//   whatever the facing angle: push straight (at 9 cm a 2 cm offset is a 13 deg facing
+//   angle, and a turn there, inside a machine's slot, only adds an align error). Half: the
+//   push is then long enough to matter and may end a little long or short.
 // - Aligning. The align turn ends at 7.5 deg (the next motion differs: Reached) and, once
 //   aligned, the object stays so until it is 2.5 deg (the pairs' gap) further off.
 // A waypoint's own tolerance (industry defined: the insertion's 5 cm / 4.4 deg) replaces
