@@ -16,7 +16,8 @@
 namespace vkloco::control {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kPi = std::numbers::pi;
+constexpr double kDegToRad = kPi / 180.0;
 
 bool estimates_good(const Estimates& e) {
   return e.localization == Quality::good && e.object_quality == Quality::good;
@@ -344,12 +345,16 @@ class MoveObject : public TimedState {
         tolerance_rad_(number(config, "tolerance_deg", 0.3) * kDegToRad),
         settle_s_(number(config, "settle_s", 1.0)),
         follow_tolerance_m_(number(config, "follow_tolerance_m", 0.03)),
-        stall_s_(number(config, "stall_s", 3.0)) {}
+        stall_s_(number(config, "stall_s", 3.0)),
+        steer_lookahead_m_(number(config, "steer_lookahead_m", 0.5)),
+        steer_gain_per_s_(number(config, "steer_gain_per_s", 1.0)),
+        steer_rate_max_radps_(number(config, "steer_rate_max_degps", 3.0) * kDegToRad) {}
 
   void start(Tick& tick) override {
     TimedState::start(tick);
     const MoveDecision& d = context_.decision;
     straight_ = d.motion == ObjectMotion::straight;
+    line_ = steering_line(tick.estimates.object);
     target_ = straight_ ? std::clamp(d.distance_m, -context_.profile.push_length_m, context_.profile.push_length_m)
                         : std::clamp(d.angle_rad, -context_.profile.turn_per_grasp_rad, context_.profile.turn_per_grasp_rad);
     start_object_ = tick.estimates.object;
@@ -408,7 +413,7 @@ class MoveObject : public TimedState {
     } else if (straight_) {
       command.object_speed_mps =
           direction * std::min(context_.profile.object_speed_mps, std::sqrt(2.0 * braking_mps2_ * std::abs(remaining)));
-      command.object_yaw_rate_radps = 0.0;
+      command.object_yaw_rate_radps = steering_radps(object, direction);
     } else {
       command.object_speed_mps = 0.0;
       command.object_yaw_rate_radps =
@@ -425,6 +430,32 @@ class MoveObject : public TimedState {
   }
 
  private:
+  // The line a straight push keeps the object on: a waypoint whose heading it must take
+  // (a machine's slot) and that it nearly has, its own line; otherwise the line through the
+  // waypoint (an operator's push: the start) along the heading at the start.
+  Pose2 steering_line(const Pose2& object) const {
+    if (context_.waypoint >= context_.waypoints.size()) return object;
+    const MoveTarget& target = context_.waypoints[context_.waypoint].target;
+    const MoveErrors errors = move_errors(object, target, context_.thresholds.align_modulo_pi);
+    if (target.align_required && std::abs(errors.align_rad) <= context_.thresholds.same_angle_rad) {
+      return {target.pose.x_m, target.pose.y_m, wrap_angle(object.yaw_rad + errors.align_rad)};
+    }
+    return {target.pose.x_m, target.pose.y_m, object.yaw_rad};
+  }
+
+  // A push drifts off its line (the floor, a worn rim, the arms' yaw spring): the arms steer
+  // it back as a wheel is steered (Stanley's law), towards the line at a slope that fades
+  // over steer_lookahead_m, the turn rate limited. In the direction of motion, so a
+  // backward push steers the other way round.
+  double steering_radps(const Pose2& object, double direction) const {
+    const double line_yaw_rad = direction > 0.0 ? line_.yaw_rad : wrap_angle(line_.yaw_rad + kPi);
+    const double motion_yaw_rad = direction > 0.0 ? object.yaw_rad : wrap_angle(object.yaw_rad + kPi);
+    const Pose2 object_l = relative(Pose2{line_.x_m, line_.y_m, line_yaw_rad}, object);
+    const double wanted_rad = line_yaw_rad - std::atan(object_l.y_m / steer_lookahead_m_);
+    const double rate = steer_gain_per_s_ * wrap_angle(wanted_rad - motion_yaw_rad);
+    return std::clamp(rate, -steer_rate_max_radps_, steer_rate_max_radps_);
+  }
+
   // Slows the steps that carry the base (a foot that moves, not one closing where it
   // stands) to share `motion_s` between them.
   void pace(std::vector<Footstep>& steps, const Pose2& base, double motion_s) const {
@@ -480,6 +511,10 @@ class MoveObject : public TimedState {
   double settle_s_;
   double follow_tolerance_m_;
   double stall_s_;
+  double steer_lookahead_m_;
+  double steer_gain_per_s_;
+  double steer_rate_max_radps_;
+  Pose2 line_;
   double stall_progress_ = 0.0;
   double stall_since_s_ = 0.0;
   bool straight_ = true;

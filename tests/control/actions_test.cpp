@@ -202,6 +202,23 @@ TEST(Actions, NoActionStartsOnALostEstimate) {
   EXPECT_FALSE(run.command.close_hands);
 }
 
+TEST(Actions, AStraightPushIsSteeredOntoTheLineOfAWaypointWhoseHeadingItMustTake) {
+  // 3 cm beside the insertion's line, parallel to it: facing 1.4 deg, so it is pushed
+  // straight, and steering brings it onto the line as it rolls.
+  for (const double direction : {1.0, -1.0}) {
+    MissionRun run;
+    const double heading = direction > 0.0 ? 0.0 : std::numbers::pi;
+    setup(run, {0.0, 0.03, heading}, {-1.0 * direction, 0.03, heading},
+          {{"inserted", {.pose = {1.2, 0.0, 0.0}, .tolerance_m = 0.05, .tolerance_rad = 4.4 * kDegToRad,
+                         .align_required = true}}});
+    Fsm fsm(waypoint_mission_fsm(), run.factory, "mission");
+    EXPECT_EQ(drive(run, fsm, 300.0, [](double) { return false; }), "Done");
+    EXPECT_LT(std::abs(run.world.object.y_m), 0.01) << "direction " << direction;
+    EXPECT_LT(std::abs(wrap_angle(run.world.object.yaw_rad - heading)), 1.5 * kDegToRad) << "direction " << direction;
+    EXPECT_EQ(run.context.counts.started["TurnObjectFacing"], 0);
+  }
+}
+
 TEST(Actions, AnOperatorsActionsAreCarriedOutAndALongPushIsContinuedAfterARegrasp) {
   MissionRun run;
   setup(run, {0.0, 0.0, 0.0}, {-1.2, 0.5, 0.0}, {});
