@@ -358,7 +358,6 @@ class MoveObject : public TimedState {
     target_ = straight_ ? std::clamp(d.distance_m, -context_.profile.push_length_m, context_.profile.push_length_m)
                         : std::clamp(d.angle_rad, -context_.profile.turn_per_grasp_rad, context_.profile.turn_per_grasp_rad);
     start_object_ = tick.estimates.object;
-    progress_ = 0.0;
     settling_since_s_.reset();
     planned_ = false;
     stall_progress_ = 0.0;
@@ -426,7 +425,6 @@ class MoveObject : public TimedState {
   void teardown(Tick& tick) override {
     hold_still(tick.command);
     context_.moving.clear();
-    context_.motion_made = progress_;
   }
 
  private:
@@ -535,10 +533,11 @@ MoveDecision decision_for(const Action& motion) {
 
 // Hands out the operator's next action (ActionContext::feed) as its output: "Walk",
 // "WalkRelative", "GraspObject", "ReleaseObject", "StraightObject", "TurnObject", or "Done"
-// when there is none left. A motion that MoveObject made only part of (one grasp's push or
-// turn is shorter, or a loss stopped it) is continued first: released if still held, the
-// stance walked to, grasped again, the rest made; unless "give_up_rest" is set (after a
-// blocked motion). A rest within 2 cm / 1 deg, or past the target, is not continued.
+// when there is none left. An operator's motion that the object made only part of (one
+// grasp's push or turn is shorter, or a loss stopped it), measured on the estimates from
+// where it began, is continued first: released if still held, the stance walked to, grasped
+// again, the rest made; unless "give_up_rest" is set (after a blocked motion). A rest
+// within 2 cm / 1 deg, or past the target (the object coasted), is not continued.
 class OperatorAction : public State {
  public:
   OperatorAction(const std::string& name, const nlohmann::json& config, ActionContext& context)
@@ -548,7 +547,13 @@ class OperatorAction : public State {
     if (context_.feed == nullptr) {
       throw Error("OperatorAction state " + name() + ": the mission has no operator actions (it is not interactive)");
     }
-    continue_motion(tick.feedback);
+    if (context_.operator_motion && !context_.operator_motion->continuing) {
+      if (!estimates_good(tick.estimates)) {
+        set_output("Lost");
+        return true;
+      }
+      continue_motion(tick);
+    }
     context_.action = context_.feed->next();
     if (!context_.action) {
       set_output("Done");
@@ -568,6 +573,11 @@ class OperatorAction : public State {
       case ActionKind::release_object: set_output("ReleaseObject"); break;
       case ActionKind::straight_object:
       case ActionKind::turn_object:
+        if (context_.operator_motion && context_.operator_motion->continuing) {
+          context_.operator_motion->continuing = false;
+        } else {
+          context_.operator_motion = ActionContext::OperatorMotion{.action = action, .origin = tick.estimates.object};
+        }
         context_.decision = decision_for(action);
         set_output(std::string(to_string(action.kind)));
         break;
@@ -576,23 +586,29 @@ class OperatorAction : public State {
   }
 
  private:
-  void continue_motion(const RobotFeedback& feedback) {
-    if (!context_.motion_made) return;
-    const double made = *context_.motion_made;
-    context_.motion_made.reset();
-    const MoveDecision& decision = context_.decision;
-    const bool straight = decision.motion == ObjectMotion::straight;
-    const double planned = straight ? decision.distance_m : decision.angle_rad;
+  void continue_motion(const Tick& tick) {
+    const ActionContext::OperatorMotion& motion = *context_.operator_motion;
+    const Pose2& origin = motion.origin;
+    const Pose2& object = tick.estimates.object;
+    const bool straight = motion.action.kind == ActionKind::straight_object;
+    const double planned = straight ? motion.action.distance_m : motion.action.angle_rad;
+    const double made = straight ? (object.position() - origin.position())
+                                       .dot(Eigen::Vector2d(std::cos(origin.yaw_rad), std::sin(origin.yaw_rad)))
+                                 : wrap_angle(object.yaw_rad - origin.yaw_rad);
     const double rest = planned - made;
     const bool worth_it = rest * planned > 0.0 && std::abs(rest) > (straight ? 0.02 : 1.0 * kDegToRad);
-    if (give_up_rest_ || !worth_it) return;
+    if (give_up_rest_ || !worth_it) {
+      context_.operator_motion.reset();
+      return;
+    }
     std::vector<Action> first;
-    if (holding(feedback)) first.push_back({.kind = ActionKind::release_object});
+    if (holding(tick.feedback)) first.push_back({.kind = ActionKind::release_object});
     first.push_back({.kind = ActionKind::walk_relative});
     first.push_back({.kind = ActionKind::grasp_object});
     first.push_back(straight ? Action{.kind = ActionKind::straight_object, .distance_m = rest}
                              : Action{.kind = ActionKind::turn_object, .angle_rad = rest});
     context_.feed->put_first(first);
+    context_.operator_motion->continuing = true;
   }
 
   ActionContext& context_;
@@ -671,6 +687,8 @@ nlohmann::json interactive_mission_fsm() {
     },
     "transitions": [
       ["Look", "Ready", "Next"],
+      ["Next", "Lost", "Look"],
+      ["NextAfterBlock", "Lost", "Look"],
       ["Next", "Walk", "Walk"],
       ["Next", "WalkRelative", "Approach"],
       ["Next", "GraspObject", "Grasp"],

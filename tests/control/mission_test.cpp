@@ -54,8 +54,11 @@ TEST(Mission, EveryMissionInTheAssetsLoadsWithItsModelsAndProfile) {
     EXPECT_TRUE(std::filesystem::is_regular_file(kAssets / "models" / mission.machine.model)) << mission.name;
     EXPECT_TRUE(std::filesystem::is_regular_file(kAssets / "models" / mission.object.model)) << mission.name;
     EXPECT_NO_THROW(find_robot_profile(mission.profile, kAssets / "profiles")) << mission.name;
+    if (mission.action_source == ActionSource::command_file) {
+      EXPECT_TRUE(std::filesystem::is_regular_file(mission.command_file)) << mission.name;
+    }
   }
-  EXPECT_EQ(count, 3);
+  EXPECT_EQ(count, 4);
 }
 
 TEST(Mission, BobbinIsTheDrawnBenchmarkThroughAllTheMapsWaypoints) {

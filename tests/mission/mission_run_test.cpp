@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -106,6 +107,39 @@ TEST(MissionRun, AnEstimateLostMidPushStopsTheArmsAndTheRobotRecovers) {
   EXPECT_GE(lost_ticks, 29);
   EXPECT_GT(speed_before_mps, 0.0) << "the loss must come while the object is pushed";
   EXPECT_TRUE(result.inserted) << result.failure.value_or("");
+}
+
+TEST(MissionRun, AnOperatorsCommandFileIsCarriedOutActionByAction) {
+  const MissionSetup setup = oracle_setup("bobbin-operator.json");
+  control::TickLog log;
+  const MissionResult result = run_mission(nullptr, setup, log);
+  EXPECT_FALSE(result.judged_on_insertion);
+  EXPECT_TRUE(result.completed) << result.failure.value_or("");
+  EXPECT_TRUE(result.succeeded());
+  EXPECT_FALSE(result.failure) << *result.failure;
+  // 1 m forward in two pushes (0.638 m a grasp), then 30 deg: the physics makes them
+  // inexact, the robot completes a push that fell short.
+  EXPECT_NEAR(result.object_moved.x_m, 1.0, 0.1);
+  EXPECT_NEAR(result.object_moved.yaw_rad * 180.0 / std::numbers::pi, 30.0, 5.0);
+  EXPECT_GE(result.actions.at("StraightObject"), 2);
+  EXPECT_GE(result.regrasps, 2);
+  EXPECT_TRUE(result.collisions.empty()) << result.collisions.front();
+  const nlohmann::json summary = summary_json(result, setup);
+  EXPECT_TRUE(summary.at("inserted").is_null());
+  EXPECT_TRUE(summary.at("lateral_error_m").is_null());
+  EXPECT_EQ(summary.at("completed"), true);
+}
+
+TEST(MissionRun, AMissingCommandFileIsAClearError) {
+  MissionSetup setup = oracle_setup("bobbin-operator.json");
+  setup.mission.command_file = "/nonexistent/commands.txt";
+  control::TickLog log;
+  try {
+    run_mission(nullptr, setup, log);
+    FAIL() << "ran without its command file";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("/nonexistent/commands.txt"), std::string::npos) << error.what();
+  }
 }
 
 TEST(MissionRun, RefusesTheRealPerceptionWithoutAMap) {

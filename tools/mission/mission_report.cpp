@@ -1,6 +1,7 @@
 #include "vkloco/mission/mission_report.hpp"
 
 #include <cstdio>
+#include <numbers>
 
 #include "vkloco/files/files.hpp"
 #include "vkloco/mesh/load_model.hpp"
@@ -72,11 +73,17 @@ std::string fixed_text(double value, int decimals) {
 }  // namespace
 
 nlohmann::json summary_json(const MissionResult& r, const MissionSetup& setup) {
-  return {{"inserted", r.inserted},
+  // Errors against the slot only where there is one to judge.
+  const auto insertion = [&](double value) { return r.judged_on_insertion ? nlohmann::json(value) : nlohmann::json(nullptr); };
+  return {{"inserted", r.judged_on_insertion ? nlohmann::json(r.inserted) : nlohmann::json(nullptr)},
+          {"completed", r.completed},
+          {"programming", r.judged_on_insertion ? "autonomous" : "interactive"},
           {"failure", r.failure ? nlohmann::json(*r.failure) : nlohmann::json(nullptr)},
-          {"lateral_error_m", r.lateral_error_m},
-          {"angle_error_deg", r.angle_error_deg},
-          {"depth_error_m", r.depth_error_m},
+          {"lateral_error_m", insertion(r.lateral_error_m)},
+          {"angle_error_deg", insertion(r.angle_error_deg)},
+          {"depth_error_m", insertion(r.depth_error_m)},
+          {"object_moved", {{"x_m", r.object_moved.x_m}, {"y_m", r.object_moved.y_m},
+                            {"yaw_deg", r.object_moved.yaw_rad * 180.0 / std::numbers::pi}}},
           {"mission_time_s", r.mission_time_s},
           {"regrasps", r.regrasps},
           {"collisions", r.collisions.size()},
@@ -125,15 +132,25 @@ void write_mission_report(const std::filesystem::path& folder, const MissionResu
   page.images.push_back({.caption = "Top view of the map: the robot's base (line), the object's path (true), the "
                                     "machine and the waypoints with their tolerances",
                          .image = top});
-  page.summary = {{"inserted", r.inserted ? "yes" : "no"},
-                  {"failure", r.failure.value_or("none")},
-                  {"lateral error", fixed_text(r.lateral_error_m * 100.0, 1) + " cm (tolerance +-5 cm)"},
-                  {"angle error", fixed_text(r.angle_error_deg, 2) + " deg (tolerance +-4.4 deg)"},
+  if (r.judged_on_insertion) {
+    page.summary = {{"inserted", r.inserted ? "yes" : "no"},
+                    {"failure", r.failure.value_or("none")},
+                    {"lateral error", fixed_text(r.lateral_error_m * 100.0, 1) + " cm (tolerance +-5 cm)"},
+                    {"angle error", fixed_text(r.angle_error_deg, 2) + " deg (tolerance +-4.4 deg)"}};
+  } else {
+    page.summary = {{"all actions carried out", r.completed ? "yes" : "no"}, {"failure", r.failure.value_or("none")}};
+  }
+  page.summary.push_back({"the object moved", fixed_text(r.object_moved.x_m, 3) + " m forward, " +
+                                                  fixed_text(r.object_moved.y_m, 3) + " m left, turned " +
+                                                  fixed_text(r.object_moved.yaw_rad * 180.0 / std::numbers::pi, 1) +
+                                                  " deg"});
+  const std::vector<std::pair<std::string, std::string>> rest{
                   {"mission time", fixed_text(r.mission_time_s, 1) + " s simulated, " +
                                        fixed_text(r.wall_time_s, 1) + " s wall"},
                   {"re-grasps", std::to_string(r.regrasps)},
                   {"collisions", std::to_string(r.collisions.size())},
                   {"stops on a lost estimate", std::to_string(r.stops_on_lost)}};
+  page.summary.insert(page.summary.end(), rest.begin(), rest.end());
   for (const auto& [name, count] : r.actions) page.summary.push_back({name, std::to_string(count)});
   page.files = {"summary.json", "ticks.csv", "distance.svg", "facing.svg", "align.svg", "top_view.png"};
   files::write_file_atomically(folder / "index.html", report_html(page));

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <iostream>
 #include <limits>
 #include <cmath>
 #include <memory>
 #include <numbers>
 #include <sstream>
 
+#include "vkloco/control/action_feed.hpp"
 #include "vkloco/control/fsm.hpp"
 #include "vkloco/control/head_camera.hpp"
 #include "vkloco/control/move_decision.hpp"
@@ -106,6 +109,26 @@ MapTargets map_targets(const MissionSetup& setup, const Eigen::Isometry3d& lab_T
     }
   }
   return targets;
+}
+
+// An interactive mission's actions, from its file's list, its command file (opened into
+// `file`, which must outlive the feed) or the standard input; null for an autonomous one.
+std::unique_ptr<control::ActionFeed> action_feed(const control::Mission& mission, const Eigen::Isometry3d& map_T_machine,
+                                                 std::ifstream& file) {
+  if (mission.programming != control::Programming::interactive) return nullptr;
+  const control::Pose2 map_machine = control::floor_pose(map_T_machine);
+  switch (mission.action_source) {
+    case control::ActionSource::mission: return std::make_unique<control::ActionFeed>(mission.actions, map_machine);
+    case control::ActionSource::command_file:
+      file.open(mission.command_file);
+      if (!file) {
+        throw Error("mission " + mission.name + ": cannot read its command file " + mission.command_file.string());
+      }
+      return std::make_unique<control::ActionFeed>(file, mission.command_file.string(), map_machine);
+    case control::ActionSource::standard_input:
+      return std::make_unique<control::ActionFeed>(std::cin, "stdin", map_machine);
+  }
+  return nullptr;
 }
 
 sim::WorldSpec world_spec(const MissionSetup& setup, const control::MissionStart& start_machine,
@@ -278,9 +301,6 @@ std::string collision_text(const sim::Collision& c) {
 
 MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup, control::TickLog& log) {
   const control::Mission& mission = setup.mission;
-  if (mission.programming != control::Programming::autonomous) {
-    throw Error("mission " + mission.name + ": only autonomous missions run in the simulated world so far");
-  }
   if (setup.perception == PerceptionMode::real && (context == nullptr || !setup.map)) {
     throw Error("mission " + mission.name + ": the real perception needs a GPU device and an enriched map");
   }
@@ -298,9 +318,14 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
                     .width_m = mission.object.width_m,
                     .spoke_count = mission.object.spoke_count};
   actions.waypoints = targets.waypoints;
+  std::ifstream command_file;
+  const std::unique_ptr<control::ActionFeed> feed = action_feed(mission, targets.map_T_machine, command_file);
+  actions.feed = feed.get();
   control::StateFactory factory;
   control::register_actions(factory, actions);
-  control::Fsm fsm(mission.fsm.is_null() ? control::waypoint_mission_fsm() : mission.fsm, factory, mission.name + ": fsm");
+  const bool interactive = mission.programming == control::Programming::interactive;
+  const nlohmann::json default_fsm = interactive ? control::interactive_mission_fsm() : control::waypoint_mission_fsm();
+  control::Fsm fsm(mission.fsm.is_null() ? default_fsm : mission.fsm, factory, mission.name + ": fsm");
   fsm.add_state_column(log);
   add_columns(log);
 
@@ -317,6 +342,7 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
                                                 OracleNoise{.seed = setup.seed});
   }
 
+  const control::Pose2 object_at_start = world.truth().object;
   MissionResult result;
   result.waypoints = targets.waypoints;
   result.map_T_machine = targets.map_T_machine;
@@ -408,14 +434,17 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
                       std::abs(result.angle_error_deg) <= kAngleToleranceDeg &&
                       std::abs(insertion.depth_m) <= kDepthToleranceM;
   result.inserted = within;
+  result.judged_on_insertion = !interactive;
+  result.completed = fsm.finished() && fsm.output() == "Done";
+  result.object_moved = control::relative(object_at_start, truth.object);
   if (!fsm.finished()) {
     result.failure = "the time limit of " + std::to_string(int(mission.time_limit_s)) + " s was reached in " +
                      fsm.current_state();
   } else if (fsm.output() != "Done") {
     result.failure = "the controller stopped: " + fsm.output() + " in " + fsm.current_state();
-  } else if (!insertion.in_slot) {
+  } else if (!interactive && !insertion.in_slot) {
     result.failure = "the object is not in the slot";
-  } else if (!within) {
+  } else if (!interactive && !within) {
     std::ostringstream why;
     why.precision(3);
     why << "outside the tolerance: lateral " << insertion.lateral_m << " m, angle " << result.angle_error_deg

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -78,12 +79,17 @@ std::optional<mission::InjectedLoss> injected_loss(const std::vector<double>& va
 }
 
 void print_summary(const mission::MissionResult& r, const std::string& out) {
-  std::printf("mission: %s after %.1f s simulated (%.1f s wall, real-time factor %.2f)\n",
-              r.inserted ? "INSERTED" : "NOT INSERTED", r.mission_time_s, r.wall_time_s,
-              r.wall_time_s > 0.0 ? r.mission_time_s / r.wall_time_s : 0.0);
+  const char* verdict = r.judged_on_insertion ? (r.inserted ? "INSERTED" : "NOT INSERTED")
+                                              : (r.completed ? "COMPLETED" : "NOT COMPLETED");
+  std::printf("mission: %s after %.1f s simulated (%.1f s wall, real-time factor %.2f)\n", verdict,
+              r.mission_time_s, r.wall_time_s, r.wall_time_s > 0.0 ? r.mission_time_s / r.wall_time_s : 0.0);
   if (r.failure) std::printf("  failure: %s\n", r.failure->c_str());
-  std::printf("  insertion error: lateral %+.1f cm (+-5), angle %+.2f deg (+-4.4), depth %+.1f cm\n",
-              r.lateral_error_m * 100.0, r.angle_error_deg, r.depth_error_m * 100.0);
+  if (r.judged_on_insertion) {
+    std::printf("  insertion error: lateral %+.1f cm (+-5), angle %+.2f deg (+-4.4), depth %+.1f cm\n",
+                r.lateral_error_m * 100.0, r.angle_error_deg, r.depth_error_m * 100.0);
+  }
+  std::printf("  the object moved %+.3f m forward, %+.3f m left and turned %+.1f deg (its start's frame)\n",
+              r.object_moved.x_m, r.object_moved.y_m, r.object_moved.yaw_rad * 180.0 / std::numbers::pi);
   std::printf("  re-grasps %d, stops on a lost estimate %d, collisions %zu\n", r.regrasps, r.stops_on_lost,
               r.collisions.size());
   for (const std::string& c : r.collisions) std::printf("    collision at %s\n", c.c_str());
@@ -196,7 +202,7 @@ int run_mission_command(const MissionOptions& o, const GlobalOptions& global) {
   } else {
     print_summary(result, out);
   }
-  return result.inserted ? 0 : 4;
+  return result.succeeded() ? 0 : 4;
 }
 
 }  // namespace
@@ -210,8 +216,10 @@ void add_mission_command(CLI::App& app, const GlobalOptions& global, Run& run) {
       "object, masks it out of the frame and the SLAM localizes the robot in the enriched map (--map); the FSM of\n"
       "task templates (Walk, WalkRelative, GraspObject, MoveObject, ReleaseObject) decides every action from\n"
       "those estimates. --perception oracle replaces perception by the ground truth plus noise (fast tests).\n"
-      "Writes DIR/summary.json, ticks.csv, the plots and index.html. Exit 0: inserted; 4: not inserted; 1: a\n"
-      "user error.");
+      "An interactive mission (programming.mode \"interactive\") carries out its operator's actions instead,\n"
+      "from its file, its command file or, with \"command_file\": \"-\", the standard input a line at a time.\n"
+      "Writes DIR/summary.json, ticks.csv, the plots and index.html. Exit 0: inserted (an interactive mission:\n"
+      "all its actions carried out); 4: not; 1: a user error.");
   cmd->add_option("file", o->file, "the mission (JSON, assets/missions/)")->capture_default_str();
   cmd->add_option("--profile", o->profile, "robot profile: hrp2kai, hrp5p or a JSON file (default: the mission's)");
   cmd->add_option("--seed", o->seed, "the start's draw, the floor's friction and the sensor's noise")

@@ -50,15 +50,21 @@ struct ActionContext {
   MoveDecision decision;                        // the motion being made
   Pose2 hold_offset;  // the base in the object's floor frame since the grasp
   std::string moving;  // the motion MoveObject is making ("StraightObject", ...), empty when none
-  // How much of the decided motion MoveObject made (m or rad, signed as the decision), set
-  // when it ends, cleared by whoever takes it (an interactive mission continues the rest).
-  std::optional<double> motion_made;
   ActionCounts counts;
 
   // Interactive programming: the operator's actions (not owned; null for an autonomous
   // mission) and the one being carried out.
   ActionFeed* feed = nullptr;
   std::optional<Action> action;
+  // The operator's motion (StraightObject / TurnObject) under way, as the operator gave it,
+  // and the object's pose when it began: what is left of it is measured from there, so
+  // the object's coasting after a push counts. `continuing`: its rest is queued.
+  struct OperatorMotion {
+    Action action;
+    Pose2 origin;
+    bool continuing = false;
+  };
+  std::optional<OperatorMotion> operator_motion;
 };
 
 // Registers "LookAtObject", "Walk", "WalkRelative", "GraspObject", "ReleaseObject",

@@ -67,8 +67,13 @@ struct TickSample {
 };
 
 struct MissionResult {
+  // An autonomous mission takes the object through the machine's waypoints into its slot
+  // and is judged on the insertion (inserted: in the slot, within the tolerances); an
+  // interactive one on its operator's actions all carried out (completed).
+  bool judged_on_insertion = true;
   bool inserted = false;
-  std::optional<std::string> failure;  // why not inserted
+  bool completed = false;              // the FSM ended with "Done"
+  std::optional<std::string> failure;  // why not inserted (or not completed)
   std::string fsm_output;              // the FSM's last output ("Done", "Timeout", ...)
   double lateral_error_m = 0.0;        // against the slot's centre line, truth
   double angle_error_deg = 0.0;
@@ -82,6 +87,9 @@ struct MissionResult {
   std::vector<std::string> collisions;  // "time: what with what"
   std::map<std::string, int> actions;   // started, by the paper's names
   int frames = 0;
+  // The object's motion over the mission, truth: its final floor pose in its start's frame.
+  control::Pose2 object_moved;
+  bool succeeded() const { return judged_on_insertion ? inserted : completed; }
   // The paths for the report, in the map: the robot's base and the object, true and
   // estimated, one sample per tick.
   std::vector<Eigen::Vector3d> base_path_map, object_path_map, estimated_object_path_map;
