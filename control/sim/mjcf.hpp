@@ -19,10 +19,19 @@ struct BobbinBuild {
 
 inline constexpr const char* kFloorGeom = "floor";
 inline constexpr const char* kBobbinBody = "bobbin";
+inline constexpr const char* kWheelbarrowBody = "wheelbarrow";
+inline constexpr const char* kWheelbarrowAxle = "wheelbarrow/axle";  // the wheel's hinge
+
+// The bobbin as a free body with its rims, hubs and axle as cylinders and a full bobbin's
+// inertia.
+std::string bobbin_mjcf(const BobbinSpec& spec, const BobbinBuild& build);
+// The wheelbarrow as a free body at lab_T_wheelbarrow (WheelbarrowSpec's shapes, the frame's
+// mass at one density over them), its wheel a child body on a hinge about y.
+std::string wheelbarrow_mjcf(const WheelbarrowSpec& spec, const Eigen::Isometry3d& lab_T_wheelbarrow);
 
 // The MJCF: options, the floor plane, every static box as a geom named box.name(), and the
-// bobbin as a free body with its rims, hubs and axle as cylinders and a full bobbin's inertia.
-std::string world_mjcf(const WorldSpec& spec, const FrictionSpec& friction, const BobbinBuild& bobbin,
-                       const std::vector<StaticBox>& boxes);
+// object's body (bobbin_mjcf or wheelbarrow_mjcf).
+std::string world_mjcf(const WorldSpec& spec, const FrictionSpec& friction, const std::vector<StaticBox>& boxes,
+                       const std::string& object_body);
 
 }  // namespace vkloco::sim

@@ -36,10 +36,7 @@ void require(bool ok, const std::string& field, const std::string& expected, dou
   throw Error(message.str());
 }
 
-void validate(const WorldSpec& spec) {
-  const control::RobotProfile& p = spec.profile;
-  require(spec.time_step_s > 0.0 && spec.time_step_s <= 0.01, "time_step_s", "in (0, 0.01] s", spec.time_step_s);
-  require(spec.collision_gap_s >= 0.0, "collision_gap_s", ">= 0", spec.collision_gap_s);
+void validate_bobbin(const WorldSpec& spec) {
   const BobbinSpec& b = spec.bobbin;
   require(b.mass_kg > 0.0, "bobbin.mass_kg", "> 0", b.mass_kg);
   require(b.rim_radius_m > 0.0, "bobbin.rim_radius_m", "> 0", b.rim_radius_m);
@@ -54,6 +51,50 @@ void validate(const WorldSpec& spec) {
           "in (0, rim_radius_m)", b.axle_radius_m);
   require(!spec.worn_bobbin || (b.worn_radius_loss_m > 0.0 && b.worn_radius_loss_m < 0.1 * b.rim_radius_m),
           "bobbin.worn_radius_loss_m", "in (0, rim_radius_m / 10) for a worn bobbin", b.worn_radius_loss_m);
+}
+
+void validate_wheelbarrow(const WorldSpec& spec) {
+  if (spec.worn_bobbin) throw Error("sim::WorldSpec: worn_bobbin must be false for a wheelbarrow, got true");
+  const WheelbarrowSpec& w = spec.wheelbarrow;
+  require(w.mass_kg > 0.0, "wheelbarrow.mass_kg", "> 0", w.mass_kg);
+  require(w.wheel_mass_kg > 0.0 && w.wheel_mass_kg < w.mass_kg, "wheelbarrow.wheel_mass_kg", "in (0, mass_kg)",
+          w.wheel_mass_kg);
+  require(w.wheel_radius_m > 0.0, "wheelbarrow.wheel_radius_m", "> 0", w.wheel_radius_m);
+  require(w.wheel_width_m > 0.0, "wheelbarrow.wheel_width_m", "> 0", w.wheel_width_m);
+  require(w.tube_radius_m > 0.0, "wheelbarrow.tube_radius_m", "> 0", w.tube_radius_m);
+  require(w.fork_y_m >= 0.5 * w.wheel_width_m + w.tube_radius_m, "wheelbarrow.fork_y_m",
+          ">= half the wheel's width plus the tube's radius (the tubes clear the wheel)", w.fork_y_m);
+  require(w.tray_wall_thickness_m > 0.0, "wheelbarrow.tray_wall_thickness_m", "> 0", w.tray_wall_thickness_m);
+  require(w.tray_bottom_length_m > 0.0, "wheelbarrow.tray_bottom_length_m", "> 0", w.tray_bottom_length_m);
+  require(w.tray_bottom_width_m > 0.0, "wheelbarrow.tray_bottom_width_m", "> 0", w.tray_bottom_width_m);
+  require(w.tray_rim_length_m > 0.0, "wheelbarrow.tray_rim_length_m", "> 0", w.tray_rim_length_m);
+  require(w.tray_rim_width_m > 0.0, "wheelbarrow.tray_rim_width_m", "> 0", w.tray_rim_width_m);
+  require(w.tray_bottom_z_m > w.tray_wall_thickness_m, "wheelbarrow.tray_bottom_z_m", "> tray_wall_thickness_m",
+          w.tray_bottom_z_m);
+  require(w.tray_rim_z_m > w.tray_bottom_z_m, "wheelbarrow.tray_rim_z_m", "> tray_bottom_z_m", w.tray_rim_z_m);
+  require(w.grip_end_x_m < w.grip_start_x_m, "wheelbarrow.grip_end_x_m", "< grip_start_x_m", w.grip_end_x_m);
+  require(w.grip_z_m > w.tube_radius_m, "wheelbarrow.grip_z_m", "> tube_radius_m", w.grip_z_m);
+  require(w.leg_top_x_m > w.grip_start_x_m && w.leg_top_x_m < w.wheel_x_m, "wheelbarrow.leg_top_x_m",
+          "between grip_start_x_m and wheel_x_m", w.leg_top_x_m);
+  // Behind the wheel and ahead of the grips, or it would not stand on them.
+  require(w.foot_x_m > w.grip_start_x_m && w.foot_x_m < w.wheel_x_m - w.wheel_radius_m, "wheelbarrow.foot_x_m",
+          "between grip_start_x_m and wheel_x_m - wheel_radius_m", w.foot_x_m);
+  require(w.foot_y_m > 0.0, "wheelbarrow.foot_y_m", "> 0", w.foot_y_m);
+  require(w.foot_length_m > 0.0, "wheelbarrow.foot_length_m", "> 0", w.foot_length_m);
+  require(w.foot_width_m > 0.0, "wheelbarrow.foot_width_m", "> 0", w.foot_width_m);
+  require(w.foot_height_m > 0.0, "wheelbarrow.foot_height_m", "> 0", w.foot_height_m);
+  require(w.grip_lift_m >= 0.0, "wheelbarrow.grip_lift_m", ">= 0", w.grip_lift_m);
+}
+
+void validate(const WorldSpec& spec) {
+  const control::RobotProfile& p = spec.profile;
+  require(spec.time_step_s > 0.0 && spec.time_step_s <= 0.01, "time_step_s", "in (0, 0.01] s", spec.time_step_s);
+  require(spec.collision_gap_s >= 0.0, "collision_gap_s", ">= 0", spec.collision_gap_s);
+  if (spec.object == control::ObjectKind::bobbin) {
+    validate_bobbin(spec);
+  } else {
+    validate_wheelbarrow(spec);
+  }
   const FrictionSpec& f = spec.friction;
   require(f.sliding > 0.0, "friction.sliding", "> 0", f.sliding);
   require(f.torsional_m >= 0.0, "friction.torsional_m", ">= 0", f.torsional_m);
@@ -64,6 +105,10 @@ void validate(const WorldSpec& spec) {
           spec.arms.yaw_stiffness_nm_per_rad);
   require(spec.arms.yaw_rate_gain_nm_per_radps >= 0.0, "arms.yaw_rate_gain_nm_per_radps", ">= 0",
           spec.arms.yaw_rate_gain_nm_per_radps);
+  require(spec.arms.lift_stiffness_n_per_m >= 0.0, "arms.lift_stiffness_n_per_m", ">= 0",
+          spec.arms.lift_stiffness_n_per_m);
+  require(spec.arms.lift_damping_n_per_mps >= 0.0, "arms.lift_damping_n_per_mps", ">= 0",
+          spec.arms.lift_damping_n_per_mps);
   require(p.reach_m > 0.0, "profile.reach_m", "> 0", p.reach_m);
   require(p.arm_force_n >= 0.0, "profile.arm_force_n", ">= 0", p.arm_force_n);
   require(p.arm_torque_nm >= 0.0, "profile.arm_torque_nm", ">= 0", p.arm_torque_nm);
@@ -100,13 +145,13 @@ BobbinBuild place_bobbin(const WorldSpec& spec, bool left_rim_worn) {
   // Negative about the heading tips the +y (left) end of the axle down.
   const double tilt_rad = std::atan2(build.left_rim_radius_m - build.right_rim_radius_m, 2.0 * b.rim_centre_y_m);
   const double axle_height_m = 0.5 * (build.left_rim_radius_m + build.right_rim_radius_m) * std::cos(tilt_rad);
-  build.lab_T_bobbin = control::to_isometry(spec.bobbin_start, axle_height_m);
+  build.lab_T_bobbin = control::to_isometry(spec.object_start, axle_height_m);
   build.lab_T_bobbin.rotate(Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitX()));
   build.lab_T_bobbin.rotate(Eigen::AngleAxisd(spec.bobbin_roll_rad, Eigen::Vector3d::UnitY()));
   return build;
 }
 
-// A collision episode between a mover ("robot", "bobbin") and a static object.
+// A collision episode between a mover ("robot", the object) and a static object.
 struct Episode {
   bool active = false;
   double last_contact_s = 0.0;
@@ -125,11 +170,17 @@ struct World::State {
   std::vector<StaticBox> boxes;
   std::unique_ptr<mjModel, ModelDeleter> model;
   std::unique_ptr<mjData, DataDeleter> data;
-  int bobbin_body = -1;
-  int bobbin_qpos = 0;
-  int bobbin_qvel = 0;
-  // MuJoCo geom id -> index into `boxes`, -1 for the floor and the bobbin's own geoms.
+  // "bobbin" or "wheelbarrow": its MuJoCo body and what touched in its collisions.
+  std::string object_name;
+  int object_body = -1;
+  int object_qpos = 0;
+  int object_qvel = 0;
+  // Its centre of mass in its own frame, where MuJoCo applies the arms' wrench.
+  Eigen::Vector3d com_o = Eigen::Vector3d::Zero();
+  int wheel_qpos = -1;  // the wheelbarrow's wheel's hinge angle
+  // MuJoCo geom id -> index into `boxes`, -1 for the floor and the object's own geoms.
   std::vector<int> geom_box;
+  // The unwinder's chock, the bobbin's goal (-1 for a wheelbarrow, for which it is a collider).
   int chock_box = -1;
   // The boxes the robot's footprint is tested against (those below its head): their
   // footprints and the radius of the circle about each footprint's centre that holds it.
@@ -159,21 +210,24 @@ struct World::State {
   Eigen::Vector3d velocity() const;
   Eigen::Vector3d angular_velocity() const;  // in the lab
   double object_yaw() const;
+  bool is_wheelbarrow() const { return spec.object == control::ObjectKind::wheelbarrow; }
+  double object_roll() const;
   Eigen::Vector3d hand(Side side) const;
   bool within_reach(Side side, const Eigen::Vector3d& point_lab) const;
 
   void close_hands(const control::Command& command);
   void release_out_of_reach();
+  double lift_force(const Eigen::Isometry3d& pose, const Eigen::Vector3d& point_o) const;
   void apply_arm_wrench();
   void substep();
   void check_physics() const;
   void record_touches(const std::string& mover, const std::vector<Touch>& touches);
   std::vector<Touch> robot_touches() const;
-  std::vector<Touch> bobbin_touches() const;
+  std::vector<Touch> object_touches() const;
 };
 
 Eigen::Isometry3d World::State::lab_T_object() const {
-  const mjtNum* q = data->qpos + bobbin_qpos;
+  const mjtNum* q = data->qpos + object_qpos;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(q[0], q[1], q[2]);
   pose.linear() = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
@@ -181,15 +235,17 @@ Eigen::Isometry3d World::State::lab_T_object() const {
 }
 
 Eigen::Vector3d World::State::velocity() const {
-  const mjtNum* v = data->qvel + bobbin_qvel;
+  const mjtNum* v = data->qvel + object_qvel;
   return {v[0], v[1], v[2]};
 }
 
 // A free joint's angular velocity is in the body's own frame.
 Eigen::Vector3d World::State::angular_velocity() const {
-  const mjtNum* v = data->qvel + bobbin_qvel;
+  const mjtNum* v = data->qvel + object_qvel;
   return lab_T_object().linear() * Eigen::Vector3d(v[3], v[4], v[5]);
 }
+
+double World::State::object_roll() const { return is_wheelbarrow() ? data->qpos[wheel_qpos] : roll_rad; }
 
 double World::State::object_yaw() const {
   return control::rolling_floor_pose(lab_T_object(), Eigen::Vector3d::UnitY()).yaw_rad;
@@ -231,10 +287,21 @@ void World::State::release_out_of_reach() {
   }
 }
 
+// A hand's vertical spring and damper holding a wheelbarrow's grip up (ArmSpec).
+double World::State::lift_force(const Eigen::Isometry3d& pose, const Eigen::Vector3d& point_o) const {
+  const Eigen::Vector3d lever = pose.linear() * point_o;
+  const double height_m = (pose.translation() + lever).z();
+  const double rise_mps = (velocity() + angular_velocity().cross(lever)).z();
+  const double target_m = point_o.z() + spec.wheelbarrow.grip_lift_m;
+  const double limit_n = 0.5 * spec.profile.arm_force_n;
+  return std::clamp(spec.arms.lift_stiffness_n_per_m * (target_m - height_m) - spec.arms.lift_damping_n_per_mps * rise_mps,
+                    -limit_n, limit_n);
+}
+
 // While both hands hold, each pushes half the force along the object's floor heading at its
-// grasp point, and twists half the torque about the vertical.
+// grasp point (and lifts a wheelbarrow's grip), and twists half the torque about the vertical.
 void World::State::apply_arm_wrench() {
-  mjtNum* wrench = data->xfrc_applied + 6 * bobbin_body;
+  mjtNum* wrench = data->xfrc_applied + 6 * object_body;
   std::fill(wrench, wrench + 6, 0.0);
   if (!holding[0] || !holding[1]) return;
   const Eigen::Isometry3d pose = lab_T_object();
@@ -249,11 +316,16 @@ void World::State::apply_arm_wrench() {
                      spec.arms.yaw_rate_gain_nm_per_radps * (object_yaw_rate_radps - angular_velocity().z()),
                  -p.arm_torque_nm, p.arm_torque_nm);
   Eigen::Vector3d torque = torque_nm * Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d force = force_n * heading;
   for (const Eigen::Vector3d& point_o : grasp_o) {
-    const Eigen::Vector3d hand_force = 0.5 * force_n * heading;
-    torque += (pose.linear() * point_o).cross(hand_force);
+    Eigen::Vector3d hand_force = 0.5 * force_n * heading;
+    if (is_wheelbarrow()) {
+      const double lift_n = lift_force(pose, point_o);
+      hand_force.z() += lift_n;
+      force.z() += lift_n;
+    }
+    torque += (pose.linear() * (point_o - com_o)).cross(hand_force);
   }
-  const Eigen::Vector3d force = force_n * heading;
   std::copy(force.data(), force.data() + 3, wrench);
   std::copy(torque.data(), torque.data() + 3, wrench + 3);
 }
@@ -283,17 +355,17 @@ std::vector<Touch> World::State::robot_touches() const {
   return touches;
 }
 
-// The bobbin's contacts with anything static but the floor (the slot's floor included) and
-// the chock, which it is meant to reach.
-std::vector<Touch> World::State::bobbin_touches() const {
+// The object's contacts with anything static but the floor (the slot's floor included) and
+// the chock, which the bobbin is meant to reach. The wheelbarrow's wheel is a body of its own.
+std::vector<Touch> World::State::object_touches() const {
   std::vector<Touch> touches;
   for (int c = 0; c < data->ncon; ++c) {
     const mjContact& contact = data->contact[c];
     if (contact.dist > 0.0) continue;
     for (const auto& [mine, other] : {std::pair{contact.geom1, contact.geom2}, std::pair{contact.geom2, contact.geom1}}) {
-      if (model->geom_bodyid[mine] != bobbin_body) continue;
+      if (model->body_rootid[model->geom_bodyid[mine]] != object_body) continue;
       const int box = geom_box[other];
-      if (box >= 0 && box != chock_box) touches.push_back({"bobbin", boxes[box].name()});
+      if (box >= 0 && box != chock_box) touches.push_back({object_name, boxes[box].name()});
     }
   }
   return touches;
@@ -345,13 +417,13 @@ void World::State::substep() {
   const double yaw_before_rad = object_yaw();
   mj_step(model.get(), data.get());
   check_physics();
-  roll_rad += data->qvel[bobbin_qvel + 4] * dt_s;
+  if (!is_wheelbarrow()) roll_rad += data->qvel[object_qvel + 4] * dt_s;
   if (holding[0] && holding[1]) {
     yaw_target_rad = control::wrap_angle(yaw_target_rad + object_yaw_rate_radps * dt_s);
     walker.slip(spec.profile.support_slip_per_turn * control::wrap_angle(object_yaw() - yaw_before_rad));
   }
   record_touches("robot", robot_touches());
-  record_touches("bobbin", bobbin_touches());
+  record_touches(object_name, object_touches());
 }
 
 World::World(std::unique_ptr<State> state) : state_(std::move(state)) {}
@@ -389,19 +461,26 @@ World World::create(const WorldSpec& spec) {
   const std::vector<StaticBox> lab = lab_boxes();
   state->boxes.insert(state->boxes.end(), lab.begin(), lab.end());
 
-  const BobbinBuild bobbin = place_bobbin(spec, drawn.left_rim_worn);
-  state->model = load_model(world_mjcf(spec, drawn.friction, bobbin, state->boxes));
+  const bool wheelbarrow = spec.object == control::ObjectKind::wheelbarrow;
+  const std::string object_body = wheelbarrow
+                                      ? wheelbarrow_mjcf(spec.wheelbarrow, control::to_isometry(spec.object_start))
+                                      : bobbin_mjcf(spec.bobbin, place_bobbin(spec, drawn.left_rim_worn));
+  state->model = load_model(world_mjcf(spec, drawn.friction, state->boxes, object_body));
   mjModel* m = state->model.get();
   state->data.reset(mj_makeData(m));
-  state->bobbin_body = mj_name2id(m, mjOBJ_BODY, kBobbinBody);
-  const int joint = m->body_jntadr[state->bobbin_body];
-  state->bobbin_qpos = m->jnt_qposadr[joint];
-  state->bobbin_qvel = m->jnt_dofadr[joint];
+  state->object_name = wheelbarrow ? kWheelbarrowBody : kBobbinBody;
+  state->object_body = mj_name2id(m, mjOBJ_BODY, state->object_name.c_str());
+  const int joint = m->body_jntadr[state->object_body];
+  state->object_qpos = m->jnt_qposadr[joint];
+  state->object_qvel = m->jnt_dofadr[joint];
+  const mjtNum* com_o = m->body_ipos + 3 * state->object_body;
+  state->com_o = Eigen::Vector3d(com_o[0], com_o[1], com_o[2]);
+  if (wheelbarrow) state->wheel_qpos = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, kWheelbarrowAxle)];
   state->geom_box.assign(static_cast<std::size_t>(m->ngeom), -1);
   for (std::size_t b = 0; b < state->boxes.size(); ++b) {
     const int geom = mj_name2id(m, mjOBJ_GEOM, state->boxes[b].name().c_str());
     state->geom_box[static_cast<std::size_t>(geom)] = static_cast<int>(b);
-    if (state->boxes[b].name() == "unwinder/chock") state->chock_box = static_cast<int>(b);
+    if (!wheelbarrow && state->boxes[b].name() == "unwinder/chock") state->chock_box = static_cast<int>(b);
     if (state->boxes[b].bottom_z_m() < spec.profile.camera_height_m) {
       const FloorRectangle box = footprint(state->boxes[b]);
       state->robot_obstacles.push_back({b, box, std::hypot(box.half_length_m, box.half_width_m)});
@@ -435,7 +514,7 @@ Truth World::truth() const {
   truth.object = control::rolling_floor_pose(truth.lab_T_object, Eigen::Vector3d::UnitY());
   truth.object_velocity_mps = s.velocity();
   truth.object_angular_velocity_radps = s.angular_velocity();
-  truth.object_roll_rad = s.roll_rad;
+  truth.object_roll_rad = s.object_roll();
   truth.base = s.walker.base();
   for (const Side side : kSides) {
     const std::size_t i = Walker::index(side);
@@ -450,6 +529,7 @@ Truth World::truth() const {
 }
 
 InsertionError World::insertion_error(const Eigen::Isometry3d& lab_T_unwinder) const {
+  if (state_->is_wheelbarrow()) throw Error("sim::World: insertion_error is the bobbin's; this world holds a wheelbarrow");
   const Eigen::Isometry3d unwinder_T_bobbin = lab_T_unwinder.inverse() * state_->lab_T_object();
   const Eigen::Vector3d axle = unwinder_T_bobbin.translation();
   const Pose2 floor = control::rolling_floor_pose(unwinder_T_bobbin, Eigen::Vector3d::UnitY());

@@ -22,7 +22,7 @@ constexpr double kGravity = 9.81;
 WorldSpec spec_at(const control::Pose2& bobbin_start) {
   WorldSpec spec;
   spec.profile = test_profile();
-  spec.bobbin_start = bobbin_start;
+  spec.object_start = bobbin_start;
   spec.robot_start = stance_behind(spec.profile, bobbin_start);
   return spec;
 }

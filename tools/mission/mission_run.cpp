@@ -115,7 +115,7 @@ sim::WorldSpec world_spec(const MissionSetup& setup, const control::MissionStart
   spec.profile = setup.profile;
   spec.bobbin.rim_radius_m = setup.mission.object.rolling_radius_m;
   spec.bobbin.mass_kg = setup.mission.object.mass_kg;
-  spec.bobbin_start = control::compose(lab_machine, start_machine.object);
+  spec.object_start = control::compose(lab_machine, start_machine.object);
   spec.robot_start = control::compose(lab_machine, start_machine.robot);
   spec.worn_bobbin = setup.worn_bobbin;
   spec.lab_T_unwinder = lab_T_machine;
