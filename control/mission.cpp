@@ -66,7 +66,8 @@ MissionMachine read_machine(const Field& field) {
 }
 
 MissionObject read_object(const Field& field) {
-  field.require_only({"kind", "model", "rolling_radius_m", "width_m", "spoke_count", "mass_kg", "rolling_axis"});
+  field.require_only({"kind", "model", "rolling_radius_m", "width_m", "spoke_count", "mass_kg", "rolling_axis", "grips_m",
+                      "turn_pivot_m"});
   MissionObject object;
   const Field kind = field.member("kind");
   const std::string kind_name = kind.string();
@@ -87,6 +88,23 @@ MissionObject read_object(const Field& field) {
   object.rolling_axis_o = axis.vector3();
   if (object.rolling_axis_o.norm() < 1e-6) axis.fail("must be a non-zero direction");
   object.rolling_axis_o.normalize();
+  // A wheelbarrow is held by its two grips, a bobbin between its spokes.
+  const std::optional<Field> grips = field.optional_member("grips_m");
+  if (object.kind == ObjectKind::wheelbarrow && !grips) field.fail("is a wheelbarrow: give its \"grips_m\"");
+  if (object.kind == ObjectKind::bobbin && grips) grips->fail("is for a wheelbarrow; a bobbin is grasped between its spokes");
+  if (grips) {
+    const std::vector<Field> points = grips->elements();
+    if (points.size() != 2) grips->fail("must be two points, the left grip's and the right's, got " + std::to_string(points.size()));
+    object.grips_o = {points[0].vector3(), points[1].vector3()};
+    if (!(object.grips_o[0].y() > object.grips_o[1].y())) grips->fail("must list the left grip (larger y) first");
+  }
+  // It turns about its wheel's contact; a bobbin about its own centre.
+  const std::optional<Field> pivot = field.optional_member("turn_pivot_m");
+  if (object.kind == ObjectKind::wheelbarrow && !pivot) field.fail("is a wheelbarrow: give its \"turn_pivot_m\"");
+  if (object.kind == ObjectKind::bobbin && pivot) pivot->fail("is for a wheelbarrow; a bobbin turns about its centre");
+  if (pivot) {
+    object.turn_pivot_o = pivot->vector2();
+  }
   return object;
 }
 

@@ -21,7 +21,7 @@ RobotProfile read_fields(const Field& root) {
                      "walk_speed_mps", "step_length_m", "step_width_m", "step_turn_deg", "step_duration_s",
                      "foot_length_m", "foot_width_m", "body_radius_m",
                      "camera_height_m", "camera_forward_m", "camera_pitch_deg", "head_sway_m",
-                     "reach_m", "shoulder_height_m", "shoulder_width_m", "stance_distance_m", "push_length_m",
+                     "reach_m", "shoulder_height_m", "shoulder_width_m", "crouch_m", "stance_distance_m", "push_length_m",
                      "turn_per_grasp_deg", "side_step_before_turn", "side_step_m", "regrasp_time_s", "arm_force_n",
                      "arm_torque_nm", "object_speed_mps", "object_turn_rate_degps", "support_slip_per_turn"});
   RobotProfile p;
@@ -44,6 +44,12 @@ RobotProfile read_fields(const Field& root) {
   p.reach_m = root.member("reach_m").positive_up_to(1.5);
   p.shoulder_height_m = root.member("shoulder_height_m").positive_up_to(3.0);
   p.shoulder_width_m = root.member("shoulder_width_m").positive_up_to(1.0);
+  const Field crouch = root.member("crouch_m");
+  p.crouch_m = crouch.number_within(0.0, 1.5);
+  if (p.crouch_m >= p.shoulder_height_m) {
+    crouch.fail("must be below shoulder_height_m (" + json_reader::number_text(p.shoulder_height_m) + "), got " +
+                json_reader::number_text(p.crouch_m));
+  }
   p.stance_distance_m = root.member("stance_distance_m").positive_up_to(3.0);
   const Field push_length = root.member("push_length_m");
   p.push_length_m = push_length.positive_up_to(3.0);

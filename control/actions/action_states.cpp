@@ -39,6 +39,12 @@ double number(const nlohmann::json& config, const char* key, double fallback) {
   return config.contains(key) ? config.at(key).get<double>() : fallback;
 }
 
+// `object` turned by angle_rad about the point pivot_o of its own frame.
+Pose2 turned_about(const Pose2& object, const Eigen::Vector2d& pivot_o, double angle_rad) {
+  const Pose2 pivot = compose(object, {pivot_o.x(), pivot_o.y(), 0.0});
+  return compose(Pose2{pivot.x_m, pivot.y_m, wrap_angle(pivot.yaw_rad + angle_rad)}, {-pivot_o.x(), -pivot_o.y(), 0.0});
+}
+
 // A state that counts the time since its start.
 class TimedState : public State {
  public:
@@ -199,7 +205,9 @@ class WalkRelative : public GoalWalk {
   void start(Tick& tick) override {
     GoalWalk::start(tick);
     const Estimates& e = tick.estimates;
-    stance_o_ = relative(e.object, stance_pose(e.object, context_.object, context_.decision, e.base, context_.profile));
+    const Pose2 stance = context_.grips_o ? grip_stance(e.object, *context_.grips_o, context_.profile)
+                                          : stance_pose(e.object, context_.object, context_.decision, e.base, context_.profile);
+    stance_o_ = relative(e.object, stance);
     ++context_.counts.started["WalkRelative"];
   }
 
@@ -207,6 +215,7 @@ class WalkRelative : public GoalWalk {
   bool usable(const Estimates& e) const override { return estimates_good(e); }
   Pose2 goal_pose(const Estimates& e) const override { return compose(e.object, stance_o_); }
   std::vector<Eigen::Vector2d> via(const Estimates& e, const Pose2& goal) const override {
+    if (context_.grips_o) return {};  // behind the grips: the mission's start is there already
     return stance_approach(e.object, context_.object, e.base, goal, context_.profile);
   }
 
@@ -229,7 +238,9 @@ class GraspObject : public TimedState {
     if (!closing_) {
       if (!estimates_good(tick.estimates)) return stop_on_loss();
       const GraspTargets targets =
-          plan_grasp(context_.object, tick.estimates.map_T_object, tick.estimates.base, context_.profile);
+          context_.grips_o
+              ? plan_grip_grasp(*context_.grips_o, tick.estimates.map_T_object, tick.estimates.base, context_.profile)
+              : plan_grasp(context_.object, tick.estimates.map_T_object, tick.estimates.base, context_.profile);
       if (!targets.within_reach()) {
         set_output("OutOfReach");
         return true;
@@ -355,8 +366,12 @@ class MoveObject : public TimedState {
     const MoveDecision& d = context_.decision;
     straight_ = d.motion == ObjectMotion::straight;
     line_ = steering_line(tick.estimates.object);
-    target_ = straight_ ? std::clamp(d.distance_m, -context_.profile.push_length_m, context_.profile.push_length_m)
-                        : std::clamp(d.angle_rad, -context_.profile.turn_per_grasp_rad, context_.profile.turn_per_grasp_rad);
+    // One grasp on a rolling rim carries the object a push or a turn at most (the hands go
+    // round with the rim); hands on grips go along with the object as far as it must.
+    const bool gripped = context_.grips_o.has_value();
+    const double push_m = gripped ? std::abs(d.distance_m) : context_.profile.push_length_m;
+    const double turn_rad = gripped ? std::abs(d.angle_rad) : context_.profile.turn_per_grasp_rad;
+    target_ = straight_ ? std::clamp(d.distance_m, -push_m, push_m) : std::clamp(d.angle_rad, -turn_rad, turn_rad);
     start_object_ = tick.estimates.object;
     settling_since_s_.reset();
     planned_ = false;
@@ -488,9 +503,13 @@ class MoveObject : public TimedState {
     const Pose2 end_object =
         straight_ ? Pose2{object.x_m + remaining * std::cos(object.yaw_rad), object.y_m + remaining * std::sin(object.yaw_rad),
                           object.yaw_rad}
-                  : Pose2{object.x_m, object.y_m, wrap_angle(object.yaw_rad + remaining)};
-    std::vector<Footstep> steps = plan_footsteps(tick.estimates.base, compose(end_object, context_.hold_offset),
-                                                 context_.profile);
+                  : turned_about(object, context_.turn_pivot_o, remaining);
+    // Hands on grips stay there only if the robot keeps facing them: it side-steps round a
+    // turning wheelbarrow instead of turning to walk (the grips would leave its reach).
+    FootstepOptions options;
+    if (context_.grips_o) options.short_move_m = 2.0;
+    std::vector<Footstep> steps =
+        plan_footsteps(tick.estimates.base, compose(end_object, context_.hold_offset), context_.profile, options);
     // The object's motion lasts about remaining / speed, plus the ramp down at its end.
     const double speed = straight_ ? context_.profile.object_speed_mps : context_.profile.object_turn_rate_radps;
     const double braking = straight_ ? braking_mps2_ : braking_radps2_;

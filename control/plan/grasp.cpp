@@ -1,5 +1,6 @@
 #include "vkloco/control/grasp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -61,15 +62,16 @@ GapChoice choose_gaps(const SpokedObject& object, const Eigen::Vector3d& shoulde
 }
 
 HandGrasp make_grasp(const SpokedObject& object, const Eigen::Isometry3d& map_T_object, const Eigen::Vector3d& shoulder,
-                     int rim_sign, int gap, double reach_m) {
+                     int rim_sign, int gap, const RobotProfile& profile) {
   HandGrasp grasp;
   const double angle_rad = gap_middle_angle_rad(object, gap);
   const double radius_m = object.grasp_radius_m();
   grasp.point_o = {radius_m * std::cos(angle_rad), rim_sign * object.rim_plane_y_m(), radius_m * std::sin(angle_rad)};
   grasp.gap = gap;
   grasp.rim_sign = rim_sign;
-  grasp.shoulder_distance_m = (map_T_object * grasp.point_o - shoulder).norm();
-  grasp.within_reach = grasp.shoulder_distance_m <= reach_m;
+  const Eigen::Vector3d point = map_T_object * grasp.point_o;
+  grasp.shoulder_distance_m = (point - reaching_shoulder(shoulder, point, profile.crouch_m)).norm();
+  grasp.within_reach = grasp.shoulder_distance_m <= profile.reach_m;
   return grasp;
 }
 
@@ -79,6 +81,32 @@ Eigen::Vector3d shoulder_position(const Pose2& base, Side side, const RobotProfi
   const double lateral_m = (side == Side::left ? 0.5 : -0.5) * profile.shoulder_width_m;
   const Pose2 shoulder = compose(base, {0.0, lateral_m, 0.0});
   return {shoulder.x_m, shoulder.y_m, profile.shoulder_height_m};
+}
+
+GraspTargets plan_grip_grasp(const std::array<Eigen::Vector3d, 2>& grips_o, const Eigen::Isometry3d& map_T_object,
+                             const Pose2& base, const RobotProfile& profile) {
+  // The grip further to the robot's left goes to its left hand.
+  const Eigen::Vector3d left_base = to_isometry(base, 0.0).inverse() * map_T_object * grips_o[0];
+  const Eigen::Vector3d right_base = to_isometry(base, 0.0).inverse() * map_T_object * grips_o[1];
+  const bool in_order = left_base.y() >= right_base.y();
+  GraspTargets targets;
+  for (const Side side : {Side::left, Side::right}) {
+    const int hand = static_cast<int>(side);
+    const int grip = (hand == 0) == in_order ? 0 : 1;
+    HandGrasp& grasp = targets.hands[hand];
+    grasp.point_o = grips_o[grip];
+    grasp.rim_sign = grips_o[grip].y() >= 0.0 ? 1 : -1;
+    const Eigen::Vector3d point = map_T_object * grasp.point_o;
+    const Eigen::Vector3d shoulder = shoulder_position(base, side, profile);
+    grasp.shoulder_distance_m = (point - reaching_shoulder(shoulder, point, profile.crouch_m)).norm();
+    grasp.within_reach = grasp.shoulder_distance_m <= profile.reach_m;
+  }
+  return targets;
+}
+
+Eigen::Vector3d reaching_shoulder(const Eigen::Vector3d& standing, const Eigen::Vector3d& point, double crouch_m) {
+  const double z_m = std::clamp(point.z(), standing.z() - crouch_m, standing.z());
+  return {standing.x(), standing.y(), z_m};
 }
 
 double gap_middle_angle_rad(const SpokedObject& object, int gap) { return kTwoPi * (gap + 0.5) / object.spoke_count; }
@@ -96,7 +124,7 @@ GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map
     shoulders[hand] = shoulder_position(base, side, profile);
     choices[hand] = choose_gaps(object, object_T_map * shoulders[hand]);
     targets.hands[hand] =
-        make_grasp(object, map_T_object, shoulders[hand], rims[hand], choices[hand].nearest, profile.reach_m);
+        make_grasp(object, map_T_object, shoulders[hand], rims[hand], choices[hand].nearest, profile);
   }
   const bool same_gap = rims[0] == rims[1] && choices[0].nearest == choices[1].nearest;
   if (same_gap) {
@@ -104,7 +132,7 @@ GraspTargets plan_grasp(const SpokedObject& object, const Eigen::Isometry3d& map
     // neighbour, which is also nearer its own shoulder than any remaining gap.
     const int yielding = targets.hands[0].shoulder_distance_m > targets.hands[1].shoulder_distance_m ? 0 : 1;
     targets.hands[yielding] = make_grasp(object, map_T_object, shoulders[yielding], rims[yielding],
-                                         choices[yielding].second, profile.reach_m);
+                                         choices[yielding].second, profile);
   }
   return targets;
 }

@@ -150,4 +150,10 @@ std::vector<Eigen::Vector2d> stance_approach(const Pose2& object, const SpokedOb
   return through_m;
 }
 
+Pose2 grip_stance(const Pose2& object, const std::array<Eigen::Vector3d, 2>& grips_o, const RobotProfile& profile) {
+  const double grips_x_m = 0.5 * (grips_o[0].x() + grips_o[1].x());
+  const double centre_y_m = 0.5 * (grips_o[0].y() + grips_o[1].y());
+  return compose(object, {grips_x_m - 0.6 * profile.reach_m, centre_y_m, 0.0});
+}
+
 }  // namespace vkloco::control

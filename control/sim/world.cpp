@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "mjcf.hpp"
+#include "vkloco/control/grasp.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/sim/scene.hpp"
 #include "vkloco/sim/walker.hpp"
@@ -261,7 +262,8 @@ Eigen::Vector3d World::State::hand(Side side) const {
 }
 
 bool World::State::within_reach(Side side, const Eigen::Vector3d& point_lab) const {
-  return (point_lab - walker.shoulder(side)).norm() <= spec.profile.reach_m;
+  const Eigen::Vector3d shoulder = control::reaching_shoulder(walker.shoulder(side), point_lab, spec.profile.crouch_m);
+  return (point_lab - shoulder).norm() <= spec.profile.reach_m;
 }
 
 void World::State::close_hands(const control::Command& command) {

@@ -95,7 +95,9 @@ TEST(Grasp, BehindTheObjectEachHandTakesTheNearestGapOfItsOwnRimForAnySpokeCount
           EXPECT_NEAR(hand.point_o.y(), hand.rim_sign * 0.18, 1e-12);
           const Eigen::Vector3d shoulder = shoulder_position(base, side, profile);
           EXPECT_EQ(hand.gap, nearest_gap_by_search(shape, map_T_object, shoulder, hand.rim_sign));
-          EXPECT_NEAR(hand.shoulder_distance_m, (map_T_object * hand.point_o - shoulder).norm(), 1e-12);
+          const Eigen::Vector3d point = map_T_object * hand.point_o;
+          EXPECT_NEAR(hand.shoulder_distance_m, (point - reaching_shoulder(shoulder, point, profile.crouch_m)).norm(),
+                      1e-12);
           // With the bobbin's 8 spokes (a gap's middle at most 22.5 deg off the best point)
           // both profiles reach from their stances, whatever the roll: at worst 0.53 m of
           // HRP-2KAI's 0.60 m behind and 0.59 m beside, 0.70 m and 0.56 m of HRP-5P's
@@ -158,7 +160,9 @@ TEST(Grasp, TwoSpokesPointingAtTheShouldersLeaveOnlyGapsOutOfReach) {
   // |(1.06, 0.64)| = 1.24 m from the shoulders, beyond a 0.60 m reach.
   const SpokedObject shape = bobbin(2);
   const Pose2 object{0.0, 0.0, 0.0};
-  const RobotProfile profile = testing::hrp2kai_like();
+  // Standing straight: the distances below are from the standing shoulders.
+  RobotProfile profile = testing::hrp2kai_like();
+  profile.crouch_m = 0.0;
   const double shoulder_angle_rad = std::atan2(profile.shoulder_height_m - 0.665, -profile.stance_distance_m);
   // A roll by rho about +y turns +x towards -z: spoke 0 points at -rho.
   const Eigen::Isometry3d map_T_object = bobbin_pose(object, -shoulder_angle_rad);
@@ -172,6 +176,32 @@ TEST(Grasp, TwoSpokesPointingAtTheShouldersLeaveOnlyGapsOutOfReach) {
     EXPECT_FALSE(hand.within_reach);
   }
   EXPECT_FALSE(targets.within_reach());
+}
+
+TEST(Grasp, CrouchingLowersTheShoulderTowardsALowPointOnly) {
+  const Eigen::Vector3d standing(0.0, 0.2, 1.3);
+  EXPECT_TRUE(reaching_shoulder(standing, {0.4, 0.3, 1.1}, 0.35).isApprox(Eigen::Vector3d(0.0, 0.2, 1.1)));
+  EXPECT_TRUE(reaching_shoulder(standing, {0.4, 0.3, 0.56}, 0.35).isApprox(Eigen::Vector3d(0.0, 0.2, 0.95)));
+  EXPECT_TRUE(reaching_shoulder(standing, {0.4, 0.3, 1.6}, 0.35).isApprox(standing));
+}
+
+TEST(Grasp, AWheelbarrowsGripsGoToTheHandOnTheirSideWithinReachCrouching) {
+  const std::array<Eigen::Vector3d, 2> grips{Eigen::Vector3d(-0.75, 0.28, 0.56), Eigen::Vector3d(-0.75, -0.28, 0.56)};
+  const Pose2 object{1.0, 2.0, 0.5 * kPi};
+  const RobotProfile profile = testing::hrp2kai_like();
+  const Pose2 base = grip_stance(object, grips, profile);
+  for (const bool facing_it : {true, false}) {
+    // Turned round, the robot's left hand is nearest the right grip.
+    const Pose2 robot = facing_it ? base : compose(base, {0.0, 0.0, kPi});
+    const GraspTargets targets = plan_grip_grasp(grips, to_isometry(object), robot, profile);
+    EXPECT_TRUE(targets.hand(Side::left).point_o.isApprox(grips[facing_it ? 0 : 1]));
+    EXPECT_TRUE(targets.hand(Side::right).point_o.isApprox(grips[facing_it ? 1 : 0]));
+  }
+  EXPECT_TRUE(plan_grip_grasp(grips, to_isometry(object), base, profile).within_reach());
+  // Standing straight, 0.74 m above the grips, its 0.60 m arms do not reach them.
+  RobotProfile stiff = profile;
+  stiff.crouch_m = 0.0;
+  EXPECT_FALSE(plan_grip_grasp(grips, to_isometry(object), base, stiff).within_reach());
 }
 
 TEST(Grasp, RejectsFewerThanTwoSpokes) {

@@ -2,6 +2,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <functional>
+#include <fstream>
 
 #include <cmath>
 #include <limits>
@@ -108,6 +111,33 @@ TEST(Mission, WheelbarrowIsThePapersInteractiveSequence) {
   EXPECT_DOUBLE_EQ(mission.actions[2].distance_m, 0.5);
   EXPECT_NEAR(mission.actions[3].angle_rad, 30.0 * kRadPerDeg, 1e-12);
   EXPECT_DOUBLE_EQ(mission.actions[4].distance_m, 0.5);
+  // Held by its grips (assets/models/README.md: x -0.85..-0.65, y +-0.28, z 0.56), turning about
+  // its wheel's contact (axle at x = 0.65).
+  EXPECT_TRUE(mission.object.grips_o[0].isApprox(Eigen::Vector3d(-0.75, 0.28, 0.56)));
+  EXPECT_TRUE(mission.object.grips_o[1].isApprox(Eigen::Vector3d(-0.75, -0.28, 0.56)));
+  EXPECT_TRUE(mission.object.turn_pivot_o.isApprox(Eigen::Vector2d(0.65, 0.0)));
+}
+
+TEST(Mission, GripsAreAWheelbarrowsAndOnlyItsToGive) {
+  const auto error_with = [](const std::string& mission_file, const std::function<void(nlohmann::json&)>& edit) {
+    std::ifstream in(kMissions / mission_file);
+    nlohmann::json json = nlohmann::json::parse(in);
+    edit(json);
+    const std::filesystem::path file = std::filesystem::path(::testing::TempDir()) / ("grips_" + mission_file);
+    std::ofstream(file) << json.dump();
+    return load_error(file);
+  };
+  EXPECT_THAT(error_with("bobbin.json", [](nlohmann::json& j) { j["object"]["grips_m"] = {{0, 0.2, 0.5}, {0, -0.2, 0.5}}; }),
+              HasSubstr("object.grips_m is for a wheelbarrow"));
+  EXPECT_THAT(error_with("wheelbarrow.json", [](nlohmann::json& j) { j["object"].erase("grips_m"); }),
+              HasSubstr("give its \"grips_m\""));
+  EXPECT_THAT(error_with("wheelbarrow.json", [](nlohmann::json& j) { j["object"]["grips_m"].erase(1); }),
+              HasSubstr("must be two points"));
+  EXPECT_THAT(error_with("wheelbarrow.json",
+                         [](nlohmann::json& j) { std::swap(j["object"]["grips_m"][0], j["object"]["grips_m"][1]); }),
+              HasSubstr("left grip (larger y) first"));
+  EXPECT_THAT(error_with("wheelbarrow.json", [](nlohmann::json& j) { j["object"].erase("turn_pivot_m"); }),
+              HasSubstr("give its \"turn_pivot_m\""));
 }
 
 TEST(Mission, CommandFileIsBesideTheMissionAndTheFsmPassesVerbatim) {

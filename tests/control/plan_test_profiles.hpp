@@ -22,6 +22,7 @@ inline RobotProfile hrp2kai_like() {
   profile.reach_m = 0.60;
   profile.shoulder_height_m = 1.30;
   profile.shoulder_width_m = 0.38;
+  profile.crouch_m = 0.35;
   profile.stance_distance_m = 0.85;
   profile.side_step_before_turn = true;
   profile.side_step_m = 0.30;
@@ -40,6 +41,7 @@ inline RobotProfile hrp5p_like() {
   profile.reach_m = 0.75;
   profile.shoulder_height_m = 1.40;
   profile.shoulder_width_m = 0.42;
+  profile.crouch_m = 0.40;
   profile.stance_distance_m = 1.00;
   profile.side_step_before_turn = false;
   profile.side_step_m = 0.0;

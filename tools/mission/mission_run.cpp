@@ -111,6 +111,12 @@ MapTargets map_targets(const MissionSetup& setup, const Eigen::Isometry3d& lab_T
   return targets;
 }
 
+// The height of the object's origin above the floor as it stands: a bobbin's axle, a
+// wheelbarrow's origin on the floor (assets/models/README.md).
+double object_origin_height_m(const control::MissionObject& object) {
+  return object.kind == control::ObjectKind::bobbin ? object.rolling_radius_m : 0.0;
+}
+
 // An interactive mission's actions, from its file's list, its command file (opened into
 // `file`, which must outlive the feed) or the standard input; null for an autonomous one.
 std::unique_ptr<control::ActionFeed> action_feed(const control::Mission& mission, const Eigen::Isometry3d& map_T_machine,
@@ -136,8 +142,16 @@ sim::WorldSpec world_spec(const MissionSetup& setup, const control::MissionStart
   const control::Pose2 lab_machine = control::floor_pose(lab_T_machine);
   sim::WorldSpec spec;
   spec.profile = setup.profile;
-  spec.bobbin.rim_radius_m = setup.mission.object.rolling_radius_m;
-  spec.bobbin.mass_kg = setup.mission.object.mass_kg;
+  const control::MissionObject& object = setup.mission.object;
+  spec.object = object.kind;
+  if (object.kind == control::ObjectKind::bobbin) {
+    spec.bobbin.rim_radius_m = object.rolling_radius_m;
+    spec.bobbin.mass_kg = object.mass_kg;
+  } else {
+    spec.wheelbarrow.wheel_radius_m = object.rolling_radius_m;
+    spec.wheelbarrow.wheel_width_m = object.width_m;
+    spec.wheelbarrow.mass_kg = object.mass_kg;
+  }
   spec.object_start = control::compose(lab_machine, start_machine.object);
   spec.robot_start = control::compose(lab_machine, start_machine.robot);
   spec.worn_bobbin = setup.worn_bobbin;
@@ -317,6 +331,11 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
   actions.object = {.rolling_radius_m = mission.object.rolling_radius_m,
                     .width_m = mission.object.width_m,
                     .spoke_count = mission.object.spoke_count};
+  if (mission.object.kind == control::ObjectKind::wheelbarrow) {
+    actions.grips_o = mission.object.grips_o;
+    actions.turn_pivot_o = mission.object.turn_pivot_o;
+    actions.thresholds.align_modulo_pi = false;  // it has a front
+  }
   actions.waypoints = targets.waypoints;
   std::ifstream command_file;
   const std::unique_ptr<control::ActionFeed> feed = action_feed(mission, targets.map_T_machine, command_file);
@@ -330,7 +349,7 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
   add_columns(log);
 
   const Eigen::Isometry3d map_T_object_start =
-      targets.map_T_machine * control::to_isometry(start.object, mission.object.rolling_radius_m);
+      targets.map_T_machine * control::to_isometry(start.object, object_origin_height_m(mission.object));
   std::unique_ptr<RealPerception> real;
   std::unique_ptr<OraclePerception> oracle;
   if (setup.perception == PerceptionMode::real) {
@@ -419,7 +438,9 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
   }
 
   const sim::Truth truth = world.truth();
-  const sim::InsertionError insertion = world.insertion_error(lab_T_machine);
+  // A wheelbarrow has no slot to be judged against.
+  const sim::InsertionError insertion =
+      mission.object.kind == control::ObjectKind::bobbin ? world.insertion_error(lab_T_machine) : sim::InsertionError{};
   result.frames = int(frame);
   result.mission_time_s = t;
   result.fsm_output = fsm.finished() ? fsm.output() : "";
@@ -434,7 +455,7 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
                       std::abs(result.angle_error_deg) <= kAngleToleranceDeg &&
                       std::abs(insertion.depth_m) <= kDepthToleranceM;
   result.inserted = within;
-  result.judged_on_insertion = !interactive;
+  result.judged_on_insertion = !interactive && mission.object.kind == control::ObjectKind::bobbin;
   result.completed = fsm.finished() && fsm.output() == "Done";
   result.object_moved = control::relative(object_at_start, truth.object);
   if (!fsm.finished()) {

@@ -40,7 +40,12 @@ struct ActionCounts {
 
 struct ActionContext {
   RobotProfile profile;
+  // How the object is held: between its spokes (`object`), or, when `grips_o` is set (a
+  // wheelbarrow: left, right, in its frame), by its grips from behind. A turn pivots it about
+  // `turn_pivot_o` (its frame, on the floor: a wheelbarrow's wheel contact).
   SpokedObject object;
+  std::optional<std::array<Eigen::Vector3d, 2>> grips_o;
+  Eigen::Vector2d turn_pivot_o = Eigen::Vector2d::Zero();
   MoveThresholds thresholds;
   std::vector<NamedTarget> waypoints;
 

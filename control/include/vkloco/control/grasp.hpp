@@ -52,6 +52,17 @@ struct GraspTargets {
 // height, half the shoulder width to that side.
 Eigen::Vector3d shoulder_position(const Pose2& base, Side side, const RobotProfile& profile);
 
+// A wheelbarrow's grasp: each hand on the grip on its side as the robot at `base` faces the
+// object (`grips_o` in the object's frame, in any order), judged within reach as a rim grasp
+// is (HandGrasp::gap and rim_sign: 0 and the grip's side, +1 left of the object's x axis).
+GraspTargets plan_grip_grasp(const std::array<Eigen::Vector3d, 2>& grips_o, const Eigen::Isometry3d& map_T_object,
+                             const Pose2& base, const RobotProfile& profile);
+
+// The shoulder `standing` (shoulder_position) as the robot reaches for `point`: lowered
+// towards the point's height by bending the knees and waist, by at most crouch_m (never
+// raised). The world's hands and the grasp planner judge reach from it alike.
+Eigen::Vector3d reaching_shoulder(const Eigen::Vector3d& standing, const Eigen::Vector3d& point, double crouch_m);
+
 // The middle of gap `gap` (between spokes gap and gap + 1): 2 pi (gap + 1/2) / spoke_count
 // from +x towards +z.
 double gap_middle_angle_rad(const SpokedObject& object, int gap);

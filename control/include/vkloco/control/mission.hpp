@@ -5,6 +5,7 @@
 // through the waypoints; interactive: actions given one per line). Numbers, never code.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -41,6 +42,11 @@ struct MissionObject {
   int spoke_count = 0;   // per rim (a wheel)
   double mass_kg = 0.0;
   Eigen::Vector3d rolling_axis_o = Eigen::Vector3d::UnitY();  // unit, in the object's frame
+  // A wheelbarrow's grips (left, right), in its frame, where the hands hold it.
+  std::array<Eigen::Vector3d, 2> grips_o{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  // What it turns about on the floor, in its frame: a wheelbarrow's wheel contact; a bobbin
+  // turns about its centre (0, 0).
+  Eigen::Vector2d turn_pivot_o = Eigen::Vector2d::Zero();
 };
 
 enum class WaypointKind { approach, milestone, insertion };

@@ -33,6 +33,10 @@ struct RobotProfile {
   double reach_m = 0.0;              // from the shoulder to a grasp point, at most
   double shoulder_height_m = 0.0;
   double shoulder_width_m = 0.0;
+  // How far the shoulders go down when the robot bends its knees and waist to reach low
+  // (a wheelbarrow's grips, a bobbin's lower rim): a grasp point is within reach from the
+  // shoulder lowered towards its height by up to this much (reaching_shoulder, grasp.hpp).
+  double crouch_m = 0.0;
   double stance_distance_m = 0.0;    // base to the object's axle when standing to manipulate it
   double push_length_m = 0.0;        // object travel per StraightObject (one grasp)
   double turn_per_grasp_rad = 0.0;   // object turn per TurnObject (one grasp)

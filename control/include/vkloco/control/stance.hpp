@@ -4,6 +4,7 @@
 // (vkloco/control/footsteps.hpp) re-planned from each new estimate of the object.
 
 #include <Eigen/Core>
+#include <array>
 #include <vector>
 
 #include "vkloco/control/grasp.hpp"
@@ -32,6 +33,11 @@ namespace vkloco::control {
 // error.
 Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision, const Pose2& robot_base,
                   const RobotProfile& profile);
+
+// Where the robot stands to hold an object by its grips (a wheelbarrow), for any motion:
+// on its centre line behind the grips' middle by 0.6 of the reach (arms bent forward),
+// facing its heading.
+Pose2 grip_stance(const Pose2& object, const std::array<Eigen::Vector3d, 2>& grips_o, const RobotProfile& profile);
 
 // The points to walk through from `robot_base` to `stance` without crossing the object:
 // the stances lie on a rectangle around it (stance_distance_m ahead and behind, the half
