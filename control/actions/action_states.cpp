@@ -206,7 +206,8 @@ class WalkRelative : public GoalWalk {
     GoalWalk::start(tick);
     const Estimates& e = tick.estimates;
     const Pose2 stance = context_.grips_o ? grip_stance(e.object, *context_.grips_o, context_.profile)
-                                          : stance_pose(e.object, context_.object, context_.decision, e.base, context_.profile);
+                                          : stance_pose(e.object, context_.object, context_.decision, e.base, context_.profile,
+                                                        context_.obstacles);
     stance_o_ = relative(e.object, stance);
     ++context_.counts.started["WalkRelative"];
   }

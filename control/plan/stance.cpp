@@ -37,8 +37,7 @@ double beside_offset_m(const SpokedObject& shape, const RobotProfile& profile) {
   return 0.5 * shape.width_m + std::max(clearance_m(shape, profile), profile.body_radius_m);
 }
 
-Pose2 beside(const Pose2& object, const SpokedObject& shape, const Pose2& robot_base, const RobotProfile& profile) {
-  const double side_sign = relative(object, robot_base).y_m >= 0.0 ? 1.0 : -1.0;
+Pose2 beside(const Pose2& object, const SpokedObject& shape, double side_sign, const RobotProfile& profile) {
   const double axle_offset_m = beside_offset_m(shape, profile);
   const double along_m = profile.side_step_before_turn ? profile.side_step_m : 0.0;
   return compose(object, {along_m, side_sign * axle_offset_m, -side_sign * 0.5 * kPi});
@@ -113,15 +112,25 @@ bool path_clear(const StanceRing& ring, const Eigen::Vector2d& from, const std::
 }  // namespace
 
 Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision, const Pose2& robot_base,
-                  const RobotProfile& profile) {
+                  const RobotProfile& profile, const std::vector<FloorObstacle>& obstacles) {
   assert(decision.motion != ObjectMotion::reached && "a reached waypoint needs no stance");
   if (decision.motion == ObjectMotion::straight) return behind(object, decision.distance_m, profile);
-  if (!profile.side_step_before_turn) {
-    // Turned from the end of its rolling line the robot stands at: a push's stance, forward
-    // or backward.
-    return behind(object, relative(object, robot_base).x_m <= 0.0 ? 1.0 : -1.0, profile);
-  }
-  return beside(object, shape, robot_base, profile);
+  const Pose2 robot_o = relative(object, robot_base);
+  // Turned from the end of its rolling line the robot stands at (a push's stance, forward or
+  // backward), or from the side it stands on.
+  const auto place = [&](bool robot_side) {
+    if (!profile.side_step_before_turn) {
+      const double end_sign = (robot_o.x_m <= 0.0) == robot_side ? 1.0 : -1.0;
+      return behind(object, end_sign, profile);
+    }
+    const double side_sign = (robot_o.y_m >= 0.0) == robot_side ? 1.0 : -1.0;
+    return beside(object, shape, side_sign, profile);
+  };
+  const double body_m = profile.body_radius_m + 0.05;
+  const Pose2 near = place(true);
+  if (disc_clear(near.position(), body_m, obstacles)) return near;
+  const Pose2 far = place(false);
+  return disc_clear(far.position(), body_m, obstacles) ? far : near;
 }
 
 std::vector<Eigen::Vector2d> stance_approach(const Pose2& object, const SpokedObject& shape, const Pose2& robot_base,

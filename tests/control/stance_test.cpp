@@ -55,6 +55,44 @@ TEST(Stance, AProfileThatTurnsWithoutSideSteppingTurnsFromTheEndOfTheRollingLine
   }
 }
 
+TEST(Stance, ATurnIsMadeFromTheOtherPlaceWhenTheRobotsOwnIsTakenByAnObstacle) {
+  // A machine 1.3 m ahead of the object (its footprint 0.2 m deep, 1 m wide): HRP-5P-like,
+  // in front of the object, would stand 1 m ahead, 0.3 m from the machine, within its body's
+  // 0.40 m: it turns the object from behind instead.
+  const RobotProfile profile = testing::hrp5p_like();
+  const std::vector<FloorObstacle> machine{
+      {.name = "machine", .centre = compose(kObject, {1.4, 0.0, 0.0}), .half_length_m = 0.1, .half_width_m = 0.5}};
+  const Pose2 from_the_front = compose(kObject, {1.2, -0.3, kPi});
+  expect_stance_o(stance_pose(kObject, kBobbin, motion(ObjectMotion::turn_align, 0.2), from_the_front, profile, machine),
+                  kObject, {-1.0, 0.0, 0.0});
+  // The machine further off (1.6 m): its own place is clear.
+  const std::vector<FloorObstacle> farther{
+      {.name = "machine", .centre = compose(kObject, {1.6, 0.0, 0.0}), .half_length_m = 0.1, .half_width_m = 0.5}};
+  expect_stance_o(stance_pose(kObject, kBobbin, motion(ObjectMotion::turn_align, 0.2), from_the_front, profile, farther),
+                  kObject, {1.0, 0.0, kPi});
+  // A side-stepping robot takes the other side the same way.
+  RobotProfile side = testing::hrp2kai_like();
+  side.side_step_m = 0.0;
+  const std::vector<FloorObstacle> pillar{
+      {.name = "pillar", .centre = compose(kObject, {0.0, 0.85, 0.0}), .half_length_m = 0.2, .half_width_m = 0.2}};
+  expect_stance_o(stance_pose(kObject, kBobbin, motion(ObjectMotion::turn_facing, 0.2), compose(kObject, {-1.0, 1.5, 0.0}),
+                              side, pillar),
+                  kObject, {0.0, -0.55, 0.5 * kPi});
+  // A push has one place only.
+  expect_stance_o(stance_pose(kObject, kBobbin, motion(ObjectMotion::straight, -0.3), {}, profile, machine), kObject,
+                  {1.0, 0.0, kPi});
+}
+
+TEST(Obstacles, DistanceToARotatedRectangle) {
+  const FloorObstacle box{.name = "box", .centre = {1.0, 1.0, 0.5 * kPi}, .half_length_m = 0.5, .half_width_m = 0.2};
+  EXPECT_NEAR(distance_to(box, {1.0, 1.0}), 0.0, 1e-12);
+  EXPECT_NEAR(distance_to(box, {1.5, 1.0}), 0.3, 1e-12);   // across its width (along the map's x)
+  EXPECT_NEAR(distance_to(box, {1.0, 2.0}), 0.5, 1e-12);   // beyond its length's end
+  EXPECT_NEAR(distance_to(box, {1.5, 2.0}), std::hypot(0.3, 0.5), 1e-12);
+  EXPECT_TRUE(disc_clear({1.5, 1.0}, 0.29, {box}));
+  EXPECT_FALSE(disc_clear({1.5, 1.0}, 0.31, {box}));
+}
+
 TEST(Stance, BeforeATurnASideSteppingRobotStandsBesideTheObjectOnItsOwnSide) {
   RobotProfile profile = testing::hrp2kai_like();
   profile.side_step_m = 0.0;  // the side step itself is the next test's

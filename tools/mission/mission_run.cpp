@@ -111,6 +111,28 @@ MapTargets map_targets(const MissionSetup& setup, const Eigen::Isometry3d& lab_T
   return targets;
 }
 
+// The machine's footprint and what the start's draw keeps clear of (pillars, shelves), in
+// the map: the mission file gives them in the machine's frame, the map has the machine.
+std::vector<control::FloorObstacle> floor_obstacles(const control::Mission& mission,
+                                                    const Eigen::Isometry3d& map_T_machine) {
+  const control::Pose2 map_machine = control::floor_pose(map_T_machine);
+  const auto in_map = [&](const std::string& name, const control::FloorBox& box) {
+    const Eigen::Vector2d centre = 0.5 * (box.min_m + box.max_m);
+    const Eigen::Vector2d half = 0.5 * (box.max_m - box.min_m);
+    return control::FloorObstacle{.name = name,
+                                  .centre = control::compose(map_machine, {centre.x(), centre.y(), 0.0}),
+                                  .half_length_m = half.x(),
+                                  .half_width_m = half.y()};
+  };
+  std::vector<control::FloorObstacle> obstacles{in_map(mission.machine.name, mission.machine.footprint)};
+  if (mission.draw) {
+    for (std::size_t i = 0; i < mission.draw->obstacles.size(); ++i) {
+      obstacles.push_back(in_map("obstacle " + std::to_string(i), mission.draw->obstacles[i]));
+    }
+  }
+  return obstacles;
+}
+
 // The height of the object's origin above the floor as it stands: a bobbin's axle, a
 // wheelbarrow's origin on the floor (assets/models/README.md).
 double object_origin_height_m(const control::MissionObject& object) {
@@ -337,6 +359,7 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
     actions.thresholds.align_modulo_pi = false;  // it has a front
   }
   actions.waypoints = targets.waypoints;
+  actions.obstacles = floor_obstacles(mission, targets.map_T_machine);
   std::ifstream command_file;
   const std::unique_ptr<control::ActionFeed> feed = action_feed(mission, targets.map_T_machine, command_file);
   actions.feed = feed.get();

@@ -22,6 +22,7 @@
 #include "vkloco/control/fsm.hpp"
 #include "vkloco/control/grasp.hpp"
 #include "vkloco/control/move_decision.hpp"
+#include "vkloco/control/obstacles.hpp"
 #include "vkloco/control/robot_profile.hpp"
 
 namespace vkloco::control {
@@ -48,6 +49,8 @@ struct ActionContext {
   Eigen::Vector2d turn_pivot_o = Eigen::Vector2d::Zero();
   MoveThresholds thresholds;
   std::vector<NamedTarget> waypoints;
+  // What stands on the floor, in the map: turns are made from a stance clear of it.
+  std::vector<FloorObstacle> obstacles;
 
   // Progress, written by the states.
   std::size_t waypoint = 0;                     // the one the object is moved to

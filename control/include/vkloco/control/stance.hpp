@@ -9,6 +9,7 @@
 
 #include "vkloco/control/grasp.hpp"
 #include "vkloco/control/move_decision.hpp"
+#include "vkloco/control/obstacles.hpp"
 #include "vkloco/control/pose2.hpp"
 #include "vkloco/control/robot_profile.hpp"
 
@@ -30,9 +31,12 @@ namespace vkloco::control {
 //   lateral side before initiating the action"): where it stands for a push, at the end of
 //   the rolling line nearer to `robot_base`.
 // `decision` is MoveObject's next motion; Reached needs no stance and is a programming
-// error.
+// error. A turn's stance has two places (either end of the rolling line, either side):
+// the one on the robot's side is taken unless the body (body_radius_m and 5 cm) would
+// stand on one of `obstacles` there (a machine's footprint, a pillar) and the other is
+// clear. A push has one place, behind the object.
 Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision, const Pose2& robot_base,
-                  const RobotProfile& profile);
+                  const RobotProfile& profile, const std::vector<FloorObstacle>& obstacles = {});
 
 // Where the robot stands to hold an object by its grips (a wheelbarrow), for any motion:
 // on its centre line behind the grips' middle by 0.6 of the reach (arms bent forward),

@@ -1,0 +1,27 @@
+#pragma once
+// What stands on the floor where the robot plans to stand (a machine's footprint, pillars,
+// shelves): oriented rectangles in the map, as the mission file and the enriched map give
+// them. The controller keeps its stances clear of them.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "vkloco/control/pose2.hpp"
+
+namespace vkloco::control {
+
+struct FloorObstacle {
+  std::string name;
+  Pose2 centre;  // its x and y along the rectangle's sides
+  double half_length_m = 0.0;
+  double half_width_m = 0.0;
+};
+
+// The floor distance from `point` to the rectangle (0 on or inside it).
+double distance_to(const FloorObstacle& obstacle, const Eigen::Vector2d& point);
+
+// Whether a disc (the robot's body) of radius_m at centre keeps clear of every obstacle.
+bool disc_clear(const Eigen::Vector2d& centre, double radius_m, const std::vector<FloorObstacle>& obstacles);
+
+}  // namespace vkloco::control
