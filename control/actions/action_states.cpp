@@ -447,24 +447,33 @@ class MoveObject : public TimedState {
   // The line a straight push keeps the object on: a waypoint whose heading it must take
   // (a machine's slot) and that it nearly has, its own line; otherwise the line through the
   // waypoint (an operator's push: the start) along the heading at the start.
+  // The line passes through the point the object turns about (steering_radps), the
+  // waypoint's or the start's.
   Pose2 steering_line(const Pose2& object) const {
-    if (context_.waypoint >= context_.waypoints.size()) return object;
+    if (context_.waypoint >= context_.waypoints.size()) return at_pivot(object);
     const MoveTarget& target = context_.waypoints[context_.waypoint].target;
     const MoveErrors errors = move_errors(object, target, context_.thresholds.align_modulo_pi);
+    const Pose2 through = at_pivot(target.pose);
     if (target.align_required && std::abs(errors.align_rad) <= context_.thresholds.same_angle_rad) {
-      return {target.pose.x_m, target.pose.y_m, wrap_angle(object.yaw_rad + errors.align_rad)};
+      return {through.x_m, through.y_m, wrap_angle(object.yaw_rad + errors.align_rad)};
     }
-    return {target.pose.x_m, target.pose.y_m, object.yaw_rad};
+    return {through.x_m, through.y_m, object.yaw_rad};
+  }
+
+  Pose2 at_pivot(const Pose2& object) const {
+    return compose(object, {context_.turn_pivot_o.x(), context_.turn_pivot_o.y(), 0.0});
   }
 
   // A push drifts off its line (the floor, a worn rim, the arms' yaw spring): the arms steer
   // it back as a wheel is steered (Stanley's law), towards the line at a slope that fades
   // over steer_lookahead_m, the turn rate limited. In the direction of motion, so a
-  // backward push steers the other way round.
+  // backward push steers the other way round. Measured at the point the object turns
+  // about (a bobbin's centre, a wheelbarrow's wheel): a wheelbarrow steered by its origin,
+  // behind the wheel, would swing its tail the wrong way, as a car steered by its rear.
   double steering_radps(const Pose2& object, double direction) const {
     const double line_yaw_rad = direction > 0.0 ? line_.yaw_rad : wrap_angle(line_.yaw_rad + kPi);
     const double motion_yaw_rad = direction > 0.0 ? object.yaw_rad : wrap_angle(object.yaw_rad + kPi);
-    const Pose2 object_l = relative(Pose2{line_.x_m, line_.y_m, line_yaw_rad}, object);
+    const Pose2 object_l = relative(Pose2{line_.x_m, line_.y_m, line_yaw_rad}, at_pivot(object));
     const double wanted_rad = line_yaw_rad - std::atan(object_l.y_m / steer_lookahead_m_);
     const double rate = steer_gain_per_s_ * wrap_angle(wanted_rad - motion_yaw_rad);
     return std::clamp(rate, -steer_rate_max_radps_, steer_rate_max_radps_);

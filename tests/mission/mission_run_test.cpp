@@ -130,6 +130,21 @@ TEST(MissionRun, AnOperatorsCommandFileIsCarriedOutActionByAction) {
   EXPECT_EQ(summary.at("completed"), true);
 }
 
+TEST(MissionRun, TheWheelbarrowIsPushedTurnedAndPushedByItsGrips) {
+  // Paper VI-C1 with HRP-2KAI: forward 0.5 m, 30 deg, forward 0.5 m. Turned about its wheel
+  // 0.65 m ahead of its origin, the origin ends near (1.02, -0.08) m of its start's frame.
+  const MissionSetup setup = oracle_setup("wheelbarrow.json");
+  control::TickLog log;
+  const MissionResult result = run_mission(nullptr, setup, log);
+  EXPECT_TRUE(result.completed) << result.failure.value_or("");
+  EXPECT_FALSE(result.judged_on_insertion);
+  EXPECT_NEAR(result.object_moved.x_m, 1.02, 0.15);
+  EXPECT_NEAR(result.object_moved.y_m, -0.08, 0.1);
+  EXPECT_NEAR(result.object_moved.yaw_rad * 180.0 / std::numbers::pi, 30.0, 3.0);
+  EXPECT_TRUE(result.collisions.empty()) << result.collisions.front();
+  EXPECT_TRUE(summary_json(result, setup).at("inserted").is_null());
+}
+
 TEST(MissionRun, AMissingCommandFileIsAClearError) {
   MissionSetup setup = oracle_setup("bobbin-operator.json");
   setup.mission.command_file = "/nonexistent/commands.txt";
