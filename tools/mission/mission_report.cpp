@@ -91,6 +91,7 @@ nlohmann::json summary_json(const MissionResult& r, const MissionSetup& setup) {
           {"actions", r.actions},
           {"stops_on_lost", r.stops_on_lost},
           {"rejected_camera_jumps", r.rejected_camera_jumps},
+          {"reacquisition_tries", r.reacquisition_tries},
           {"controller_output", r.fsm_output},
           {"mission", setup.mission.name},
           {"profile", setup.profile.name},

@@ -19,6 +19,7 @@
 #include "vkloco/io/sequence.hpp"
 #include "vkloco/mesh/load_model.hpp"
 #include "vkloco/mission/estimates.hpp"
+#include "vkloco/mission/reacquire.hpp"
 #include "vkloco/mission/scene_camera.hpp"
 #include "vkloco/perception/pipeline.hpp"
 #include "vkloco/sensor/scenario.hpp"
@@ -34,8 +35,10 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kLateralToleranceM = 0.05;
 constexpr double kAngleToleranceDeg = 4.4;
 constexpr double kDepthToleranceM = 0.05;
-// A lost object is placed again at its last good pose after this long.
+// A lost object is searched for (reacquire.hpp) after this long, each hypothesis tracked
+// for the second.
 constexpr double kReacquireAfterS = 1.0;
+constexpr double kHypothesisS = 0.5;
 // What the camera may move between two accepted poses beyond the base's walk: the head's
 // sway and the estimates' own error, and a head's turn.
 constexpr double kJumpMarginM = 0.15;
@@ -237,11 +240,20 @@ class RealPerception {
         estimates_from(result, time_s, 0, setup_.mission.object.rolling_axis_o, setup_.profile);
     if (e.object_quality == control::Quality::good) {
       last_good_map_T_object_ = e.map_T_object;
-      last_good_s_ = time_s;
-    } else if (placed_ && last_good_map_T_object_ && time_s - last_good_s_ > kReacquireAfterS) {
-      // Re-acquired from its last pose in the map, seen from the camera's current pose.
-      pipeline_.place_object(0, *last_good_map_T_object_);
-      last_good_s_ = time_s;
+      search_.clear();
+      next_try_s_ = time_s + kReacquireAfterS;
+    } else if (placed_ && last_good_map_T_object_ && time_s >= next_try_s_) {
+      // Re-acquired from around its last pose in the map, seen from the camera's current
+      // pose: one hypothesis after the other, nearest first, over again until one tracks.
+      if (search_.empty()) {
+        const control::MissionObject& object = setup_.mission.object;
+        const double rolling_m = object.kind == control::ObjectKind::bobbin ? object.rolling_radius_m : 0.0;
+        search_ = reacquisition_hypotheses(*last_good_map_T_object_, object.rolling_axis_o, rolling_m);
+        tried_ = 0;
+      }
+      pipeline_.place_object(0, search_[tried_++ % search_.size()]);
+      ++reacquisition_tries_;
+      next_try_s_ = time_s + kHypothesisS;
     }
     return e;
   }
@@ -272,6 +284,7 @@ class RealPerception {
   }
 
   int rejected_jumps() const { return rejected_jumps_; }
+  int reacquisition_tries() const { return reacquisition_tries_; }
 
   void finish() {
     pipeline_.slam().forget_temporary();
@@ -300,7 +313,10 @@ class RealPerception {
   Eigen::Isometry3d start_map_T_object_;
   bool placed_ = false;
   std::optional<Eigen::Isometry3d> last_good_map_T_object_;
-  double last_good_s_ = 0.0;
+  double next_try_s_ = 0.0;
+  std::vector<Eigen::Isometry3d> search_;
+  std::size_t tried_ = 0;
+  int reacquisition_tries_ = 0;
   std::optional<Eigen::Isometry3d> last_accepted_;
   double last_accepted_s_ = 0.0;
   int rejected_jumps_ = 0;
@@ -458,6 +474,7 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
   if (real) {
     real->finish();
     result.rejected_camera_jumps = real->rejected_jumps();
+    result.reacquisition_tries = real->reacquisition_tries();
   }
 
   const sim::Truth truth = world.truth();

@@ -84,6 +84,8 @@ struct MissionResult {
   int stops_on_lost = 0;
   // Real perception: camera poses refused because they jumped farther than the robot moves.
   int rejected_camera_jumps = 0;
+  // Real perception: tracker restarts from a hypothesis around the lost object's last pose.
+  int reacquisition_tries = 0;
   std::vector<std::string> collisions;  // "time: what with what"
   std::map<std::string, int> actions;   // started, by the paper's names
   int frames = 0;
