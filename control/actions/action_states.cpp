@@ -323,6 +323,7 @@ class MoveObjectDecision : public State {
       set_output("Lost");
       return true;
     }
+    insert_detour(tick.estimates.object);
     const MoveTarget& target = context_.waypoints[context_.waypoint].target;
     context_.decision = decide_object_motion(tick.estimates.object, target, context_.previous_motion, context_.thresholds);
     if (context_.decision.motion == ObjectMotion::reached) {
@@ -340,6 +341,31 @@ class MoveObjectDecision : public State {
   }
 
  private:
+  // An obstacle between the object and its waypoint (a pillar: the goal machine's slot is
+  // where it goes) is passed by a detour: waypoints at its corners, passed through, inserted
+  // before the current one. The clearance is the wider of the object's half width and the
+  // robot's body, which walks behind it, and 15 cm.
+  void insert_detour(const Pose2& object) {
+    auto& waypoints = context_.waypoints;
+    if (context_.obstacles.empty() || waypoints[context_.waypoint].name == kDetour) return;
+    const Pose2& goal = waypoints[context_.waypoint].target.pose;
+    const double clearance_m = std::max(0.5 * context_.object.width_m, context_.profile.body_radius_m) + 0.15;
+    const std::vector<Eigen::Vector2d> through =
+        detour_points(object.position(), goal.position(), clearance_m, context_.obstacles);
+    if (through.empty()) return;
+    std::vector<NamedTarget> detours;
+    for (std::size_t i = 0; i < through.size(); ++i) {
+      const Eigen::Vector2d onwards = (i + 1 < through.size() ? through[i + 1] : goal.position()) - through[i];
+      detours.push_back({.name = kDetour,
+                         .target = {.pose = {through[i].x(), through[i].y(), std::atan2(onwards.y(), onwards.x())},
+                                    .tolerance_m = context_.thresholds.same_distance_m,
+                                    .align_required = false}});
+    }
+    waypoints.insert(waypoints.begin() + static_cast<std::ptrdiff_t>(context_.waypoint), detours.begin(), detours.end());
+    context_.previous_motion.reset();
+  }
+
+  static constexpr const char* kDetour = "detour";
   ActionContext& context_;
 };
 

@@ -83,6 +83,27 @@ TEST(Stance, ATurnIsMadeFromTheOtherPlaceWhenTheRobotsOwnIsTakenByAnObstacle) {
                   {1.0, 0.0, kPi});
 }
 
+TEST(Obstacles, APillarInTheWayIsPassedByItsCornersAndTheGoalMachineIsNot) {
+  const FloorObstacle pillar{.name = "pillar", .centre = {2.0, 0.05, 0.0}, .half_length_m = 0.2, .half_width_m = 0.2};
+  const Eigen::Vector2d from(0.0, 0.0), to(4.0, 0.0);
+  EXPECT_FALSE(segment_clear(from, to, 0.5, {pillar}));
+  const std::vector<Eigen::Vector2d> through = detour_points(from, to, 0.5, {pillar});
+  ASSERT_FALSE(through.empty());
+  Eigen::Vector2d at = from;
+  for (const Eigen::Vector2d& point : through) {
+    EXPECT_TRUE(segment_clear(at, point, 0.5, {pillar}));
+    at = point;
+  }
+  EXPECT_TRUE(segment_clear(at, to, 0.5, {pillar}));
+  // The shorter way round: the pillar sits a little to the left, so the way goes right.
+  EXPECT_LT(through.front().y(), 0.0);
+  // A clear way needs no detour; the machine the object goes into is no obstacle to it.
+  EXPECT_TRUE(detour_points(from, {0.0, 4.0}, 0.5, {pillar}).empty());
+  FloorObstacle machine = pillar;
+  machine.goal_machine = true;
+  EXPECT_TRUE(detour_points(from, to, 0.5, {machine}).empty());
+}
+
 TEST(Obstacles, DistanceToARotatedRectangle) {
   const FloorObstacle box{.name = "box", .centre = {1.0, 1.0, 0.5 * kPi}, .half_length_m = 0.5, .half_width_m = 0.2};
   EXPECT_NEAR(distance_to(box, {1.0, 1.0}), 0.0, 1e-12);

@@ -128,6 +128,7 @@ std::vector<control::FloorObstacle> floor_obstacles(const control::Mission& miss
                                   .half_width_m = half.y()};
   };
   std::vector<control::FloorObstacle> obstacles{in_map(mission.machine.name, mission.machine.footprint)};
+  obstacles.front().goal_machine = true;
   if (mission.draw) {
     for (std::size_t i = 0; i < mission.draw->obstacles.size(); ++i) {
       obstacles.push_back(in_map("obstacle " + std::to_string(i), mission.draw->obstacles[i]));
@@ -429,9 +430,9 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
     log.set("object_quality", control::to_string(estimates.object_quality));
     log.set("waypoint", double(actions.waypoint));
     TickSample sample{.time_s = t, .waypoint = actions.waypoint, .moving = actions.moving};
-    if (!targets.waypoints.empty()) {
+    if (!actions.waypoints.empty()) {
       const control::MoveTarget& target =
-          targets.waypoints[std::min(actions.waypoint, targets.waypoints.size() - 1)].target;
+          actions.waypoints[std::min(actions.waypoint, actions.waypoints.size() - 1)].target;
       const control::MoveErrors estimated = control::move_errors(estimates.object, target);
       const control::MoveErrors real_errors = control::move_errors(true_object, target);
       const bool seen = estimates.object_quality != control::Quality::lost;
@@ -481,6 +482,7 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
   // A wheelbarrow has no slot to be judged against.
   const sim::InsertionError insertion =
       mission.object.kind == control::ObjectKind::bobbin ? world.insertion_error(lab_T_machine) : sim::InsertionError{};
+  result.waypoints = actions.waypoints;  // with the detours the controller added
   result.frames = int(frame);
   result.mission_time_s = t;
   result.fsm_output = fsm.finished() ? fsm.output() : "";
