@@ -141,13 +141,34 @@ class GoalWalk : public TimedState {
                             std::abs(wrap_angle(goal.yaw_rad - planned_goal_->yaw_rad)) > replan_shift_rad_;
     if (goal_moved || tick.feedback.steps_left == 0) {
       tick.command.replan = true;
-      tick.command.footsteps = plan_footsteps(tick.estimates.base, via(tick.estimates, goal), goal, context_.profile);
+      const std::vector<Eigen::Vector2d> route = around_obstacles(tick.estimates.base, via(tick.estimates, goal), goal);
+      tick.command.footsteps = plan_footsteps(tick.estimates.base, route, goal, context_.profile);
       planned_goal_ = goal;
     }
     return false;
   }
 
  protected:
+  // The walk's legs through `through` to the goal, each one that would bring the body
+  // within its radius of an obstacle (the goal machine's footprint included: the robot
+  // never walks into it) passed round the obstacle's corners (obstacles.hpp).
+  std::vector<Eigen::Vector2d> around_obstacles(const Pose2& base, std::vector<Eigen::Vector2d> through,
+                                                const Pose2& goal) const {
+    if (context_.obstacles.empty()) return through;
+    std::vector<FloorObstacle> solid = context_.obstacles;
+    for (FloorObstacle& o : solid) o.goal_machine = false;
+    through.push_back(goal.position());
+    std::vector<Eigen::Vector2d> route;
+    Eigen::Vector2d at = base.position();
+    for (std::size_t i = 0; i < through.size(); ++i) {
+      const std::vector<Eigen::Vector2d> detour = detour_points(at, through[i], context_.profile.body_radius_m, solid);
+      route.insert(route.end(), detour.begin(), detour.end());
+      if (i + 1 < through.size()) route.push_back(through[i]);
+      at = through[i];
+    }
+    return route;
+  }
+
   virtual bool usable(const Estimates& e) const = 0;
   virtual Pose2 goal_pose(const Estimates& e) const = 0;
   // Points to walk through on the way (round the object).
@@ -326,6 +347,7 @@ class MoveObjectDecision : public State {
     insert_detour(tick.estimates.object);
     const MoveTarget& target = context_.waypoints[context_.waypoint].target;
     context_.decision = decide_object_motion(tick.estimates.object, target, context_.previous_motion, context_.thresholds);
+    if (push_blocked(tick.estimates)) context_.decision = instead_of_blocked_push(tick.estimates.object, target);
     if (context_.decision.motion == ObjectMotion::reached) {
       ++context_.waypoint;
       // The push that reached it goes on through it; any other motion leaves the object at rest.
@@ -341,6 +363,33 @@ class MoveObjectDecision : public State {
   }
 
  private:
+  // A push back to an intermediate waypoint the object rolled just past (within twice the
+  // reach threshold), towards the next one, whose stance is taken by an obstacle (pushing it back would need the robot between it
+  // and the machine), is not made.
+  bool push_blocked(const Estimates& e) const {
+    if (context_.decision.motion != ObjectMotion::straight || context_.grips_o) return false;
+    if (context_.waypoint + 1 >= context_.waypoints.size()) return false;  // the last one must be reached
+    const Eigen::Vector2d at = context_.waypoints[context_.waypoint].target.pose.position();
+    const Eigen::Vector2d next = context_.waypoints[context_.waypoint + 1].target.pose.position();
+    const Eigen::Vector2d past = e.object.position() - at;
+    if ((next - at).dot(past) <= 0.0 || past.norm() > 2.0 * context_.thresholds.same_distance_m) return false;
+    const Pose2 stance = stance_pose(e.object, context_.object, context_.decision, e.base, context_.profile);
+    return !disc_clear(stance.position(), context_.profile.body_radius_m + 0.05, context_.obstacles);
+  }
+
+  // Instead: the waypoint's alignment, when it asks for one the object lacks, from a turn
+  // stance that is clear; otherwise the waypoint counts as passed, the next one being
+  // further along.
+  MoveDecision instead_of_blocked_push(const Pose2& object, const MoveTarget& target) const {
+    const MoveErrors errors = move_errors(object, target, context_.thresholds.align_modulo_pi);
+    MoveDecision decision{.motion = ObjectMotion::reached, .errors = errors};
+    if (target.align_required && std::abs(errors.align_rad) > target.tolerance_rad) {
+      decision.motion = ObjectMotion::turn_align;
+      decision.angle_rad = errors.align_rad;
+    }
+    return decision;
+  }
+
   // An obstacle between the object and its waypoint (a pillar: the goal machine's slot is
   // where it goes) is passed by a detour: waypoints at its corners, passed through, inserted
   // before the current one. The clearance is the wider of the object's half width and the
