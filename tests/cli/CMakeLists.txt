@@ -570,6 +570,16 @@ vkloco_cli_test(MissionRefusesToOverwriteAReport
                 ARGS mission --perception oracle --out ${mission_out}/oracle
                 EXPECT_RC 1 EXPECT_OUTPUT "a mission report is there; choose another --out or pass --overwrite")
 set_tests_properties(cli.MissionRefusesToOverwriteAReport PROPERTIES FIXTURES_REQUIRED mission_oracle)
+# Interactive missions: the operator's actions typed on stdin, a line at a time (a bad one
+# is named by its line), and the paper's wheelbarrow sequence from its mission file.
+add_test(NAME cli.MissionOperatorActionsOnStdin
+         COMMAND sh -c "mkdir -p ${mission_out} && printf 'WalkRelative\\nGraspObject\\nStraightObject 0.3\\nReleaseObject\\n' | $<TARGET_FILE:vkloco> mission ${PROJECT_SOURCE_DIR}/tests/data/control/mission_operator_stdin.json --perception oracle --out ${mission_out}/stdin --overwrite > ${mission_out}/stdin.txt 2>&1 && grep -q 'mission: COMPLETED' ${mission_out}/stdin.txt && grep -q '\"completed\": true' ${mission_out}/stdin/summary.json && grep -q '\"inserted\": null' ${mission_out}/stdin/summary.json")
+add_test(NAME cli.MissionOperatorBadLineOnStdin
+         COMMAND sh -c "mkdir -p ${mission_out} && printf 'WalkRelative\\nJump 2\\n' | $<TARGET_FILE:vkloco> mission ${PROJECT_SOURCE_DIR}/tests/data/control/mission_operator_stdin.json --perception oracle --out ${mission_out}/stdin-bad --overwrite > ${mission_out}/stdin-bad.txt 2>&1; test $? -eq 1 && grep -q 'stdin:2: unknown action' ${mission_out}/stdin-bad.txt")
+vkloco_cli_test(MissionWheelbarrowCompletes
+                ARGS mission ${PROJECT_SOURCE_DIR}/assets/missions/wheelbarrow.json --perception oracle
+                     --out ${mission_out}/wheelbarrow --overwrite
+                EXPECT_RC 0 EXPECT_OUTPUT "mission: COMPLETED.*the object moved \\+1\\.[0-9]+ m forward")
 vkloco_cli_test(MissionBadInjectedLoss ARGS mission --perception oracle --inject-loss 5,-1 --out ${mission_out}/never
                 EXPECT_RC 1 EXPECT_OUTPUT "--inject-loss takes START,DURATION")
 vkloco_cli_test(MissionUnknownPerception ARGS mission --perception psychic --out ${mission_out}/never
