@@ -301,14 +301,17 @@ class GraspObject : public TimedState {
   bool closing_ = false;
 };
 
+// Opens the hands and waits for them to be off. With "give_up_motion" (after a blocked
+// motion) the operator's motion under way is not continued.
 class ReleaseObject : public TimedState {
  public:
   ReleaseObject(const std::string& name, const nlohmann::json& config, ActionContext& context)
-      : TimedState(name, config), context_(context) {}
+      : TimedState(name, config), context_(context), give_up_motion_(config.value("give_up_motion", false)) {}
 
   void start(Tick& tick) override {
     TimedState::start(tick);
     ++context_.counts.started["ReleaseObject"];
+    if (give_up_motion_) context_.operator_motion.reset();
     hold_still(tick.command);
     stop_walking(tick.command);
     tick.command.close_hands = false;
@@ -325,6 +328,7 @@ class ReleaseObject : public TimedState {
 
  private:
   ActionContext& context_;
+  bool give_up_motion_;
 };
 
 // MoveObject's choice for the current waypoint (move_decision.hpp): outputs the motion's
@@ -640,12 +644,12 @@ MoveDecision decision_for(const Action& motion) {
 // when there is none left. An operator's motion that the object made only part of (one
 // grasp's push or turn is shorter, or a loss stopped it), measured on the estimates from
 // where it began, is continued first: released if still held, the stance walked to, grasped
-// again, the rest made; unless "give_up_rest" is set (after a blocked motion). A rest
-// within 2 cm / 1 deg, or past the target (the object coasted), is not continued.
+// again, the rest made. A rest within 2 cm / 1 deg, or past the target (the object
+// coasted), is not continued.
 class OperatorAction : public State {
  public:
   OperatorAction(const std::string& name, const nlohmann::json& config, ActionContext& context)
-      : State(name, config), context_(context), give_up_rest_(config.value("give_up_rest", false)) {}
+      : State(name, config), context_(context) {}
 
   bool run(Tick& tick) override {
     if (context_.feed == nullptr) {
@@ -701,7 +705,7 @@ class OperatorAction : public State {
                                  : wrap_angle(object.yaw_rad - origin.yaw_rad);
     const double rest = planned - made;
     const bool worth_it = rest * planned > 0.0 && std::abs(rest) > (straight ? 0.02 : 1.0 * kDegToRad);
-    if (give_up_rest_ || !worth_it) {
+    if (!worth_it) {
       context_.operator_motion.reset();
       return;
     }
@@ -716,7 +720,6 @@ class OperatorAction : public State {
   }
 
   ActionContext& context_;
-  bool give_up_rest_;
 };
 
 template <class T>
@@ -780,31 +783,23 @@ nlohmann::json interactive_mission_fsm() {
     "states": {
       "Look": {"base": "LookAtObject"},
       "Next": {"base": "OperatorAction"},
-      "NextAfterBlock": {"base": "OperatorAction", "give_up_rest": true},
       "Walk": {"base": "Walk"},
       "Approach": {"base": "WalkRelative"},
       "Grasp": {"base": "GraspObject"},
       "Move": {"base": "MoveObject"},
       "Release": {"base": "ReleaseObject"},
       "ReleaseAfterLoss": {"base": "ReleaseObject"},
-      "ReleaseAfterBlock": {"base": "ReleaseObject"}
+      "ReleaseAfterBlock": {"base": "ReleaseObject", "give_up_motion": true}
     },
     "transitions": [
       ["Look", "Ready", "Next"],
       ["Next", "Lost", "Look"],
-      ["NextAfterBlock", "Lost", "Look"],
       ["Next", "Walk", "Walk"],
       ["Next", "WalkRelative", "Approach"],
       ["Next", "GraspObject", "Grasp"],
       ["Next", "StraightObject", "Move"],
       ["Next", "TurnObject", "Move"],
       ["Next", "ReleaseObject", "Release"],
-      ["NextAfterBlock", "Walk", "Walk"],
-      ["NextAfterBlock", "WalkRelative", "Approach"],
-      ["NextAfterBlock", "GraspObject", "Grasp"],
-      ["NextAfterBlock", "StraightObject", "Move"],
-      ["NextAfterBlock", "TurnObject", "Move"],
-      ["NextAfterBlock", "ReleaseObject", "Release"],
       ["Walk", "Arrived", "Next"],
       ["Walk", "Lost", "Look"],
       ["Approach", "Arrived", "Next"],
@@ -819,7 +814,7 @@ nlohmann::json interactive_mission_fsm() {
       ["Move", "Stalled", "ReleaseAfterBlock"],
       ["Release", "Released", "Next"],
       ["ReleaseAfterLoss", "Released", "Look"],
-      ["ReleaseAfterBlock", "Released", "NextAfterBlock"]
+      ["ReleaseAfterBlock", "Released", "Next"]
     ]
   })");
 }

@@ -30,6 +30,7 @@ struct IdealWorld {
   std::vector<Footstep> plan;
   std::array<bool, 2> holding{false, false};
   std::array<Eigen::Vector3d, 2> grasp_points_o{};
+  bool stuck = false;  // the object does not follow the arms (wedged against something)
 
   Eigen::Isometry3d map_T_object() const { return to_isometry(object, 0.665); }
 
@@ -46,7 +47,7 @@ struct IdealWorld {
       holding = {reach, reach};
     }
     if (!command.close_hands) holding = {false, false};
-    if (holding[0] && holding[1]) {
+    if (holding[0] && holding[1] && !stuck) {
       object.x_m += std::cos(object.yaw_rad) * command.object_speed_mps * kTickS;
       object.y_m += std::sin(object.yaw_rad) * command.object_speed_mps * kTickS;
       object.yaw_rad = wrap_angle(object.yaw_rad + command.object_yaw_rate_radps * kTickS);
@@ -268,6 +269,24 @@ TEST(Actions, AnOperatorsPushStoppedByALossIsContinuedAfterLookingAgain) {
   EXPECT_GE(run.context.counts.stops_on_lost, 1);
   EXPECT_EQ(run.context.counts.grasps, 2);
   EXPECT_EQ(run.context.counts.started["StraightObject"], 2);
+}
+
+TEST(Actions, AnOperatorsBlockedPushIsGivenUpAndTheNextActionTaken) {
+  MissionRun run;
+  setup(run, {0.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {});
+  run.world.stuck = true;
+  ActionFeed feed({{.kind = ActionKind::walk_relative},
+                   {.kind = ActionKind::grasp_object},
+                   {.kind = ActionKind::straight_object, .distance_m = 0.5},
+                   {.kind = ActionKind::walk, .target = {-1.5, 1.0, 0.0}}},
+                  Pose2{});
+  run.context.feed = &feed;
+  Fsm fsm(interactive_mission_fsm(), run.factory, "mission");
+  EXPECT_EQ(drive(run, fsm, 120.0, [](double) { return false; }), "Done");
+  EXPECT_EQ(run.context.counts.started["StraightObject"], 1);  // not tried again
+  EXPECT_EQ(run.context.counts.grasps, 1);
+  EXPECT_NEAR(run.world.base.y_m, 1.0, 0.05);  // the operator's next action was made
+  EXPECT_NE(std::find(run.states.begin(), run.states.end(), "ReleaseAfterBlock"), run.states.end());
 }
 
 TEST(Actions, AnOperatorStateInAnAutonomousMissionIsAClearError) {
