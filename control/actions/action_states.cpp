@@ -484,9 +484,13 @@ class MoveObject : public TimedState {
                           : wrap_angle(object.yaw_rad - start_object_.yaw_rad);
     tick.log.set("move_target", target_);
     tick.log.set("move_progress", progress_);
-    // The object not following the arms (blocked by a machine, wedged): stop pushing.
-    if (std::abs(progress_ - stall_progress_) > (straight_ ? 0.01 : 0.5 * kDegToRad)) {
-      stall_progress_ = progress_;
+    // The object not following the arms (blocked by a machine, wedged): stop pushing. Its
+    // progress counts only when it goes further towards the target than it has been, by
+    // more than the estimates' noise: noise alone went back and forth by a centimetre and
+    // kept a bobbin against the chock pushed for ten minutes.
+    const double towards = (target_ >= 0.0 ? 1.0 : -1.0) * progress_;
+    if (towards > stall_progress_ + (straight_ ? 0.01 : 0.5 * kDegToRad)) {
+      stall_progress_ = towards;
       stall_since_s_ = tick.time_s;
     } else if (!settling_since_s_ && tick.time_s - stall_since_s_ > stall_s_) {
       hold_still(command);

@@ -496,9 +496,11 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
   const bool within = insertion.in_slot && std::abs(insertion.lateral_m) <= kLateralToleranceM &&
                       std::abs(result.angle_error_deg) <= kAngleToleranceDeg &&
                       std::abs(insertion.depth_m) <= kDepthToleranceM;
-  result.inserted = within;
-  result.judged_on_insertion = !interactive && mission.object.kind == control::ObjectKind::bobbin;
   result.completed = fsm.finished() && fsm.output() == "Done";
+  // In the slot within the tolerances, and the controller done with it: a bobbin that
+  // reached the slot while the robot went on pushing it until the time limit is a failure.
+  result.inserted = within && result.completed;
+  result.judged_on_insertion = !interactive && mission.object.kind == control::ObjectKind::bobbin;
   result.object_moved = control::relative(object_at_start, truth.object);
   if (!fsm.finished()) {
     result.failure = "the time limit of " + std::to_string(int(mission.time_limit_s)) + " s was reached in " +
