@@ -598,9 +598,11 @@ class MoveObject : public TimedState {
                           object.yaw_rad}
                   : turned_about(object, context_.turn_pivot_o, remaining);
     // Hands on grips stay there only if the robot keeps facing them: it side-steps round a
-    // turning wheelbarrow instead of turning to walk (the grips would leave its reach).
+    // turning wheelbarrow instead of turning to walk (the grips would leave its reach). A
+    // pull (the object moving towards the robot) is followed walking backwards, facing it.
     FootstepOptions options;
-    if (context_.grips_o) options.short_move_m = 2.0;
+    const bool pulling = straight_ && relative(object, tick.estimates.base).x_m * remaining > 0.0;
+    if (context_.grips_o || pulling) options.short_move_m = 2.0;
     std::vector<Footstep> steps =
         plan_footsteps(tick.estimates.base, compose(end_object, context_.hold_offset), context_.profile, options);
     // The object's motion lasts about remaining / speed, plus the ramp down at its end.

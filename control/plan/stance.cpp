@@ -114,7 +114,14 @@ bool path_clear(const StanceRing& ring, const Eigen::Vector2d& from, const std::
 Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision, const Pose2& robot_base,
                   const RobotProfile& profile, const std::vector<FloorObstacle>& obstacles) {
   assert(decision.motion != ObjectMotion::reached && "a reached waypoint needs no stance");
-  if (decision.motion == ObjectMotion::straight) return behind(object, decision.distance_m, profile);
+  const double body_m = profile.body_radius_m + 0.05;
+  if (decision.motion == ObjectMotion::straight) {
+    const Pose2 push = behind(object, decision.distance_m, profile);
+    if (disc_clear(push.position(), body_m, obstacles)) return push;
+    // Behind it is taken: pull it from the other end, facing it, walking backwards.
+    const Pose2 pull = behind(object, -decision.distance_m, profile);
+    return disc_clear(pull.position(), body_m, obstacles) ? pull : push;
+  }
   const Pose2 robot_o = relative(object, robot_base);
   // Turned from the end of its rolling line the robot stands at (a push's stance, forward or
   // backward), or from the side it stands on.
@@ -126,7 +133,6 @@ Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDeci
     const double side_sign = (robot_o.y_m >= 0.0) == robot_side ? 1.0 : -1.0;
     return beside(object, shape, side_sign, profile);
   };
-  const double body_m = profile.body_radius_m + 0.05;
   const Pose2 near = place(true);
   if (disc_clear(near.position(), body_m, obstacles)) return near;
   const Pose2 far = place(false);

@@ -78,8 +78,13 @@ TEST(Stance, ATurnIsMadeFromTheOtherPlaceWhenTheRobotsOwnIsTakenByAnObstacle) {
   expect_stance_o(stance_pose(kObject, kBobbin, motion(ObjectMotion::turn_facing, 0.2), compose(kObject, {-1.0, 1.5, 0.0}),
                               side, pillar),
                   kObject, {0.0, -0.55, 0.5 * kPi});
-  // A push has one place only.
+  // A backward push would stand by the machine: the robot pulls it from behind instead,
+  // facing it; with both ends taken it stands where the push needs it.
   expect_stance_o(stance_pose(kObject, kBobbin, motion(ObjectMotion::straight, -0.3), {}, profile, machine), kObject,
+                  {-1.0, 0.0, 0.0});
+  std::vector<FloorObstacle> both = machine;
+  both.push_back({.name = "pillar", .centre = compose(kObject, {-1.2, 0.0, 0.0}), .half_length_m = 0.2, .half_width_m = 0.2});
+  expect_stance_o(stance_pose(kObject, kBobbin, motion(ObjectMotion::straight, -0.3), {}, profile, both), kObject,
                   {1.0, 0.0, kPi});
 }
 

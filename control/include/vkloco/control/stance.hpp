@@ -34,7 +34,8 @@ namespace vkloco::control {
 // error. A turn's stance has two places (either end of the rolling line, either side):
 // the one on the robot's side is taken unless the body (body_radius_m and 5 cm) would
 // stand on one of `obstacles` there (a machine's footprint, a pillar) and the other is
-// clear. A push has one place, behind the object.
+// clear. A push stands behind the object; when that is taken and the other end is clear,
+// it is a pull from there (the robot facing the object, walking backwards as it follows).
 Pose2 stance_pose(const Pose2& object, const SpokedObject& shape, const MoveDecision& decision, const Pose2& robot_base,
                   const RobotProfile& profile, const std::vector<FloorObstacle>& obstacles = {});
 
