@@ -230,19 +230,32 @@ class WalkRelative : public GoalWalk {
                                           : stance_pose(e.object, context_.object, context_.decision, e.base, context_.profile,
                                                         context_.obstacles);
     stance_o_ = relative(e.object, stance);
+    object_ = e.object;
     ++context_.counts.started["WalkRelative"];
   }
 
+  // Walking past the object to a stance beside it, the head camera (fixed to the base's
+  // heading) sees it at the edge of its view and the tracker calls it degraded: the walk
+  // goes on towards the stance as the last good estimate placed it, and stops only when
+  // the estimate is lost. The action after it (the grasp) starts only on a good one.
+  bool run(Tick& tick) override {
+    if (tick.estimates.object_quality == Quality::good) object_ = tick.estimates.object;
+    return GoalWalk::run(tick);
+  }
+
  protected:
-  bool usable(const Estimates& e) const override { return estimates_good(e); }
-  Pose2 goal_pose(const Estimates& e) const override { return compose(e.object, stance_o_); }
+  bool usable(const Estimates& e) const override {
+    return e.localization == Quality::good && e.object_quality != Quality::lost;
+  }
+  Pose2 goal_pose(const Estimates&) const override { return compose(object_, stance_o_); }
   std::vector<Eigen::Vector2d> via(const Estimates& e, const Pose2& goal) const override {
     if (context_.grips_o) return {};  // behind the grips: the mission's start is there already
-    return stance_approach(e.object, context_.object, e.base, goal, context_.profile);
+    return stance_approach(object_, context_.object, e.base, goal, context_.profile);
   }
 
  private:
   Pose2 stance_o_;
+  Pose2 object_;  // the last good estimate
 };
 
 class GraspObject : public TimedState {

@@ -105,10 +105,10 @@ void setup(MissionRun& run, const Pose2& object, const Pose2& base, std::vector<
 // Runs the FSM until it finishes or `limit_s`; `lose_object(t)` says when the estimates
 // of the object are lost.
 template <class Loss>
-std::string drive(MissionRun& run, Fsm& fsm, double limit_s, Loss lose_object) {
+std::string drive(MissionRun& run, Fsm& fsm, double limit_s, Loss lose_object, Quality while_lost = Quality::lost) {
   while (!fsm.finished() && run.time_s < limit_s) {
     Estimates estimates = run.world.estimates(run.time_s);
-    if (lose_object(run.time_s)) estimates.object_quality = Quality::lost;
+    if (lose_object(run.time_s)) estimates.object_quality = while_lost;
     const RobotFeedback feedback = run.world.feedback(run.time_s);
     Tick tick{.time_s = run.time_s, .estimates = estimates, .feedback = feedback, .command = run.command, .log = run.log};
     fsm.run(tick);
@@ -217,6 +217,24 @@ TEST(Actions, AStraightPushIsSteeredOntoTheLineOfAWaypointWhoseHeadingItMustTake
     EXPECT_LT(std::abs(run.world.object.y_m), 0.01) << "direction " << direction;
     EXPECT_LT(std::abs(wrap_angle(run.world.object.yaw_rad - heading)), 1.5 * kDegToRad) << "direction " << direction;
     EXPECT_EQ(run.context.counts.started["TurnObjectFacing"], 0);
+  }
+}
+
+TEST(Actions, AWalkToTheStanceGoesOnThroughADegradedEstimateButNotALostOne) {
+  // The object's estimate degraded (or lost) for 3 s while the robot walks to its stance.
+  for (const Quality quality : {Quality::degraded, Quality::lost}) {
+    MissionRun run;
+    setup(run, {0.0, 0.0, 0.0}, {-3.0, 0.0, 0.0},
+          {{"end", {.pose = {1.0, 0.0, 0.0}, .tolerance_m = 0.05, .tolerance_rad = 4.4 * kDegToRad}}});
+    Fsm fsm(waypoint_mission_fsm(), run.factory, "mission");
+    double from_s = -1.0;
+    const auto bad = [&](double t) {
+      if (from_s < 0.0 && fsm.current_state() == "Approach" && t > 1.0) from_s = t;
+      return from_s >= 0.0 && t < from_s + 3.0;
+    };
+    EXPECT_EQ(drive(run, fsm, 300.0, bad, quality), "Done");
+    const bool stopped = std::count(run.states.begin(), run.states.end(), "Look") > 1;  // looked again
+    EXPECT_EQ(stopped, quality == Quality::lost) << to_string(quality);
   }
 }
 

@@ -3,9 +3,12 @@
 // ReleaseObject and MoveObject, whose decision (StraightObject, TurnObjectFacing,
 // TurnObjectAlign or Reached, vkloco/control/move_decision.hpp) and execution are two
 // states, plus Walk (to a pose in the map) and LookAtObject (stand still until perception
-// supports the estimates). Every state acts only on good estimates: when the object or the
-// robot's localization is lost or degraded it stops the robot where it is and ends with
-// the output "Lost", and the mission's FSM makes it release, look again and re-grasp.
+// supports the estimates). No action starts on an estimate that is not good, and when the
+// object or the robot's localization is lost or degraded the state stops the robot where
+// it is and ends with the output "Lost": the mission's FSM makes it release, look again and
+// re-grasp. One exception: a walk to the object's stance under way goes on through a
+// degraded (not a lost) estimate of the object, towards the stance as the last good one
+// placed it (walking past the object, the camera sees it at the edge of its view).
 //
 // The states share an ActionContext (the robot, the object, the waypoints in the map, the
 // progress and the counts): register_actions() registers them in a StateFactory bound to
