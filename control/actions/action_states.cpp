@@ -58,13 +58,19 @@ class TimedState : public State {
   double start_s_ = 0.0;
 };
 
-// Stands still until the object and the localization have been good for a few ticks.
+// Stands still until the object and the localization have been good for a few ticks. When
+// the object stays out of sight (the robot turned away from it to walk round it) and the
+// robot knows where it stands, it turns on the spot to face where the object was last
+// estimated: the head camera looks where the base faces.
 class LookAtObject : public TimedState {
  public:
-  LookAtObject(const std::string& name, const nlohmann::json& config)
+  LookAtObject(const std::string& name, const nlohmann::json& config, ActionContext& context)
       : TimedState(name, config),
+        context_(context),
         ticks_needed_(config.value("good_ticks", 3)),
-        timeout_s_(number(config, "timeout_s", 20.0)) {}
+        timeout_s_(number(config, "timeout_s", 20.0)),
+        turn_after_s_(number(config, "turn_after_s", 1.0)),
+        facing_rad_(number(config, "facing_deg", 20.0) * kDegToRad) {}
 
   void start(Tick& tick) override {
     TimedState::start(tick);
@@ -83,12 +89,27 @@ class LookAtObject : public TimedState {
       set_output("Timeout");
       return true;
     }
+    if (elapsed_s(tick) >= turn_after_s_ && tick.feedback.steps_left == 0) face_the_object(tick);
     return false;
   }
 
  private:
+  void face_the_object(Tick& tick) const {
+    const Estimates& e = tick.estimates;
+    const bool holding_any = tick.feedback.holding[0] || tick.feedback.holding[1];
+    if (e.localization != Quality::good || e.object_quality == Quality::good || holding_any) return;
+    const Eigen::Vector2d to_object = e.object.position() - e.base.position();
+    const double bearing_rad = std::atan2(to_object.y(), to_object.x());
+    if (std::abs(wrap_angle(bearing_rad - e.base.yaw_rad)) <= facing_rad_) return;
+    tick.command.replan = true;
+    tick.command.footsteps = plan_footsteps(e.base, Pose2{e.base.x_m, e.base.y_m, bearing_rad}, context_.profile);
+  }
+
+  ActionContext& context_;
   int ticks_needed_;
   double timeout_s_;
+  double turn_after_s_;
+  double facing_rad_;
   int good_ticks_ = 0;
 };
 
@@ -751,7 +772,7 @@ void add_bound(StateFactory& factory, const std::string& type, ActionContext& co
 }  // namespace
 
 void register_actions(StateFactory& factory, ActionContext& context) {
-  factory.add<LookAtObject>("LookAtObject");
+  add_bound<LookAtObject>(factory, "LookAtObject", context);
   add_bound<Walk>(factory, "Walk", context);
   add_bound<WalkRelative>(factory, "WalkRelative", context);
   add_bound<GraspObject>(factory, "GraspObject", context);

@@ -238,6 +238,19 @@ TEST(Actions, AWalkToTheStanceGoesOnThroughADegradedEstimateButNotALostOne) {
   }
 }
 
+TEST(Actions, LookingForALostObjectTheRobotTurnsToFaceWhereItWasLastEstimated) {
+  MissionRun run;
+  // The robot 1.5 m from the object, its back to it; the object out of sight for 8 s.
+  setup(run, {0.0, 0.0, 0.0}, {-1.5, 0.0, std::numbers::pi},
+        {{"end", {.pose = {1.0, 0.0, 0.0}, .tolerance_m = 0.05, .tolerance_rad = 4.4 * kDegToRad}}});
+  Fsm fsm(waypoint_mission_fsm(), run.factory, "mission");
+  drive(run, fsm, 8.0, [](double) { return true; });
+  EXPECT_EQ(fsm.current_state(), "Look");
+  EXPECT_LT(std::abs(wrap_angle(run.world.base.yaw_rad)), 20.0 * kDegToRad);  // facing the object
+  EXPECT_NEAR(run.world.base.x_m, -1.5, 0.05);                                 // turned on the spot
+  EXPECT_EQ(drive(run, fsm, 300.0, [](double) { return false; }), "Done");
+}
+
 TEST(Actions, AnOperatorsActionsAreCarriedOutAndALongPushIsContinuedAfterARegrasp) {
   MissionRun run;
   setup(run, {0.0, 0.0, 0.0}, {-1.2, 0.5, 0.0}, {});

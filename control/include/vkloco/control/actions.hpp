@@ -2,8 +2,9 @@
 // The paper's task templates as FSM states (section III-B): WalkRelative, GraspObject,
 // ReleaseObject and MoveObject, whose decision (StraightObject, TurnObjectFacing,
 // TurnObjectAlign or Reached, vkloco/control/move_decision.hpp) and execution are two
-// states, plus Walk (to a pose in the map) and LookAtObject (stand still until perception
-// supports the estimates). No action starts on an estimate that is not good, and when the
+// states, plus Walk (to a pose in the map) and LookAtObject (stand, turning on the spot to
+// face the object's last estimate when it stays out of sight, until perception supports
+// the estimates). No action starts on an estimate that is not good, and when the
 // object or the robot's localization is lost or degraded the state stops the robot where
 // it is and ends with the output "Lost": the mission's FSM makes it release, look again and
 // re-grasp. One exception: a walk to the object's stance under way goes on through a
