@@ -102,9 +102,7 @@ MissionObject read_object(const Field& field) {
   const std::optional<Field> pivot = field.optional_member("turn_pivot_m");
   if (object.kind == ObjectKind::wheelbarrow && !pivot) field.fail("is a wheelbarrow: give its \"turn_pivot_m\"");
   if (object.kind == ObjectKind::bobbin && pivot) pivot->fail("is for a wheelbarrow; a bobbin turns about its centre");
-  if (pivot) {
-    object.turn_pivot_o = pivot->vector2();
-  }
+  if (pivot) object.turn_pivot_o = pivot->vector2();
   return object;
 }
 

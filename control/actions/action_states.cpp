@@ -39,6 +39,13 @@ double number(const nlohmann::json& config, const char* key, double fallback) {
   return config.contains(key) ? config.at(key).get<double>() : fallback;
 }
 
+// How far the object has moved since `start`: along the start's heading for a straight
+// motion, its turn for the others (signed as the motion's amounts).
+double motion_progress(const Pose2& start, const Pose2& object, bool straight) {
+  if (!straight) return wrap_angle(object.yaw_rad - start.yaw_rad);
+  return (object.position() - start.position()).dot(Eigen::Vector2d(std::cos(start.yaw_rad), std::sin(start.yaw_rad)));
+}
+
 // `object` turned by angle_rad about the point pivot_o of its own frame.
 Pose2 turned_about(const Pose2& object, const Eigen::Vector2d& pivot_o, double angle_rad) {
   const Pose2 pivot = compose(object, {pivot_o.x(), pivot_o.y(), 0.0});
@@ -402,8 +409,8 @@ class MoveObjectDecision : public State {
 
  private:
   // A push back to an intermediate waypoint the object rolled just past (within twice the
-  // reach threshold), towards the next one, whose stance is taken by an obstacle (pushing it back would need the robot between it
-  // and the machine), is not made.
+  // reach threshold), towards the next one, whose stance is taken by an obstacle (pushing it
+  // back would need the robot between it and the machine), is not made.
   bool push_blocked(const Estimates& e) const {
     if (context_.decision.motion != ObjectMotion::straight || context_.grips_o) return false;
     if (context_.waypoint + 1 >= context_.waypoints.size()) return false;  // the last one must be reached
@@ -513,9 +520,7 @@ class MoveObject : public TimedState {
       return true;
     }
     const Pose2& object = tick.estimates.object;
-    progress_ = straight_ ? (object.position() - start_object_.position())
-                                .dot(Eigen::Vector2d(std::cos(start_object_.yaw_rad), std::sin(start_object_.yaw_rad)))
-                          : wrap_angle(object.yaw_rad - start_object_.yaw_rad);
+    progress_ = motion_progress(start_object_, object, straight_);
     tick.log.set("move_target", target_);
     tick.log.set("move_progress", progress_);
     // The object not following the arms (blocked by a machine, wedged): stop pushing. Its
@@ -561,11 +566,10 @@ class MoveObject : public TimedState {
   }
 
  private:
-  // The line a straight push keeps the object on: a waypoint whose heading it must take
-  // (a machine's slot) and that it nearly has, its own line; otherwise the line through the
-  // waypoint (an operator's push: the start) along the heading at the start.
-  // The line passes through the point the object turns about (steering_radps), the
-  // waypoint's or the start's.
+  // The line a straight push keeps the object on, through the point the object turns about
+  // (steering_radps): for a waypoint whose heading it must take (a machine's slot) and that
+  // it nearly has, the waypoint's own line; otherwise the line through the waypoint (for an
+  // operator's push, through the start) along the heading at the start.
   Pose2 steering_line(const Pose2& object) const {
     if (context_.waypoint >= context_.waypoints.size()) return at_pivot(object);
     const MoveTarget& target = context_.waypoints[context_.waypoint].target;
@@ -736,14 +740,9 @@ class OperatorAction : public State {
  private:
   void continue_motion(const Tick& tick) {
     const ActionContext::OperatorMotion& motion = *context_.operator_motion;
-    const Pose2& origin = motion.origin;
-    const Pose2& object = tick.estimates.object;
     const bool straight = motion.action.kind == ActionKind::straight_object;
     const double planned = straight ? motion.action.distance_m : motion.action.angle_rad;
-    const double made = straight ? (object.position() - origin.position())
-                                       .dot(Eigen::Vector2d(std::cos(origin.yaw_rad), std::sin(origin.yaw_rad)))
-                                 : wrap_angle(object.yaw_rad - origin.yaw_rad);
-    const double rest = planned - made;
+    const double rest = planned - motion_progress(motion.origin, tick.estimates.object, straight);
     const bool worth_it = rest * planned > 0.0 && std::abs(rest) > (straight ? 0.02 : 1.0 * kDegToRad);
     if (!worth_it) {
       context_.operator_motion.reset();

@@ -86,9 +86,8 @@ Eigen::Vector3d shoulder_position(const Pose2& base, Side side, const RobotProfi
 GraspTargets plan_grip_grasp(const std::array<Eigen::Vector3d, 2>& grips_o, const Eigen::Isometry3d& map_T_object,
                              const Pose2& base, const RobotProfile& profile) {
   // The grip further to the robot's left goes to its left hand.
-  const Eigen::Vector3d left_base = to_isometry(base, 0.0).inverse() * map_T_object * grips_o[0];
-  const Eigen::Vector3d right_base = to_isometry(base, 0.0).inverse() * map_T_object * grips_o[1];
-  const bool in_order = left_base.y() >= right_base.y();
+  const Eigen::Isometry3d base_T_object = to_isometry(base, 0.0).inverse() * map_T_object;
+  const bool in_order = (base_T_object * grips_o[0]).y() >= (base_T_object * grips_o[1]).y();
   GraspTargets targets;
   for (const Side side : {Side::left, Side::right}) {
     const int hand = static_cast<int>(side);

@@ -77,7 +77,7 @@ nlohmann::json summary_json(const MissionResult& r, const MissionSetup& setup) {
   const auto insertion = [&](double value) { return r.judged_on_insertion ? nlohmann::json(value) : nlohmann::json(nullptr); };
   return {{"inserted", r.judged_on_insertion ? nlohmann::json(r.inserted) : nlohmann::json(nullptr)},
           {"completed", r.completed},
-          {"programming", r.judged_on_insertion ? "autonomous" : "interactive"},
+          {"programming", setup.mission.programming == control::Programming::autonomous ? "autonomous" : "interactive"},
           {"failure", r.failure ? nlohmann::json(*r.failure) : nlohmann::json(nullptr)},
           {"lateral_error_m", insertion(r.lateral_error_m)},
           {"angle_error_deg", insertion(r.angle_error_deg)},
