@@ -101,6 +101,12 @@ void validate(const WorldSpec& spec) {
   require(f.torsional_m >= 0.0, "friction.torsional_m", ">= 0", f.torsional_m);
   require(f.rolling_m >= 0.0, "friction.rolling_m", ">= 0", f.rolling_m);
   require(f.spread >= 0.0 && f.spread < 1.0, "friction.spread", "in [0, 1)", f.spread);
+  const OdometrySpec& o = spec.odometry;
+  require(o.scale_sigma >= 0.0 && o.scale_sigma < 0.2, "odometry.scale_sigma", "in [0, 0.2)", o.scale_sigma);
+  require(o.turn_gain_sigma >= 0.0 && o.turn_gain_sigma < 0.2, "odometry.turn_gain_sigma", "in [0, 0.2)",
+          o.turn_gain_sigma);
+  require(o.drift_rad_per_m_sigma >= 0.0 && std::isfinite(o.drift_rad_per_m_sigma), "odometry.drift_rad_per_m_sigma",
+          "finite and >= 0", o.drift_rad_per_m_sigma);
   require(spec.arms.speed_gain_n_per_mps >= 0.0, "arms.speed_gain_n_per_mps", ">= 0", spec.arms.speed_gain_n_per_mps);
   require(spec.arms.yaw_stiffness_nm_per_rad >= 0.0, "arms.yaw_stiffness_nm_per_rad", ">= 0",
           spec.arms.yaw_stiffness_nm_per_rad);
@@ -119,10 +125,18 @@ void validate(const WorldSpec& spec) {
   require(p.foot_width_m >= 0.0, "profile.foot_width_m", ">= 0", p.foot_width_m);
 }
 
-// The seed's draw: the floor's friction within its spread, and which rim is worn.
+// The seed's draw: the floor's friction within its spread, which rim is worn, the odometry's errors.
+// The odometry's errors (OdometrySpec).
+struct OdometryErrors {
+  double scale = 1.0;
+  double turn_gain = 1.0;
+  double drift_rad_per_m = 0.0;
+};
+
 struct SeededDraw {
   FrictionSpec friction;
   bool left_rim_worn = false;
+  OdometryErrors odometry;
 };
 
 SeededDraw draw(const WorldSpec& spec) {
@@ -133,6 +147,11 @@ SeededDraw draw(const WorldSpec& spec) {
   result.friction.torsional_m *= factor(random);
   result.friction.rolling_m *= factor(random);
   result.left_rim_worn = std::bernoulli_distribution(0.5)(random);
+  // Drawn last, so that the floor and the rim are what they were before odometry existed.
+  std::normal_distribution<double> normal(0.0, 1.0);
+  result.odometry.scale = 1.0 + spec.odometry.scale_sigma * normal(random);
+  result.odometry.turn_gain = 1.0 + spec.odometry.turn_gain_sigma * normal(random);
+  result.odometry.drift_rad_per_m = spec.odometry.drift_rad_per_m_sigma * normal(random);
   return result;
 }
 
@@ -201,6 +220,8 @@ struct World::State {
   // commanded yaw rate since.
   double yaw_target_rad = 0.0;
   double roll_rad = 0.0;
+  OdometryErrors odometry_errors;
+  control::Pose2 odometry{0.0, 0.0, 0.0};
 
   std::map<std::string, Episode> episodes;
   std::vector<Collision> collisions;
@@ -221,6 +242,7 @@ struct World::State {
   double lift_force(const Eigen::Isometry3d& pose, const Eigen::Vector3d& point_o) const;
   void apply_arm_wrench();
   void substep();
+  void integrate_odometry(const control::Pose2& motion);
   void check_physics() const;
   void record_touches(const std::string& mover, const std::vector<Touch>& touches);
   std::vector<Touch> robot_touches() const;
@@ -411,9 +433,19 @@ void World::State::check_physics() const {
   }
 }
 
+// Only the steps' motion: the slip is applied to the walker after it, out of the joints' sight.
+void World::State::integrate_odometry(const control::Pose2& motion) {
+  const double distance_m = std::hypot(motion.x_m, motion.y_m);
+  const OdometryErrors& e = odometry_errors;
+  odometry = control::compose(odometry, {e.scale * motion.x_m, e.scale * motion.y_m,
+                                         e.turn_gain * motion.yaw_rad + e.drift_rad_per_m * distance_m});
+}
+
 void World::State::substep() {
   const double dt_s = model->opt.timestep;
+  const control::Pose2 base_before = walker.base();
   walker.advance(dt_s);
+  integrate_odometry(control::relative(base_before, walker.base()));
   release_out_of_reach();
   apply_arm_wrench();
   const double yaw_before_rad = object_yaw();
@@ -459,6 +491,7 @@ World World::create(const WorldSpec& spec) {
   auto state = std::make_unique<State>(spec, Walker(spec.profile, spec.robot_start));
   const SeededDraw drawn = draw(spec);
   state->friction = drawn.friction;
+  state->odometry_errors = drawn.odometry;
   state->boxes = unwinder_boxes(spec.lab_T_unwinder);
   const std::vector<StaticBox> lab = lab_boxes();
   state->boxes.insert(state->boxes.end(), lab.begin(), lab.end());
@@ -505,7 +538,7 @@ void World::step(double dt_s) {
 }
 
 control::RobotFeedback World::feedback() const {
-  return {state_->data->time, state_->walker.steps_left(), state_->holding};
+  return {state_->data->time, state_->walker.steps_left(), state_->holding, state_->odometry};
 }
 
 Truth World::truth() const {

@@ -187,6 +187,70 @@ TEST(World, RobotWalkingAPlanEndsAtItsLastPose) {
   EXPECT_TRUE(world.truth().collisions.empty());
 }
 
+// The plan of RobotWalkingAPlanEndsAtItsLastPose: 0.92 m and 17 deg.
+control::Command six_steps_from(const control::Pose2& start) {
+  control::Command command;
+  command.replan = true;
+  for (int k = 1; k <= 6; ++k) {
+    const control::Pose2 base = control::compose(start, {0.15 * k, 0.02 * k, 0.05 * k});
+    const bool left = k % 2 == 1;
+    command.footsteps.push_back({left ? control::Side::left : control::Side::right,
+                                 control::compose(base, {0.0, left ? 0.1 : -0.1, 0.0}), 0.5});
+  }
+  return command;
+}
+
+TEST(World, OdometryWithoutErrorsFollowsTheBaseFromTheStart) {
+  WorldSpec spec = spec_at({0.0, 3.0, 0.0});
+  spec.robot_start = {-1.0, 0.5, 0.4};
+  spec.odometry = {.scale_sigma = 0.0, .turn_gain_sigma = 0.0, .drift_rad_per_m_sigma = 0.0};
+  World world = World::create(spec);
+  EXPECT_EQ(world.feedback().odometry.x_m, 0.0);
+  world.apply(six_steps_from(spec.robot_start));
+  for (int tick = 0; tick < 200; ++tick) {
+    world.step(kTickS);
+    const control::Pose2 moved = control::relative(spec.robot_start, world.truth().base);
+    const control::Pose2 odometry = world.feedback().odometry;
+    ASSERT_NEAR(odometry.x_m, moved.x_m, 1e-9) << "tick " << tick;
+    ASSERT_NEAR(odometry.y_m, moved.y_m, 1e-9) << "tick " << tick;
+    ASSERT_NEAR(odometry.yaw_rad, moved.yaw_rad, 1e-9) << "tick " << tick;
+  }
+}
+
+TEST(World, OdometryDriftsByAFewPercentOfTheWalkDrawnFromTheSeed) {
+  double sum_error_m = 0.0;
+  double largest_error_m = 0.0;
+  constexpr int kSeeds = 20;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    WorldSpec spec = spec_at({0.0, 3.0, 0.0});
+    spec.robot_start = {-1.0, 0.0, 0.0};
+    spec.seed = static_cast<std::uint64_t>(seed);
+    World world = World::create(spec);
+    world.apply(six_steps_from(spec.robot_start));
+    world.step(4.0);
+    const control::Pose2 moved = control::relative(spec.robot_start, world.truth().base);
+    const control::Pose2 odometry = world.feedback().odometry;
+    const double error_m = std::hypot(odometry.x_m - moved.x_m, odometry.y_m - moved.y_m);
+    sum_error_m += error_m;
+    largest_error_m = std::max(largest_error_m, error_m);
+  }
+  const double walked_m = std::hypot(0.9, 0.12);
+  std::cout << "odometry after " << walked_m << " m: mean error " << sum_error_m / kSeeds << " m, largest "
+            << largest_error_m << " m\n";
+  EXPECT_GT(sum_error_m / kSeeds, 0.002 * walked_m);  // it drifts
+  EXPECT_LT(largest_error_m, 0.1 * walked_m);         // by a few percent
+}
+
+TEST(World, OdometryDoesNotSeeTheSupportFootSlipWhileTurningTheBobbin) {
+  const control::Pose2 start{0.0, 1.0, 0.0};
+  const WorldSpec spec = spec_at(start);
+  World world = World::create(spec);
+  push(world, spec, 0.0, 2.0, 0.3);
+  const double slipped_rad = control::wrap_angle(world.truth().base.yaw_rad - spec.robot_start.yaw_rad);
+  ASSERT_GT(std::abs(slipped_rad), 0.01);
+  EXPECT_NEAR(world.feedback().odometry.yaw_rad, 0.0, 1e-9);
+}
+
 TEST(World, RobotWalkingIntoTheUnwinderCountsOneCollision) {
   WorldSpec spec = spec_at({0.0, -3.0, 0.0});
   // Beside the slot's open end (lab x = 4.1 m), walking along the side frame into it.
@@ -298,6 +362,17 @@ TEST(World, RejectsATimeStepOutOfRangeNamingTheField) {
     FAIL() << "a negative time step was accepted";
   } catch (const Error& error) {
     EXPECT_NE(std::string(error.what()).find("time_step_s"), std::string::npos) << error.what();
+  }
+}
+
+TEST(World, RejectsAnOdometryErrorThatIsNotANumberNamingTheField) {
+  WorldSpec spec = spec_at({0.0, 0.0, 0.0});
+  spec.odometry.turn_gain_sigma = std::nan("");
+  try {
+    World::create(spec);
+    FAIL() << "a NaN odometry error was accepted";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("odometry.turn_gain_sigma"), std::string::npos) << error.what();
   }
 }
 

@@ -233,6 +233,7 @@ class RealPerception {
         pipeline_.process({.depth_time_s = time_s, .depth = frame.depth, .color_time_s = time_s,
                            .color = *frame.rgb, .gravity_depth = gravity_depth});
     gate_jumps(time_s, result);
+    last_tracker_ = result.objects.at(0).estimate;
     if (!placed_ && result.map_T_depth) {
       pipeline_.place_object(0, start_map_T_object_);
       placed_ = true;
@@ -286,6 +287,8 @@ class RealPerception {
 
   int rejected_jumps() const { return rejected_jumps_; }
   int reacquisition_tries() const { return reacquisition_tries_; }
+  // The tracker's figures of the object in the last frame, from which its quality comes.
+  const track::ObjectEstimate& last_tracker_estimate() const { return last_tracker_; }
 
   void finish() {
     pipeline_.slam().forget_temporary();
@@ -321,6 +324,7 @@ class RealPerception {
   std::optional<Eigen::Isometry3d> last_accepted_;
   double last_accepted_s_ = 0.0;
   int rejected_jumps_ = 0;
+  track::ObjectEstimate last_tracker_;
 };
 
 // The tick log's columns that the loop fills (the FSM adds "state", the actions theirs).
@@ -330,7 +334,7 @@ void add_columns(control::TickLog& log) {
         "true_base_x_m", "true_base_y_m", "true_base_yaw_deg", "true_object_x_m", "true_object_y_m",
         "true_object_yaw_deg", "waypoint", "distance_m", "lateral_m", "facing_deg", "align_deg", "true_distance_m",
         "true_facing_deg", "true_align_deg", "speed_cmd_mps", "yaw_rate_cmd_degps", "steps_left", "holding",
-        "collisions"}) {
+        "collisions", "tracker_model_pixels", "tracker_inlier_ratio", "tracker_rms_mm", "tracker_constraint"}) {
     log.add_number(column);
   }
   log.add_text("localization");
@@ -341,6 +345,14 @@ void log_pose(control::TickLog& log, const std::string& prefix, const control::P
   log.set(prefix + "x_m", pose.x_m);
   log.set(prefix + "y_m", pose.y_m);
   log.set(prefix + "yaw_deg", pose.yaw_rad * kRadToDeg);
+}
+
+// The tracker's own figures (the oracle has none: left empty).
+void log_tracker(control::TickLog& log, const track::ObjectEstimate& estimate) {
+  log.set("tracker_model_pixels", double(estimate.model_pixels));
+  log.set("tracker_inlier_ratio", estimate.inlier_ratio);
+  log.set("tracker_rms_mm", estimate.rms_m * 1e3);
+  log.set("tracker_constraint", estimate.constraint);
 }
 
 std::string collision_text(const sim::Collision& c) {
@@ -456,6 +468,7 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
     log.set("steps_left", double(feedback.steps_left));
     log.set("holding", double(int(feedback.holding[0]) + int(feedback.holding[1])));
     log.set("collisions", double(truth.collisions.size()));
+    if (real) log_tracker(log, real->last_tracker_estimate());
     log.record_row(t);
     result.history.push_back(sample);
     result.base_path_map.push_back(control::to_isometry(true_base).translation());

@@ -52,6 +52,9 @@ struct RobotFeedback {
   int steps_left = 0;
   // Each hand (left, right) closed on the object, as its wrist force sensor says.
   std::array<bool, 2> holding{false, false};
+  // The base's pose by the legs' odometry, in its own frame (the start's pose is the
+  // origin): smooth and always there, but drifting, and blind to a foot slipping.
+  Pose2 odometry;
 };
 
 // The controller's command at one tick.

@@ -132,6 +132,18 @@ struct ArmSpec {
   double lift_damping_n_per_mps = 85.0;
 };
 
+// The legs' odometry (control::RobotFeedback::odometry): the base's motion between two
+// instants as the joints give it, integrated. It cannot see a support foot slip on the
+// floor (the profile's support_slip_per_turn), and it is off by errors each world draws
+// from its seed, normal with these deviations: a scale of the distance, a gain of the
+// turns, and a heading drift per metre walked. A humanoid's kinematic odometry drifts by
+// a few percent of the distance walked.
+struct OdometrySpec {
+  double scale_sigma = 0.02;
+  double turn_gain_sigma = 0.02;
+  double drift_rad_per_m_sigma = 0.01;  // about 0.6 deg per metre
+};
+
 struct WorldSpec {
   control::RobotProfile profile;
   // The object the robot handles: the world holds either the bobbin or the wheelbarrow.
@@ -153,7 +165,9 @@ struct WorldSpec {
   control::Pose2 robot_start{0.0, 0.0, 0.0};
   FrictionSpec friction;
   ArmSpec arms;
-  // Draws the floor's friction within FrictionSpec::spread and which rim is worn.
+  OdometrySpec odometry;
+  // Draws the floor's friction within FrictionSpec::spread, which rim is worn and the
+  // odometry's errors.
   std::uint64_t seed = 0;
   double time_step_s = 0.002;
   // A collision episode ends after this long without contact: a rim rubbing along a side
