@@ -15,7 +15,7 @@ target_link_libraries(vkloco_slam_input
   PRIVATE vkloco_render vkloco_track vkloco_mesh opencv_imgproc vkloco_warnings)
 # The perception of the mission loop, frame by frame: tracker, mask at the final poses, SLAM
 # in the enriched map.
-add_library(vkloco_perception STATIC perception/pipeline.cpp)
+add_library(vkloco_perception STATIC perception/pipeline.cpp perception/odometry_check.cpp)
 target_include_directories(vkloco_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/perception/include)
 target_link_libraries(vkloco_perception
   PUBLIC vkloco_track vkloco_slam vkloco_camera vkloco_gpu vkloco_io vkloco_mesh opencv_core Eigen3::Eigen

@@ -104,7 +104,7 @@ class LookAtObject : public TimedState {
   void face_the_object(Tick& tick) const {
     const Estimates& e = tick.estimates;
     const bool holding_any = tick.feedback.holding[0] || tick.feedback.holding[1];
-    if (e.localization != Quality::good || e.object_quality == Quality::good || holding_any) return;
+    if (e.localization == Quality::lost || e.object_quality == Quality::good || holding_any) return;
     const Eigen::Vector2d to_object = e.object.position() - e.base.position();
     const double bearing_rad = std::atan2(to_object.y(), to_object.x());
     if (std::abs(wrap_angle(bearing_rad - e.base.yaw_rad)) <= facing_rad_) return;
@@ -237,7 +237,8 @@ class Walk : public GoalWalk {
   }
 
  protected:
-  bool usable(const Estimates& e) const override { return e.localization == Quality::good; }
+  // Walks go on, never start, on the odometry alone (a degraded localization).
+  bool usable(const Estimates& e) const override { return e.localization != Quality::lost; }
   Pose2 goal_pose(const Estimates&) const override { return goal_; }
 
  private:
@@ -273,7 +274,7 @@ class WalkRelative : public GoalWalk {
 
  protected:
   bool usable(const Estimates& e) const override {
-    return e.localization == Quality::good && e.object_quality != Quality::lost;
+    return e.localization != Quality::lost && e.object_quality != Quality::lost;
   }
   Pose2 goal_pose(const Estimates&) const override { return compose(object_, stance_o_); }
   std::vector<Eigen::Vector2d> via(const Estimates& e, const Pose2& goal) const override {

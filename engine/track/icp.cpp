@@ -1,6 +1,7 @@
 #include "icp.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -178,7 +179,19 @@ std::optional<Eigen::Matrix<double, 6, 1>> solve_increment(const NormalEquations
   return xi;
 }
 
-double constraint_ratio(const NormalEquations& e, const Eigen::Vector3d& centre_c, double radius_m) {
+namespace {
+
+double eigenvalue_ratio(const Eigen::MatrixXd& M) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(M, Eigen::EigenvaluesOnly);
+  const Eigen::VectorXd& values = eigen.eigenvalues();  // increasing
+  const double largest = values(values.size() - 1);
+  return largest > 0.0 ? std::max(0.0, values(0) / largest) : 0.0;
+}
+
+}  // namespace
+
+double constraint_ratio(const NormalEquations& e, const Eigen::Vector3d& centre_c, double radius_m,
+                        const std::optional<Eigen::Vector3d>& free_axis_c) {
   if (!(radius_m > 0.0) || !(e.count > 0.0)) return 0.0;
   // A motion (t', w) about the centre is (t' + c x w, w) about the camera: J' = J B.
   Eigen::Matrix<double, 6, 6> B = Eigen::Matrix<double, 6, 6>::Identity();
@@ -187,9 +200,16 @@ double constraint_ratio(const NormalEquations& e, const Eigen::Vector3d& centre_
   Eigen::Matrix<double, 6, 1> scale;
   scale << 1, 1, 1, Eigen::Vector3d::Constant(1.0 / radius_m);
   const Eigen::Matrix<double, 6, 6> M = scale.asDiagonal() * B.transpose() * e.JtJ * B * scale.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(M, Eigen::EigenvaluesOnly);
-  const auto& values = eigen.eigenvalues();  // increasing
-  return values(5) > 0.0 ? std::max(0.0, values(0) / values(5)) : 0.0;
+  if (!free_axis_c || !(free_axis_c->norm() > 0.0)) return eigenvalue_ratio(M);
+  // M restricted to the complement of the roll (0, axis) in these coordinates: the first
+  // column of the Householder reflection of the roll is the roll, its other five span the
+  // complement.
+  Eigen::Matrix<double, 6, 1> roll = Eigen::Matrix<double, 6, 1>::Zero();
+  roll.tail<3>() = free_axis_c->normalized();
+  const Eigen::HouseholderQR<Eigen::Matrix<double, 6, 1>> qr(roll);
+  const Eigen::Matrix<double, 6, 6> Q = qr.householderQ();
+  const Eigen::Matrix<double, 6, 5> complement = Q.rightCols<5>();
+  return eigenvalue_ratio(complement.transpose() * M * complement);
 }
 
 Eigen::Isometry3d se3_exp(const Eigen::Matrix<double, 6, 1>& xi) {

@@ -65,8 +65,12 @@ std::optional<Eigen::Matrix<double, 6, 1>> solve_increment(const NormalEquations
 // eigenvalue of JtJ re-expressed for rotations about the object's centre `centre_c` (in
 // the captured camera) and scaled by the object's radius, so that rotations count as the
 // motion they cause at the object's rim. 0 when a direction is free (a plane seen alone),
-// about 0.1 for a box seen on three faces; independent of distance and size.
-double constraint_ratio(const NormalEquations& equations, const Eigen::Vector3d& centre_c, double radius_m);
+// about 0.1 for a box seen on three faces; independent of distance and size. With
+// `free_axis_c` (a direction in the captured camera), the rotation about the axis through
+// the centre along it is left out: the figure of the five other directions, for a body of
+// revolution whose roll its shape alone does not pin.
+double constraint_ratio(const NormalEquations& equations, const Eigen::Vector3d& centre_c, double radius_m,
+                        const std::optional<Eigen::Vector3d>& free_axis_c = std::nullopt);
 
 // exp(xi) on SE(3), xi = (translation, rotation vector): the left update T <- exp(xi) T.
 Eigen::Isometry3d se3_exp(const Eigen::Matrix<double, 6, 1>& xi);

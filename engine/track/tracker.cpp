@@ -397,7 +397,12 @@ void Tracker::State::evaluate_and_decide() {
     e.inliers = o.failed ? 0 : int(final_step.count);
     e.inlier_ratio = e.model_pixels > 0 ? double(e.inliers) / double(e.model_pixels) : 0.0;
     e.rms_m = e.inliers > 0 ? std::sqrt(final_step.sum_r2 / final_step.count) : 0.0;
-    e.constraint = e.inliers > 0 ? constraint_ratio(final_step, centre_c(o), o.radius_m) : 0.0;
+    e.full_constraint = e.inliers > 0 ? constraint_ratio(final_step, centre_c(o), o.radius_m) : 0.0;
+    e.constraint = e.full_constraint;
+    if (o.options.rolling_axis_o && o.options.round_about_axis && e.inliers > 0) {
+      const Eigen::Vector3d axis_c = (o.T * o.rendered_c_T_o).linear() * *o.options.rolling_axis_o;
+      e.constraint = constraint_ratio(final_step, centre_c(o), o.radius_m, axis_c);
+    }
     const bool enough = !o.failed && e.model_pixels >= options.min_model_pixels;
     if (enough && e.inlier_ratio >= options.tracking_min_inlier_ratio && e.rms_m <= options.tracking_max_rms_m &&
         e.constraint >= options.tracking_min_constraint) {

@@ -18,11 +18,11 @@ control::RobotProfile profile() {
   return p;
 }
 
-perception::FrameResult frame_with(slam::TrackingState slam_state, track::TrackingState object_state) {
+perception::FrameResult frame_with(perception::Localization localization, track::TrackingState object_state) {
   perception::FrameResult frame;
-  frame.slam.state = slam_state;
+  frame.localization = localization;
   const control::Pose2 base{1.0, 2.0, 0.3};
-  if (slam_state != slam::TrackingState::lost) {
+  if (localization != perception::Localization::lost) {
     frame.map_T_depth = control::to_isometry(base) * control::base_T_camera(profile());
   }
   perception::ObjectResult object;
@@ -37,7 +37,7 @@ perception::FrameResult frame_with(slam::TrackingState slam_state, track::Tracki
 TEST(MissionEstimates, TheObjectIsAsGoodAsTheWorseOfItsTrackingAndTheLocalization) {
   const Eigen::Vector3d axle = Eigen::Vector3d::UnitY();
   const control::Estimates good =
-      estimates_from(frame_with(slam::TrackingState::tracking, track::TrackingState::tracking), 1.5, 0, axle, profile());
+      estimates_from(frame_with(perception::Localization::slam, track::TrackingState::tracking), 1.5, 0, axle, profile());
   EXPECT_EQ(good.localization, control::Quality::good);
   EXPECT_EQ(good.object_quality, control::Quality::good);
   EXPECT_NEAR(good.base.x_m, 1.0, 1e-12);
@@ -46,14 +46,20 @@ TEST(MissionEstimates, TheObjectIsAsGoodAsTheWorseOfItsTrackingAndTheLocalizatio
   EXPECT_NEAR(good.object.yaw_rad, 0.8, 1e-12);
   EXPECT_EQ(good.time_s, 1.5);
 
-  EXPECT_EQ(estimates_from(frame_with(slam::TrackingState::relocalized, track::TrackingState::degraded), 0, 0, axle,
+  EXPECT_EQ(estimates_from(frame_with(perception::Localization::slam, track::TrackingState::degraded), 0, 0, axle,
                            profile()).object_quality,
             control::Quality::degraded);
-  EXPECT_EQ(estimates_from(frame_with(slam::TrackingState::tracking, track::TrackingState::initialized), 0, 0, axle,
+  // On the odometry alone, both are degraded at best: the robot may walk on, not start.
+  const control::Estimates odometry =
+      estimates_from(frame_with(perception::Localization::odometry, track::TrackingState::tracking), 0, 0, axle, profile());
+  EXPECT_EQ(odometry.localization, control::Quality::degraded);
+  EXPECT_EQ(odometry.object_quality, control::Quality::degraded);
+  EXPECT_NEAR(odometry.base.x_m, 1.0, 1e-12);
+  EXPECT_EQ(estimates_from(frame_with(perception::Localization::slam, track::TrackingState::initialized), 0, 0, axle,
                            profile()).object_quality,
             control::Quality::lost);
   const control::Estimates no_camera =
-      estimates_from(frame_with(slam::TrackingState::lost, track::TrackingState::tracking), 0, 0, axle, profile());
+      estimates_from(frame_with(perception::Localization::lost, track::TrackingState::tracking), 0, 0, axle, profile());
   EXPECT_EQ(no_camera.localization, control::Quality::lost);
   EXPECT_EQ(no_camera.object_quality, control::Quality::lost);
 }

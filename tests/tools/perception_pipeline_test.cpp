@@ -93,7 +93,7 @@ TEST_F(PerceptionPipeline, TracksMasksAndLocalizesWhileTheBobbinIsRolled) {
 
   const std::vector<TrackedObjectSpec> objects{
       {.name = "bobbin", .model = mesh::load_model(VKLOCO_ASSETS_DIR "/models/bobbin.glb"),
-       .rolling_axis_o = Eigen::Vector3d::UnitY()}};
+       .rolling_axis_o = Eigen::Vector3d::UnitY(), .round_about_axis = true}};
   PipelineOptions options;
   options.slam = {.mode = slam::Mode::map_localize, .deterministic = true};
   Pipeline pipeline = Pipeline::create(context(), kinect_calibration, objects, mapper.map(), options);

@@ -182,6 +182,28 @@ TEST_F(Icp, ConstraintRatioIsNearZeroForAPlaneAndClearForABox) {
   EXPECT_GT(ratio_of(box, test::pose(0.3, -0.1, 2.5, 25, 35, 5), 0.31), 0.02);
 }
 
+TEST_F(Icp, ConstraintRatioLeavesOutTheRollOfABodyOfRevolutionAboutItsAxisWhenAsked) {
+  const test::TrackScene scene = test::TrackScene::create(context());
+  // A drum seen from ahead and above: its mantle and one end pin five directions, nothing
+  // pins its roll about its own axis.
+  const test::Shape drum = test::make_cylinder(0.3f, 0.4f, 128, 8);
+  const Eigen::Isometry3d pose = test::pose(0.05, 0.0, 1.2, 40, 0, 10);
+  const std::vector<PyramidLevel> levels = build_pyramid(scene.render_depth(drum, pose), scene.cameras);
+  const PixelRect all{0, 0, levels[0].width, levels[0].height};
+  const NormalEquations equations = to_normal_equations(
+      associate_and_reduce(levels[0], levels[0], scene.cameras.intrinsics(0), Eigen::Isometry3d::Identity(), all, all, {})
+          .sums);
+  const double radius_m = std::hypot(0.3, 0.2);
+  const double all_six = constraint_ratio(equations, pose.translation(), radius_m);
+  const Eigen::Vector3d axis_c = pose.linear() * Eigen::Vector3d::UnitY();
+  const double without_roll = constraint_ratio(equations, pose.translation(), radius_m, axis_c);
+  EXPECT_LT(all_six, 1e-3);
+  EXPECT_GT(without_roll, 0.005);
+  // Leaving out a rotation across the axis does not help: the roll is still in what remains.
+  const Eigen::Vector3d across_c = axis_c.cross(Eigen::Vector3d::UnitZ()).normalized();
+  EXPECT_LT(constraint_ratio(equations, pose.translation(), radius_m, across_c), 1e-3);
+}
+
 TEST(IcpSolve, Se3ExpOfASmallTwistIsARigidMotion) {
   Eigen::Matrix<double, 6, 1> xi;
   xi << 0.01, -0.02, 0.03, 0.1, -0.05, 0.2;

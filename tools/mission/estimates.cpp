@@ -7,8 +7,13 @@
 
 namespace vkloco::mission {
 
-control::Quality localization_quality(slam::TrackingState state) {
-  return state == slam::TrackingState::lost ? control::Quality::lost : control::Quality::good;
+control::Quality localization_quality(perception::Localization localization) {
+  switch (localization) {
+    case perception::Localization::slam: return control::Quality::good;
+    case perception::Localization::odometry: return control::Quality::degraded;
+    case perception::Localization::lost: return control::Quality::lost;
+  }
+  return control::Quality::lost;
 }
 
 control::Quality object_quality(track::TrackingState state) {
@@ -33,7 +38,7 @@ control::Estimates estimates_from(const perception::FrameResult& frame, double t
                                   const Eigen::Vector3d& axis_o, const control::RobotProfile& profile) {
   control::Estimates estimates;
   estimates.time_s = time_s;
-  estimates.localization = frame.map_T_depth ? localization_quality(frame.slam.state) : control::Quality::lost;
+  estimates.localization = frame.map_T_depth ? localization_quality(frame.localization) : control::Quality::lost;
   if (frame.map_T_depth) estimates.base = control::base_from_camera(*frame.map_T_depth, profile);
   if (object_index < frame.objects.size() && frame.objects[object_index].map_T_o) {
     const perception::ObjectResult& object = frame.objects[object_index];

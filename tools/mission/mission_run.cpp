@@ -39,11 +39,6 @@ constexpr double kDepthToleranceM = 0.05;
 // for the second.
 constexpr double kReacquireAfterS = 1.0;
 constexpr double kHypothesisS = 0.5;
-// What the camera may move between two accepted poses beyond the base's walk: the head's
-// sway and the estimates' own error, and a head's turn.
-constexpr double kJumpMarginM = 0.15;
-constexpr double kJumpMarginRad = 10.0 * std::numbers::pi / 180.0;
-constexpr double kHeadTurnRadps = 60.0 * std::numbers::pi / 180.0;
 
 // The machine's registered pose and the waypoints in the map, from the enriched map or,
 // for the oracle without one, from the machine's true pose and its waypoint file.
@@ -203,7 +198,8 @@ class RealPerception {
         pipeline_(perception::Pipeline::create(
             context, setup.calibration,
             {{.name = setup.mission.object.model.stem().string(), .model = mesh::load_model(setup.models_folder / setup.mission.object.model),
-              .rolling_axis_o = setup.mission.object.rolling_axis_o}},
+              .rolling_axis_o = setup.mission.object.rolling_axis_o,
+              .round_about_axis = setup.mission.object.kind == control::ObjectKind::bobbin}},
             *setup.map, pipeline_options())),
         start_map_T_object_(map_T_object_start) {
     // Where the mission says the robot starts: the SLAM looks for the camera there first.
@@ -214,7 +210,7 @@ class RealPerception {
   }
 
   control::Estimates estimate(std::uint64_t frame_index, double time_s, const sim::Truth& truth,
-                              const Eigen::Isometry3d& lab_T_machine) {
+                              const control::RobotFeedback& feedback, const Eigen::Isometry3d& lab_T_machine) {
     SceneState scene{.frame_index = frame_index,
                      .lab_T_camera = truth.w_T_c,
                      .lab_T_machine = lab_T_machine,
@@ -229,10 +225,13 @@ class RealPerception {
     const sensor::SensorFrame frame = camera_.capture(scene);
     if (recorder_) record(time_s, frame);
     const Eigen::Vector3d gravity_depth = truth.w_T_c.linear().transpose() * -Eigen::Vector3d::UnitZ();
-    perception::FrameResult result =
+    // The head's kinematics on the odometry's base; its sway, a few centimetres, is left to the SLAM.
+    const Eigen::Isometry3d odom_T_depth =
+        control::to_isometry(feedback.odometry) * control::base_T_camera(setup_.profile);
+    const perception::FrameResult result =
         pipeline_.process({.depth_time_s = time_s, .depth = frame.depth, .color_time_s = time_s,
-                           .color = *frame.rgb, .gravity_depth = gravity_depth});
-    gate_jumps(time_s, result);
+                           .color = *frame.rgb, .gravity_depth = gravity_depth, .odom_T_depth = odom_T_depth});
+    if (result.refused_slam_pose) ++rejected_jumps_;
     last_tracker_ = result.objects.at(0).estimate;
     if (!placed_ && result.map_T_depth) {
       pipeline_.place_object(0, start_map_T_object_);
@@ -258,31 +257,6 @@ class RealPerception {
       next_try_s_ = time_s + kHypothesisS;
     }
     return e;
-  }
-
-  // A camera pose far from the last accepted one, farther than the robot can walk or turn
-  // its head in the time between, is a relocalization gone wrong (repeated texture matched
-  // elsewhere): the frame counts as lost, and the SLAM is sent back to look for the camera
-  // where it last was.
-  void gate_jumps(double time_s, perception::FrameResult& result) {
-    if (!result.map_T_depth) return;
-    if (last_accepted_) {
-      const double dt_s = time_s - last_accepted_s_;
-      const Eigen::Isometry3d step = last_accepted_->inverse() * *result.map_T_depth;
-      const double allowed_m = kJumpMarginM + 2.0 * setup_.profile.walk_speed_mps * dt_s;
-      const double allowed_rad = kJumpMarginRad + kHeadTurnRadps * dt_s;
-      if (step.translation().norm() > allowed_m || Eigen::AngleAxisd(step.linear()).angle() > allowed_rad) {
-        ++rejected_jumps_;
-        result.map_T_depth.reset();
-        result.slam.w_T_c.reset();
-        result.slam.state = slam::TrackingState::lost;
-        for (perception::ObjectResult& object : result.objects) object.map_T_o.reset();
-        pipeline_.set_camera_prior(*last_accepted_);
-        return;
-      }
-    }
-    last_accepted_ = result.map_T_depth;
-    last_accepted_s_ = time_s;
   }
 
   int rejected_jumps() const { return rejected_jumps_; }
@@ -321,8 +295,6 @@ class RealPerception {
   std::vector<Eigen::Isometry3d> search_;
   std::size_t tried_ = 0;
   int reacquisition_tries_ = 0;
-  std::optional<Eigen::Isometry3d> last_accepted_;
-  double last_accepted_s_ = 0.0;
   int rejected_jumps_ = 0;
   track::ObjectEstimate last_tracker_;
 };
@@ -423,12 +395,12 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
   double t = 0.0;
   for (; t <= mission.time_limit_s && !fsm.finished(); t += dt_s, ++frame) {
     const sim::Truth truth = world.truth();
-    control::Estimates estimates = real ? real->estimate(frame, t, truth, lab_T_machine)
+    const control::RobotFeedback feedback = world.feedback();
+    control::Estimates estimates = real ? real->estimate(frame, t, truth, feedback, lab_T_machine)
                                         : oracle->estimate(t, truth.w_T_c, truth.lab_T_object);
     if (setup.inject_loss && t >= setup.inject_loss->start_s && t < setup.inject_loss->start_s + setup.inject_loss->duration_s) {
       estimates.object_quality = control::Quality::lost;
     }
-    const control::RobotFeedback feedback = world.feedback();
     control::Tick tick{.time_s = t, .estimates = estimates, .feedback = feedback, .command = command, .log = log};
     fsm.run(tick);
 

@@ -39,7 +39,22 @@ struct Pipeline::State {
   slam::Slam slam;
   std::vector<TrackedObject> objects;
   std::optional<Eigen::Isometry3d> last_map_T_depth;
+  OdometryCheck odometry;
+
+  void locate(const Frame& frame, FrameResult& result);
 };
+
+void Pipeline::State::locate(const Frame& frame, FrameResult& result) {
+  std::optional<Eigen::Isometry3d> slam_pose;
+  if (result.slam.w_T_c) slam_pose = *result.slam.w_T_c * input.c_T_depth();
+  const Located located = odometry.locate(frame.depth_time_s, slam_pose, frame.odom_T_depth);
+  result.localization = located.localization;
+  result.refused_slam_pose = located.refused_slam_pose;
+  result.map_T_depth = located.map_T_depth;
+  if (located.map_T_depth) last_map_T_depth = located.map_T_depth;
+  // The SLAM tracks the next frame from the prediction, against the keyframes nearest it.
+  if (located.prior) slam.set_pose_prior(*located.prior * input.c_T_depth().inverse());
+}
 
 Pipeline::Pipeline(std::unique_ptr<State> state) : state_(std::move(state)) {}
 Pipeline::~Pipeline() = default;
@@ -69,11 +84,13 @@ Pipeline Pipeline::create(const gpu::Context& context, const camera::Calibration
       .input = std::move(input),
       .slam = std::move(slam),
       .objects = {},
-      .last_map_T_depth = std::nullopt});
+      .last_map_T_depth = std::nullopt,
+      .odometry = OdometryCheck(options.odometry)});
   for (const TrackedObjectSpec& spec : objects) {
     const mesh::Mesh mesh = track::tracked_mesh(spec.model, depth_camera, options.subdivide_nearest_m);
     TrackedObject object;
-    object.tracker_id = state->tracker.add_object(mesh, spec.name, {.rolling_axis_o = spec.rolling_axis_o});
+    object.tracker_id = state->tracker.add_object(
+        mesh, spec.name, {.rolling_axis_o = spec.rolling_axis_o, .round_about_axis = spec.round_about_axis});
     object.renderer_mesh = state->renderer.add_mesh(mesh.positions, mesh.indices);
     object.reuse_model = state->reuse.add_model(mesh.positions, mesh.indices);
     state->objects.push_back(object);
@@ -158,12 +175,10 @@ FrameResult Pipeline::process(const Frame& frame) {
   start = std::chrono::steady_clock::now();
   slam::RgbdFrame slam_frame = s.input.make_frame(frame.depth_time_s, masked, frame.color_time_s, frame.color);
   if (frame.gravity_depth) slam_frame.gravity_c = s.input.c_T_depth().linear() * frame.gravity_depth->normalized();
+  if (frame.odom_T_depth) slam_frame.odom_T_c = *frame.odom_T_depth * s.input.c_T_depth().inverse();
   result.slam = s.slam.track(slam_frame);
   result.times_ms.slam = milliseconds_since(start);
-  if (result.slam.w_T_c) {
-    result.map_T_depth = *result.slam.w_T_c * s.input.c_T_depth();
-    s.last_map_T_depth = result.map_T_depth;
-  }
+  s.locate(frame, result);
 
   for (const TrackedObject& object : s.objects) {
     ObjectResult out{.estimate = s.tracker.estimate(object.tracker_id), .map_T_o = std::nullopt};

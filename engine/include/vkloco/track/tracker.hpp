@@ -83,8 +83,15 @@ struct ObjectEstimate {
   // The robust kernel's scale at the final pose (IcpOptions: from the data, or fixed).
   double robust_scale_m = 0.0;
   // How well the inliers pin the pose (constraint_ratio in icp.hpp), in [0, 1]; near 0
-  // when a direction is free, e.g. a plane seen alone or a small corner of a machine.
+  // when a direction is free, e.g. a plane seen alone or a small corner of a machine. For
+  // an object round about its rolling axis (ObjectOptions), of the pose without its roll
+  // about that axis: the bobbin seen close from its side shows no spoke, and its shape, a body of
+  // revolution there, leaves the roll free (full_constraint 0.0003, the five other
+  // directions 0.044, in a mission's side view) while its pose on the floor is pinned.
   double constraint = 0.0;
+  // Of all six directions, the roll included: below tracking_min_constraint, a round
+  // object's roll is the prediction's, not the data's.
+  double full_constraint = 0.0;
   int iterations = 0;    // ICP steps run over all levels
   // This object's GPU time in the last frame, from timestamps, with
   // TrackerOptions::gpu_stage_times only (zero otherwise; on lavapipe they are CPU times
@@ -116,6 +123,10 @@ struct ObjectOptions {
   // rotation about the object's origin that makes this axis horizontal (paper, end of
   // section IV): a rolling object's axis cannot tilt, and the controller relies on it.
   std::optional<Eigen::Vector3d> rolling_axis_o;
+  // The object is round about its rolling axis (a bobbin; not a wheelbarrow, whose turn
+  // about its wheel's axis tips it): its shape may leave its roll free, and the tracking
+  // state's constraint figure leaves the roll out (ObjectEstimate::constraint).
+  bool round_about_axis = false;
 };
 
 // The model as the tracker should render it: one mesh, its creases split until the depth

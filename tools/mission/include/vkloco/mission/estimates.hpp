@@ -15,8 +15,9 @@
 
 namespace vkloco::mission {
 
-// good for a pose from tracking or relocalization, lost otherwise.
-control::Quality localization_quality(slam::TrackingState state);
+// good for the SLAM's pose (tracking or relocalized), degraded for the odometry's
+// prediction while the SLAM has none, lost otherwise.
+control::Quality localization_quality(perception::Localization localization);
 // good while tracking, degraded when degraded; lost when lost or not confirmed by data yet.
 control::Quality object_quality(track::TrackingState state);
 

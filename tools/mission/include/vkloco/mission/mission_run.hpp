@@ -82,7 +82,7 @@ struct MissionResult {
   double wall_time_s = 0.0;
   int regrasps = 0;
   int stops_on_lost = 0;
-  // Real perception: camera poses refused because they jumped farther than the robot moves.
+  // Real perception: SLAM poses refused because they were away from the odometry's prediction.
   int rejected_camera_jumps = 0;
   // Real perception: tracker restarts from a hypothesis around the lost object's last pose.
   int reacquisition_tries = 0;

@@ -22,6 +22,7 @@
 #include "vkloco/gpu/context.hpp"
 #include "vkloco/io/image.hpp"
 #include "vkloco/mesh/mesh.hpp"
+#include "vkloco/perception/odometry_check.hpp"
 #include "vkloco/slam/map.hpp"
 #include "vkloco/slam/slam.hpp"
 #include "vkloco/track/tracker.hpp"
@@ -34,10 +35,14 @@ struct TrackedObjectSpec {
   // A rolling object's axis in its own frame (the bobbin's axle): its poses are kept with
   // the axis horizontal, given gravity (Frame::gravity_depth).
   std::optional<Eigen::Vector3d> rolling_axis_o;
+  // Round about that axis (the bobbin): its roll is left out of the tracking state's
+  // constraint test (track::ObjectOptions::round_about_axis).
+  bool round_about_axis = false;
 };
 
 struct PipelineOptions {
   track::TrackerOptions tracker;
+  OdometryOptions odometry;
   // The mask's margin around the silhouettes at the final poses, pixels of the depth image.
   int mask_margin_px = 8;
   slam::SlamOptions slam;  // its mode must suit the map: map-localize or localization with a map
@@ -53,7 +58,13 @@ struct Frame {
   // Gravity (down) in the depth camera, from the IMU; without it rolling axes are not
   // levelled and the SLAM has no gravity prior.
   std::optional<Eigen::Vector3d> gravity_depth;
+  // The depth camera in the robot's odometry frame (its legs' kinematics and its head's),
+  // which drifts but never jumps: the SLAM's motion guess, the check of its poses and the
+  // pose while it has none (odometry_check.hpp). Without it, the SLAM's poses are taken as
+  // they come.
+  std::optional<Eigen::Isometry3d> odom_T_depth;
 };
+
 
 struct ObjectResult {
   track::ObjectEstimate estimate;  // in the depth camera
@@ -77,7 +88,9 @@ struct FrameTimesMs {
 
 struct FrameResult {
   slam::TrackResult slam;
-  std::optional<Eigen::Isometry3d> map_T_depth;  // the depth camera in the map
+  Localization localization = Localization::lost;
+  bool refused_slam_pose = false;  // the SLAM had a pose, away from the odometry's prediction
+  std::optional<Eigen::Isometry3d> map_T_depth;  // the depth camera in the map (unless lost)
   std::vector<ObjectResult> objects;             // in the order of the specs
   MaskReport mask;
   FrameTimesMs times_ms;
