@@ -263,19 +263,19 @@ class WalkRelative : public GoalWalk {
     ++context_.counts.started["WalkRelative"];
   }
 
-  // Walking past the object to a stance beside it, the head camera (fixed to the base's
-  // heading) sees it at the edge of its view and the tracker calls it degraded: the walk
-  // goes on towards the stance as the last good estimate placed it, and stops only when
-  // the estimate is lost. The action after it (the grasp) starts only on a good one.
+  // Walking round the object to a stance beside or behind it, the head camera (fixed to
+  // the base's heading) sees it at the edge of its view or not at all, and the tracker
+  // calls it degraded or lost; but nobody holds it, and it stands where it was left. The
+  // walk goes on towards the stance as the last good estimate placed it, and stops only
+  // when the robot no longer knows where it stands itself. The action after it (the
+  // grasp) starts only on a good estimate.
   bool run(Tick& tick) override {
     if (tick.estimates.object_quality == Quality::good) object_ = tick.estimates.object;
     return GoalWalk::run(tick);
   }
 
  protected:
-  bool usable(const Estimates& e) const override {
-    return e.localization != Quality::lost && e.object_quality != Quality::lost;
-  }
+  bool usable(const Estimates& e) const override { return e.localization != Quality::lost; }
   Pose2 goal_pose(const Estimates&) const override { return compose(object_, stance_o_); }
   std::vector<Eigen::Vector2d> via(const Estimates& e, const Pose2& goal) const override {
     if (context_.grips_o) return {};  // behind the grips: the mission's start is there already

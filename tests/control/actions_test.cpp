@@ -105,10 +105,13 @@ void setup(MissionRun& run, const Pose2& object, const Pose2& base, std::vector<
 // Runs the FSM until it finishes or `limit_s`; `lose_object(t)` says when the estimates
 // of the object are lost.
 template <class Loss>
-std::string drive(MissionRun& run, Fsm& fsm, double limit_s, Loss lose_object, Quality while_lost = Quality::lost) {
+// While lose_object says so, the estimates' `what` (the object's, or the localization) is
+// while_lost.
+std::string drive(MissionRun& run, Fsm& fsm, double limit_s, Loss lose_object, Quality while_lost = Quality::lost,
+                  Quality Estimates::*what = &Estimates::object_quality) {
   while (!fsm.finished() && run.time_s < limit_s) {
     Estimates estimates = run.world.estimates(run.time_s);
-    if (lose_object(run.time_s)) estimates.object_quality = while_lost;
+    if (lose_object(run.time_s)) estimates.*what = while_lost;
     const RobotFeedback feedback = run.world.feedback(run.time_s);
     Tick tick{.time_s = run.time_s, .estimates = estimates, .feedback = feedback, .command = run.command, .log = run.log};
     fsm.run(tick);
@@ -220,9 +223,19 @@ TEST(Actions, AStraightPushIsSteeredOntoTheLineOfAWaypointWhoseHeadingItMustTake
   }
 }
 
-TEST(Actions, AWalkToTheStanceGoesOnThroughADegradedEstimateButNotALostOne) {
-  // The object's estimate degraded (or lost) for 3 s while the robot walks to its stance.
-  for (const Quality quality : {Quality::degraded, Quality::lost}) {
+TEST(Actions, AWalkToTheStanceGoesOnWithoutTheObjectInSightButNotWithoutLocalization) {
+  // For 3 s while the robot walks to its stance: the object's estimate degraded or lost
+  // (out of sight: it stands where it was left), or the localization on the odometry alone
+  // (degraded) or lost.
+  struct Case {
+    Quality Estimates::*what;
+    Quality quality;
+    bool stops;
+  };
+  for (const Case& c : {Case{&Estimates::object_quality, Quality::degraded, false},
+                        Case{&Estimates::object_quality, Quality::lost, false},
+                        Case{&Estimates::localization, Quality::degraded, false},
+                        Case{&Estimates::localization, Quality::lost, true}}) {
     MissionRun run;
     setup(run, {0.0, 0.0, 0.0}, {-3.0, 0.0, 0.0},
           {{"end", {.pose = {1.0, 0.0, 0.0}, .tolerance_m = 0.05, .tolerance_rad = 4.4 * kDegToRad}}});
@@ -232,9 +245,10 @@ TEST(Actions, AWalkToTheStanceGoesOnThroughADegradedEstimateButNotALostOne) {
       if (from_s < 0.0 && fsm.current_state() == "Approach" && t > 1.0) from_s = t;
       return from_s >= 0.0 && t < from_s + 3.0;
     };
-    EXPECT_EQ(drive(run, fsm, 300.0, bad, quality), "Done");
+    const std::string what = c.what == &Estimates::object_quality ? "object " : "localization ";
+    EXPECT_EQ(drive(run, fsm, 300.0, bad, c.quality, c.what), "Done") << what << to_string(c.quality);
     const bool stopped = std::count(run.states.begin(), run.states.end(), "Look") > 1;  // looked again
-    EXPECT_EQ(stopped, quality == Quality::lost) << to_string(quality);
+    EXPECT_EQ(stopped, c.stops) << what << to_string(c.quality);
   }
 }
 

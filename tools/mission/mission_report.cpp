@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <numbers>
+#include <utility>
 
 #include "vkloco/files/files.hpp"
 #include "vkloco/mesh/load_model.hpp"
@@ -56,6 +57,17 @@ io::ColorImage top_view_image(const MissionResult& r, const MissionSetup& setup,
   top_view::TopViewOutline outline{.label = setup.mission.machine.name, .polygon_w = {}};
   for (const Eigen::Vector3d& p : top_view::model_footprint(machine)) outline.polygon_w.push_back(r.map_T_machine * p);
   scene.outlines.push_back(outline);
+  // What the controller keeps clear of (the machine is drawn from its model above).
+  if (r.obstacles.size() > 1) scene.outlines_label = "machine and obstacles";
+  for (const control::FloorObstacle& o : r.obstacles) {
+    if (o.goal_machine) continue;
+    top_view::TopViewOutline box{.label = o.name, .polygon_w = {}};
+    for (const auto& [along, across] : {std::pair{1.0, 1.0}, {-1.0, 1.0}, {-1.0, -1.0}, {1.0, -1.0}}) {
+      const control::Pose2 corner = control::compose(o.centre, {along * o.half_length_m, across * o.half_width_m, 0.0});
+      box.polygon_w.emplace_back(corner.x_m, corner.y_m, 0.0);
+    }
+    scene.outlines.push_back(box);
+  }
   for (const control::NamedTarget& w : r.waypoints) {
     scene.waypoints.push_back({.label = w.name,
                                .position_w = Eigen::Vector3d(w.target.pose.x_m, w.target.pose.y_m, 0.0),

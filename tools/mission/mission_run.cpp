@@ -388,6 +388,7 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
   const control::Pose2 object_at_start = world.truth().object;
   MissionResult result;
   result.waypoints = targets.waypoints;
+  result.obstacles = actions.obstacles;
   result.map_T_machine = targets.map_T_machine;
   const double dt_s = 1.0 / mission.camera_rate_hz;
   control::Command command;

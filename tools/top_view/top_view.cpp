@@ -205,7 +205,7 @@ io::ColorImage draw_top_view(const TopViewScene& scene, const TopViewOptions& op
   if (!scene.waypoints.empty()) {
     legend("waypoints (" + std::to_string(scene.waypoints.size()) + ", circles: tolerance)", kWaypoint, false);
   }
-  if (!scene.outlines.empty()) legend("machines (" + std::to_string(scene.outlines.size()) + ")", kOutline, false);
+  if (!scene.outlines.empty()) legend(scene.outlines_label + " (" + std::to_string(scene.outlines.size()) + ")", kOutline, false);
   if (!scene.cloud_w.empty()) legend("dense cloud (" + std::to_string(scene.cloud_w.size()) + " points)", kCloudLow, true);
   if (!scene.keyframes_w.empty()) legend("keyframes (" + std::to_string(scene.keyframes_w.size()) + ")", kKeyframe, true);
   if (!scene.trajectory_w.empty()) {

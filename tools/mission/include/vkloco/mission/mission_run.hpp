@@ -17,6 +17,7 @@
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/control/actions.hpp"
 #include "vkloco/control/mission.hpp"
+#include "vkloco/control/obstacles.hpp"
 #include "vkloco/control/robot_profile.hpp"
 #include "vkloco/control/tick_log.hpp"
 #include "vkloco/gpu/context.hpp"
@@ -98,6 +99,7 @@ struct MissionResult {
   std::vector<control::NamedTarget> waypoints;  // in the map
   std::vector<TickSample> history;
   Eigen::Isometry3d map_T_machine = Eigen::Isometry3d::Identity();  // as the map has it
+  std::vector<control::FloorObstacle> obstacles;  // the controller's, in the map
 };
 
 // Runs the mission to its end (the FSM finishes) or its time limit; `log` gets one row per

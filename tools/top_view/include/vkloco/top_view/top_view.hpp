@@ -39,6 +39,7 @@ struct TopViewScene {
   std::string reference_label = "ground truth";
   std::vector<Eigen::Vector3f> cloud_w;           // drawn beneath everything, one pixel each
   std::vector<TopViewOutline> outlines;
+  std::string outlines_label = "machines";
   std::vector<TopViewWaypoint> waypoints;         // in order, joined by a thin line
 };
 
