@@ -584,6 +584,11 @@ vkloco_cli_test(MissionBadInjectedLoss ARGS mission --perception oracle --inject
                 EXPECT_RC 1 EXPECT_OUTPUT "--inject-loss takes START,DURATION")
 vkloco_cli_test(MissionUnknownPerception ARGS mission --perception psychic --out ${mission_out}/never
                 EXPECT_RC 1 EXPECT_OUTPUT "--perception must be real or oracle, got 'psychic'")
+vkloco_cli_test(MissionUnknownDepthSource ARGS mission --depth-source lidar --out ${mission_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "--depth-source must be render .* or raycast .*, got 'lidar'")
+vkloco_cli_test(MissionDepthSourceNeedsTheRealPerception
+                ARGS mission --perception oracle --depth-source raycast --out ${mission_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "--depth-source makes the head camera's depth, which only the real perception")
 vkloco_cli_test(MissionMalformedFileNamesTheKey
                 ARGS mission ${PROJECT_SOURCE_DIR}/tests/data/control/mission_missing_key.json --perception oracle
                      --out ${mission_out}/never

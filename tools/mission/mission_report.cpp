@@ -109,6 +109,9 @@ nlohmann::json summary_json(const MissionResult& r, const MissionSetup& setup) {
           {"profile", setup.profile.name},
           {"seed", setup.seed},
           {"perception", perception_name(setup.perception)},
+          {"depth_source", setup.perception == PerceptionMode::real
+                               ? nlohmann::json(setup.depth_source == sensor::DepthSource::ray_cast ? "raycast" : "render")
+                               : nlohmann::json(nullptr)},
           {"worn_bobbin", setup.worn_bobbin},
           {"frames", r.frames},
           {"wall_time_s", r.wall_time_s},

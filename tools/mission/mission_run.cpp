@@ -194,7 +194,7 @@ class RealPerception {
                                      .machine_name = setup.mission.machine.name,
                                      .object = setup.models_folder / setup.mission.object.model,
                                      .object_name = setup.mission.object.model.stem().string()},
-                                    {.seed = setup.seed})),
+                                    {.seed = setup.seed, .depth_source = setup.depth_source})),
         pipeline_(perception::Pipeline::create(
             context, setup.calibration,
             {{.name = setup.mission.object.model.stem().string(), .model = mesh::load_model(setup.models_folder / setup.mission.object.model),

@@ -3,6 +3,9 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+
+#include "vkloco/sensor/synthetic_kinect.hpp"
 
 namespace vkloco::cli {
 
@@ -28,5 +31,8 @@ void add_map_command(CLI::App& app, const GlobalOptions& global, Run& run);
 void add_mission_command(CLI::App& app, const GlobalOptions& global, Run& run);
 // `vkloco bench slam`, a subcommand of `bench`.
 void add_bench_slam_command(CLI::App& bench, const GlobalOptions& global, Run& run);
+
+// --depth-source of synth and mission: render or raycast; vkloco::Error otherwise.
+sensor::DepthSource parse_depth_source(const std::string& name);
 
 }  // namespace vkloco::cli

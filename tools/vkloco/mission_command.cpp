@@ -37,6 +37,7 @@ struct MissionOptions {
   bool worn_bobbin = false;
   std::vector<double> inject_loss;  // start s, duration s
   std::string record;
+  std::string depth_source = "render";
   bool overwrite = false;
 };
 
@@ -165,6 +166,10 @@ int run_mission_command(const MissionOptions& o, const GlobalOptions& global) {
   setup.worn_bobbin = o.worn_bobbin;
   setup.inject_loss = injected_loss(o.inject_loss);
   setup.record_folder = o.record;
+  setup.depth_source = parse_depth_source(o.depth_source);
+  if (setup.depth_source != sensor::DepthSource::gpu_render && setup.perception != mission::PerceptionMode::real) {
+    throw Error("--depth-source makes the head camera's depth, which only the real perception renders");
+  }
   if (!o.record.empty() && setup.perception != mission::PerceptionMode::real) {
     throw Error("--record writes the head camera's frames, which only the real perception renders");
   }
@@ -235,6 +240,10 @@ void add_mission_command(CLI::App& app, const GlobalOptions& global, Run& run) {
       ->expected(2);
   cmd->add_option("--record", o->record,
                   "also write the head camera's frames and their ground truth there (a sequence folder)");
+  cmd->add_option("--depth-source", o->depth_source,
+                  "the head camera's depth (real perception): render, the GPU depth renderer the tracker also uses "
+                  "(fast); raycast, CPU rays on the models as in their files, made independently of the tracker")
+      ->capture_default_str();
   cmd->add_flag("--overwrite", o->overwrite, "replace an existing report in --out");
   cmd->callback([&run, &global, o] { run = [&global, o] { return run_mission_command(*o, global); }; });
 }

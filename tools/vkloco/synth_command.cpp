@@ -51,12 +51,6 @@ struct SynthOptions {
 // 525 px focal length about 1.6 px per millisecond, so the blur is drawn without gaps.
 constexpr double kExposureInstantsPerMs = 1.0;
 
-sensor::DepthSource parse_depth_source(const std::string& name) {
-  if (name == "render") return sensor::DepthSource::gpu_render;
-  if (name == "raycast") return sensor::DepthSource::ray_cast;
-  throw Error("--depth-source must be render (the GPU depth renderer) or raycast (CPU rays on the unsubdivided "
-              "models), got '" + name + "'");
-}
 
 camera::Calibration read_synth_calibration(const SynthOptions& o) {
   camera::Calibration calibration = camera::read_calibration(o.calibration);
@@ -247,6 +241,13 @@ int run_synth(const SynthOptions& o, const GlobalOptions& global) {
 }
 
 }  // namespace
+
+sensor::DepthSource parse_depth_source(const std::string& name) {
+  if (name == "render") return sensor::DepthSource::gpu_render;
+  if (name == "raycast") return sensor::DepthSource::ray_cast;
+  throw Error("--depth-source must be render (the GPU depth renderer) or raycast (CPU rays on the unsubdivided "
+              "models), got '" + name + "'");
+}
 
 void add_synth_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   CLI::App* cmd = app.add_subcommand(

@@ -21,6 +21,7 @@
 #include "vkloco/control/robot_profile.hpp"
 #include "vkloco/control/tick_log.hpp"
 #include "vkloco/gpu/context.hpp"
+#include "vkloco/sensor/synthetic_kinect.hpp"
 #include "vkloco/slam/map.hpp"
 
 namespace vkloco::mission {
@@ -42,6 +43,10 @@ struct MissionSetup {
   std::optional<InjectedLoss> inject_loss;
   std::filesystem::path models_folder;  // assets/models
   camera::Calibration calibration;      // the head camera (real perception)
+  // How the head camera's depth is made (real perception): the GPU renderer, the tracker's
+  // own, or CPU rays on the models as in their files, which the tracker's renderer and
+  // subdivided meshes had no hand in (slower).
+  sensor::DepthSource depth_source = sensor::DepthSource::gpu_render;
   // The enriched map (real perception: required; it holds the machine's registered pose and
   // its waypoints) and the map's frame in the lab (its build's ground truth).
   std::optional<slam::Map> map;
