@@ -102,11 +102,14 @@ TEST_F(PerceptionPipeline, TracksMasksAndLocalizesWhileTheBobbinIsRolled) {
   const std::size_t bobbin = robot.model_index("bobbin");
   int tracked_frames = 0, reused = 0, first_localized = -1;
   double worst_object_m = 0.0, worst_object_deg = 0.0, worst_camera_m = 0.0;
+  // The robot's odometry: exact here, in a frame of its own.
+  const Eigen::Isometry3d odom_T_lab = Eigen::Translation3d(2.0, -1.0, 0.0) * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ());
   for (int f = 0; f < kFrames; ++f) {
     const sensor::SensorFrame frame = robot.capture(f);
     const FrameResult result = pipeline.process({.depth_time_s = f / kFrameRateHz, .depth = frame.depth,
                                                  .color_time_s = f / kFrameRateHz, .color = *frame.rgb,
-                                                 .gravity_depth = gravity_in(frame.w_T_c)});
+                                                 .gravity_depth = gravity_in(frame.w_T_c),
+                                                 .odom_T_depth = odom_T_lab * frame.w_T_c});
     ASSERT_EQ(result.objects.size(), 1u);
     if (first_localized < 0) {
       // Until the SLAM has found the camera in the map, the bobbin has no place in the
@@ -120,6 +123,8 @@ TEST_F(PerceptionPipeline, TracksMasksAndLocalizesWhileTheBobbinIsRolled) {
       continue;
     }
     ASSERT_TRUE(result.map_T_depth) << "frame " << f << ": the SLAM lost the camera";
+    EXPECT_EQ(result.localization, Localization::slam) << "frame " << f;
+    EXPECT_FALSE(result.refused_slam_pose) << "frame " << f;
     worst_camera_m = std::max(worst_camera_m, (result.map_T_depth->translation() -
                                                (map_T_lab * frame.w_T_c).translation()).norm());
     ASSERT_TRUE(result.objects[0].map_T_o) << "frame " << f;
