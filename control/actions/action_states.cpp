@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -279,7 +280,25 @@ class WalkRelative : public GoalWalk {
   Pose2 goal_pose(const Estimates&) const override { return compose(object_, stance_o_); }
   std::vector<Eigen::Vector2d> via(const Estimates& e, const Pose2& goal) const override {
     if (context_.grips_o) return {};  // behind the grips: the mission's start is there already
-    return stance_approach(object_, context_.object, e.base, goal, context_.profile);
+    std::vector<Eigen::Vector2d> corners = stance_approach(object_, context_.object, e.base, goal, context_.profile);
+    for (Eigen::Vector2d& corner : corners) corner = clear_of_obstacles(corner);
+    std::erase_if(corners, [](const Eigen::Vector2d& c) { return !c.allFinite(); });
+    return corners;
+  }
+
+ private:
+  // A corner of the way round the object that an obstacle takes (a pillar beside the
+  // object) moves out, away from the object, until the body clears it, by up to a metre;
+  // beyond that it is left out (NaN), and the leg past it goes round the obstacle.
+  Eigen::Vector2d clear_of_obstacles(const Eigen::Vector2d& corner) const {
+    const double body_m = context_.profile.body_radius_m;
+    const Eigen::Vector2d out = corner - object_.position();
+    if (out.norm() <= 0.0) return corner;
+    for (double moved_m = 0.0; moved_m <= 1.0 + 1e-9; moved_m += 0.1) {
+      const Eigen::Vector2d moved = corner + moved_m * out.normalized();
+      if (disc_clear(moved, body_m, context_.obstacles)) return moved;
+    }
+    return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   }
 
  private:

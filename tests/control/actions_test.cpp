@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "vkloco/control/grasp.hpp"
+#include "vkloco/control/obstacles.hpp"
 #include "vkloco/error.hpp"
 
 namespace vkloco::control {
@@ -249,6 +250,61 @@ TEST(Actions, AWalkToTheStanceGoesOnWithoutTheObjectInSightButNotWithoutLocaliza
     EXPECT_EQ(drive(run, fsm, 300.0, bad, c.quality, c.what), "Done") << what << to_string(c.quality);
     const bool stopped = std::count(run.states.begin(), run.states.end(), "Look") > 1;  // looked again
     EXPECT_EQ(stopped, c.stops) << what << to_string(c.quality);
+  }
+}
+
+// The base's way along a footstep plan: the middle of each pair of consecutive steps.
+std::vector<Eigen::Vector2d> base_path(const std::vector<Footstep>& plan) {
+  std::vector<Eigen::Vector2d> path;
+  for (std::size_t i = 1; i < plan.size(); ++i) path.push_back(0.5 * (plan[i - 1].foot.position() + plan[i].foot.position()));
+  return path;
+}
+
+// The first plan of the walk to the stance.
+std::vector<Footstep> first_approach_plan(MissionRun& run) {
+  Fsm fsm(waypoint_mission_fsm(), run.factory, "mission");
+  while (run.time_s < 10.0) {
+    const Estimates estimates = run.world.estimates(run.time_s);
+    Tick tick{.time_s = run.time_s, .estimates = estimates, .feedback = run.world.feedback(run.time_s),
+              .command = run.command, .log = run.log};
+    fsm.run(tick);
+    if (fsm.current_state() == "Approach" && run.command.replan) return run.command.footsteps;
+    run.log.record_row(run.time_s);
+    run.world.apply(run.command);
+    run.time_s += kTickS;
+  }
+  return {};
+}
+
+TEST(Actions, AWalkRoundTheObjectGoesRoundAnObstacleOnItsWayInsteadOfThroughIt) {
+  // The robot ahead of the object, its stance behind it: the walk goes round the object.
+  const Pose2 object{0.0, 0.0, 0.0};
+  const Pose2 base{1.3, 0.3, std::numbers::pi};
+  const std::vector<NamedTarget> waypoints{
+      {"end", {.pose = {1.5, 0.0, 0.0}, .tolerance_m = 0.05, .tolerance_rad = 4.4 * kDegToRad}}};
+  MissionRun free_floor;
+  setup(free_floor, object, base, waypoints);
+  const std::vector<Eigen::Vector2d> free_path = base_path(first_approach_plan(free_floor));
+  ASSERT_FALSE(free_path.empty());
+  // A pillar on the corner the way turns at behind the object, the stance clear of it.
+  const Eigen::Vector2d corner = *std::min_element(free_path.begin(), free_path.end(), [](const auto& a, const auto& b) {
+    return a.x() - a.y() < b.x() - b.y();
+  });
+  ASSERT_LT(corner.x(), -0.5);
+  ASSERT_GT(corner.y(), 0.5);
+  MissionRun with_pillar;
+  with_pillar.context.obstacles = {{.name = "pillar", .centre = {corner.x(), corner.y() + 0.2, 0.0},
+                                    .half_length_m = 0.2, .half_width_m = 0.2}};
+  setup(with_pillar, object, base, waypoints);
+  const std::vector<Eigen::Vector2d> path = base_path(first_approach_plan(with_pillar));
+  ASSERT_FALSE(path.empty());
+  const double body_m = with_pillar.context.profile.body_radius_m;
+  ASSERT_LT(distance_to(with_pillar.context.obstacles[0], corner), body_m);  // the way without it would hit it
+  for (const Eigen::Vector2d& p : path) {
+    EXPECT_GE(distance_to(with_pillar.context.obstacles[0], p), 0.9 * body_m) << p.transpose();
+    // Still round the bobbin (its footprint 1.33 x 0.40 m), not across it: a body's radius
+    // from its sides, 0.3 m from its ends (the push stance is 0.335 m behind it).
+    EXPECT_TRUE(std::abs(p.x()) > 0.665 + 0.3 || std::abs(p.y()) > 0.2 + 0.9 * body_m) << p.transpose();
   }
 }
 

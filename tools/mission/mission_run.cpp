@@ -1,6 +1,7 @@
 #include "vkloco/mission/mission_run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -109,8 +110,9 @@ MapTargets map_targets(const MissionSetup& setup, const Eigen::Isometry3d& lab_T
   return targets;
 }
 
-// The machine's footprint and what the start's draw keeps clear of (pillars, shelves), in
-// the map: the mission file gives them in the machine's frame, the map has the machine.
+// The machine's footprint, what the start's draw keeps clear of (pillars, shelves) and the
+// walls round its floor, in the map: the mission file gives them in the machine's frame,
+// the map has the machine.
 std::vector<control::FloorObstacle> floor_obstacles(const control::Mission& mission,
                                                     const Eigen::Isometry3d& map_T_machine) {
   const control::Pose2 map_machine = control::floor_pose(map_T_machine);
@@ -128,6 +130,18 @@ std::vector<control::FloorObstacle> floor_obstacles(const control::Mission& miss
     for (std::size_t i = 0; i < mission.draw->obstacles.size(); ++i) {
       obstacles.push_back(in_map("obstacle " + std::to_string(i), mission.draw->obstacles[i]));
     }
+    // The walls round the floor, as strips outside its edges (how thick they are does not
+    // matter to what keeps clear of them).
+    constexpr double kWallM = 0.2;
+    const Eigen::Vector2d lo = mission.draw->floor.min_m;
+    const Eigen::Vector2d hi = mission.draw->floor.max_m;
+    const std::array<std::pair<const char*, control::FloorBox>, 4> walls{{
+        {"wall -x", {.min_m = {lo.x() - kWallM, lo.y() - kWallM}, .max_m = {lo.x(), hi.y() + kWallM}}},
+        {"wall +x", {.min_m = {hi.x(), lo.y() - kWallM}, .max_m = {hi.x() + kWallM, hi.y() + kWallM}}},
+        {"wall -y", {.min_m = {lo.x(), lo.y() - kWallM}, .max_m = {hi.x(), lo.y()}}},
+        {"wall +y", {.min_m = {lo.x(), hi.y()}, .max_m = {hi.x(), hi.y() + kWallM}}},
+    }};
+    for (const auto& [name, box] : walls) obstacles.push_back(in_map(name, box));
   }
   return obstacles;
 }
