@@ -16,6 +16,7 @@
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/mesh/load_model.hpp"
 #include "vkloco/perception/pipeline.hpp"
+#include "vkloco/sensor/robot_arms.hpp"
 #include "vkloco/sensor/scenario.hpp"
 #include "vkloco/sensor/synthetic_kinect.hpp"
 #include "vkloco/slam_input/slam_input.hpp"
@@ -149,6 +150,41 @@ TEST_F(PerceptionPipeline, TracksMasksAndLocalizesWhileTheBobbinIsRolled) {
   std::printf("perception: localized from frame %d, %d/%d frames tracked, %d masks from the tracker's render, "
               "worst camera %.1f mm, bobbin in the map %.1f mm / %.2f deg\n",
               first_localized, tracked_frames, frames, reused, worst_camera_m * 1e3, worst_object_m * 1e3, worst_object_deg);
+}
+
+TEST_F(PerceptionPipeline, TheRobotsPartsAreMaskedOutOfTheSlamsFrameWhereItsKinematicsPutThem) {
+  const camera::Calibration kinect = calibration();
+  // The bobbin is never placed: nothing but the robot's forearm can be masked.
+  const std::vector<TrackedObjectSpec> bobbin{
+      {.name = "bobbin", .model = mesh::load_model(VKLOCO_ASSETS_DIR "/models/bobbin.glb"), .rolling_axis_o = {}}};
+  const sensor::ArmGeometry arms;
+  PipelineOptions mapping;
+  mapping.slam.mode = slam::Mode::mapping;
+  Pipeline pipeline = Pipeline::create(context(), kinect, bobbin, slam::Map{}, mapping,
+                                       {{.name = "forearm", .model = sensor::arm_segment_model(arms.forearm_m, arms)}});
+  // A wall 2 m away fills the depth image.
+  const auto wall_units = static_cast<std::uint16_t>(std::lround(2.0 / kinect.depth_scale));
+  Frame frame{.depth = {.width = kinect.depth.width,
+                        .height = kinect.depth.height,
+                        .pixels = std::vector<std::uint16_t>(std::size_t(kinect.depth.width * kinect.depth.height), wall_units)},
+              .color = {.width = kinect.color->width,
+                        .height = kinect.color->height,
+                        .channels = 3,
+                        .pixels = std::vector<std::uint8_t>(std::size_t(kinect.color->width * kinect.color->height * 3), 128)}};
+  const FrameResult without = pipeline.process(frame);
+  EXPECT_EQ(without.mask.robot_parts, 0u);
+  EXPECT_EQ(without.mask.zeroed_pixels, 0u);
+  // The forearm across the view half a metre ahead: its 0.30 x 0.09 m cover about
+  // 0.30 x 0.09 / 0.5^2 of a 250 px focal length squared, some 6700 pixels, and the margin.
+  frame.depth_time_s = frame.color_time_s = 1.0 / kFrameRateHz;
+  frame.robot_parts = {{.part = 0, .depth_T_part = Eigen::Isometry3d(Eigen::Translation3d(-0.15, 0.0, 0.5))}};
+  const FrameResult with = pipeline.process(frame);
+  EXPECT_EQ(with.mask.robot_parts, 1u);
+  EXPECT_GT(with.mask.zeroed_pixels, 4000u);
+  EXPECT_LT(with.mask.zeroed_pixels, 20000u);
+  frame.depth_time_s = frame.color_time_s = 2.0 / kFrameRateHz;
+  frame.robot_parts = {{.part = 1, .depth_T_part = Eigen::Isometry3d::Identity()}};
+  EXPECT_THROW(pipeline.process(frame), Error);
 }
 
 TEST_F(PerceptionPipeline, RefusesNoObjectAndANegativeMargin) {

@@ -214,7 +214,7 @@ class RealPerception {
             {{.name = setup.mission.object.model.stem().string(), .model = mesh::load_model(setup.models_folder / setup.mission.object.model),
               .rolling_axis_o = setup.mission.object.rolling_axis_o,
               .round_about_axis = setup.mission.object.kind == control::ObjectKind::bobbin}},
-            *setup.map, pipeline_options())),
+            *setup.map, pipeline_options(), robot_parts())),
         start_map_T_object_(map_T_object_start) {
     // Where the mission says the robot starts: the SLAM looks for the camera there first.
     pipeline_.set_camera_prior(map_T_camera_start);
@@ -244,7 +244,8 @@ class RealPerception {
         control::to_isometry(feedback.odometry) * control::base_T_camera(setup_.profile);
     const perception::FrameResult result =
         pipeline_.process({.depth_time_s = time_s, .depth = frame.depth, .color_time_s = time_s,
-                           .color = *frame.rgb, .gravity_depth = gravity_depth, .odom_T_depth = odom_T_depth});
+                           .color = *frame.rgb, .gravity_depth = gravity_depth, .odom_T_depth = odom_T_depth,
+                           .robot_parts = robot_part_poses(scene.arms, truth.w_T_c)});
     if (result.refused_slam_pose) ++rejected_jumps_;
     last_tracker_ = result.objects.at(0).estimate;
     if (!placed_ && result.map_T_depth) {
@@ -284,6 +285,29 @@ class RealPerception {
   }
 
  private:
+  // The arms the head camera sees, as SceneCamera draws them: masked out of the SLAM's
+  // frames at the poses the robot's own kinematics give (its shoulders, hands and head).
+  static std::vector<perception::RobotPartSpec> robot_parts() {
+    const sensor::ArmGeometry arms;
+    return {{.name = "upper arm", .model = sensor::arm_segment_model(arms.upper_arm_m, arms)},
+            {.name = "forearm", .model = sensor::arm_segment_model(arms.forearm_m, arms)},
+            {.name = "hand", .model = sensor::hand_model(arms)}};
+  }
+
+  static std::vector<perception::RobotPartPose> robot_part_poses(const std::vector<ArmState>& arms,
+                                                                 const Eigen::Isometry3d& lab_T_depth) {
+    const sensor::ArmGeometry geometry;
+    std::vector<perception::RobotPartPose> poses;
+    for (const ArmState& arm : arms) {
+      const sensor::ArmPlacement placed = sensor::place_arm(arm.shoulder_w, arm.hand_w, arm.elbow_towards_w, geometry);
+      const Eigen::Isometry3d depth_T_lab = lab_T_depth.inverse();
+      poses.push_back({.part = 0, .depth_T_part = depth_T_lab * placed.upper_arm_w});
+      poses.push_back({.part = 1, .depth_T_part = depth_T_lab * placed.forearm_w});
+      poses.push_back({.part = 2, .depth_T_part = depth_T_lab * placed.hand_w});
+    }
+    return poses;
+  }
+
   static perception::PipelineOptions pipeline_options() {
     perception::PipelineOptions options;
     options.slam.mode = slam::Mode::map_localize;

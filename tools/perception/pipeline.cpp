@@ -38,6 +38,7 @@ struct Pipeline::State {
   slam_input::SlamInput input;
   slam::Slam slam;
   std::vector<TrackedObject> objects;
+  std::vector<std::uint32_t> robot_part_meshes;  // the renderer's, in the specs' order
   std::optional<Eigen::Isometry3d> last_map_T_depth;
   OdometryCheck odometry;
 
@@ -63,7 +64,7 @@ Pipeline& Pipeline::operator=(Pipeline&&) noexcept = default;
 
 Pipeline Pipeline::create(const gpu::Context& context, const camera::Calibration& calibration,
                           const std::vector<TrackedObjectSpec>& objects, slam::Map prior,
-                          const PipelineOptions& options) {
+                          const PipelineOptions& options, const std::vector<RobotPartSpec>& robot_parts) {
   if (options.mask_margin_px < 0) {
     throw Error("perception: the mask margin must be >= 0 pixels, got " + std::to_string(options.mask_margin_px));
   }
@@ -71,7 +72,10 @@ Pipeline Pipeline::create(const gpu::Context& context, const camera::Calibration
   const camera::Intrinsics& depth_camera = calibration.depth;
   const camera::RayTable rays(depth_camera);
   slam_input::SlamInput input = slam_input::SlamInput::create(calibration);
-  slam::Slam slam = slam::Slam::create(input.camera(), options.slam, std::move(prior));
+  // An empty map is none: the SLAM maps from scratch (mapping mode) or says it needs one.
+  std::optional<slam::Map> prior_map;
+  if (!prior.keyframes.empty()) prior_map = std::move(prior);
+  slam::Slam slam = slam::Slam::create(input.camera(), options.slam, std::move(prior_map));
   const mask::RenderReuseOptions reuse_options{.margin_px = options.mask_margin_px,
                                                .near_m = options.tracker.sensor_min_m,
                                                .far_m = options.tracker.sensor_max_m};
@@ -84,6 +88,7 @@ Pipeline Pipeline::create(const gpu::Context& context, const camera::Calibration
       .input = std::move(input),
       .slam = std::move(slam),
       .objects = {},
+      .robot_part_meshes = {},
       .last_map_T_depth = std::nullopt,
       .odometry = OdometryCheck(options.odometry)});
   for (const TrackedObjectSpec& spec : objects) {
@@ -94,6 +99,11 @@ Pipeline Pipeline::create(const gpu::Context& context, const camera::Calibration
     object.renderer_mesh = state->renderer.add_mesh(mesh.positions, mesh.indices);
     object.reuse_model = state->reuse.add_model(mesh.positions, mesh.indices);
     state->objects.push_back(object);
+  }
+  for (const RobotPartSpec& part : robot_parts) {
+    const mesh::Mesh mesh = track::tracked_mesh(part.model, depth_camera, options.subdivide_nearest_m);
+    if (mesh.indices.empty()) throw Error("perception: the robot part " + part.name + " has no triangles");
+    state->robot_part_meshes.push_back(state->renderer.add_mesh(mesh.positions, mesh.indices));
   }
   return Pipeline(std::move(state));
 }
@@ -111,6 +121,14 @@ void Pipeline::set_camera_prior(const Eigen::Isometry3d& map_T_depth) {
 }
 
 namespace {
+
+// Zeroes `depth` on the mask; the valid depth pixels it removed.
+std::size_t apply_counted(io::DepthImage& depth, const mask::Mask& mask) {
+  std::size_t zeroed = 0;
+  for (std::size_t p = 0; p < mask.pixels.size(); ++p) zeroed += (mask.pixels[p] != 0 && depth.pixels[p] != 0) ? 1 : 0;
+  mask::apply_mask(depth, mask);
+  return zeroed;
+}
 
 // Zeroes `depth` on the objects' silhouettes at their final poses, dilated by the margin
 // (RenderReuse's decision carries it, widened where the tracker's render is reused).
@@ -136,11 +154,25 @@ MaskReport mask_objects(const track::Tracker& tracker, const render::DepthRender
                               ? mask::object_mask(tracker.rendered_ids(), depth.width, depth.height, decision.dilation_px)
                               : mask::object_mask(renderer.render(instances).object_id, depth.width, depth.height,
                                                   decision.dilation_px);
-  for (std::size_t p = 0; p < mask.pixels.size(); ++p) {
-    report.zeroed_pixels += (mask.pixels[p] != 0 && depth.pixels[p] != 0) ? 1 : 0;
-  }
-  mask::apply_mask(depth, mask);
+  report.zeroed_pixels = apply_counted(depth, mask);
   return report;
+}
+
+// The robot's own parts, rendered on their own (the tracker's render has only the
+// objects), dilated by the margin.
+std::size_t mask_robot_parts(const render::DepthRenderer& renderer, const std::vector<std::uint32_t>& part_meshes,
+                             const std::vector<RobotPartPose>& parts, int margin_px, io::DepthImage& depth) {
+  std::vector<render::MeshInstance> instances;
+  for (const RobotPartPose& part : parts) {
+    if (part.part >= part_meshes.size()) {
+      throw Error("perception: no robot part " + std::to_string(part.part) + " (" + std::to_string(part_meshes.size()) +
+                  " given)");
+    }
+    instances.push_back({.mesh = part_meshes[part.part], .c_T_o = part.depth_T_part, .object_id = 1});
+  }
+  if (instances.empty()) return 0;
+  const mask::Mask mask = mask::object_mask(renderer.render(instances).object_id, depth.width, depth.height, margin_px);
+  return apply_counted(depth, mask);
 }
 
 }  // namespace
@@ -170,6 +202,9 @@ FrameResult Pipeline::process(const Frame& frame) {
   start = std::chrono::steady_clock::now();
   io::DepthImage masked = frame.depth;
   result.mask = mask_objects(s.tracker, s.renderer, s.reuse, s.objects, masked);
+  result.mask.zeroed_pixels +=
+      mask_robot_parts(s.renderer, s.robot_part_meshes, frame.robot_parts, s.options.mask_margin_px, masked);
+  result.mask.robot_parts = frame.robot_parts.size();
   result.times_ms.mask = milliseconds_since(start);
 
   start = std::chrono::steady_clock::now();

@@ -40,6 +40,19 @@ struct TrackedObjectSpec {
   bool round_about_axis = false;
 };
 
+// A part of the robot that the head camera may see (an arm's segment, a hand): masked out
+// of the SLAM's frames like the objects (DESIGN.md, the mask S), at the pose the robot's
+// own kinematics give it each frame (Frame::robot_parts).
+struct RobotPartSpec {
+  std::string name;
+  mesh::Model model;
+};
+
+struct RobotPartPose {
+  std::size_t part = 0;  // index into the specs given to Pipeline::create
+  Eigen::Isometry3d depth_T_part = Eigen::Isometry3d::Identity();
+};
+
 struct PipelineOptions {
   track::TrackerOptions tracker;
   OdometryOptions odometry;
@@ -63,6 +76,8 @@ struct Frame {
   // pose while it has none (odometry_check.hpp). Without it, the SLAM's poses are taken as
   // they come.
   std::optional<Eigen::Isometry3d> odom_T_depth;
+  // The robot's parts in the depth camera this frame; none: nothing of the robot is masked.
+  std::vector<RobotPartPose> robot_parts;
 };
 
 
@@ -75,6 +90,7 @@ struct ObjectResult {
 
 struct MaskReport {
   std::size_t objects = 0;          // objects masked (every one with a pose in the camera)
+  std::size_t robot_parts = 0;      // parts of the robot masked (rendered on their own)
   bool reused_render = false;       // the tracker's id render, dilated by dilation_px
   int dilation_px = 0;
   std::size_t zeroed_pixels = 0;    // valid depth pixels the mask removed
@@ -100,11 +116,12 @@ class Pipeline {
  public:
   // Set-up for one calibration (it must have a colour camera, or be registered), the objects
   // and the prior map the SLAM localizes in (its camera must be the rectified colour camera
-  // of `calibration`). Throws vkloco::Error for invalid options, an empty model or a map
+  // of `calibration`; an empty map is none, for the SLAM's mapping mode), and the robot's
+  // parts to mask. Throws vkloco::Error for invalid options, an empty model or a map
   // that does not fit.
   static Pipeline create(const gpu::Context& context, const camera::Calibration& calibration,
                          const std::vector<TrackedObjectSpec>& objects, slam::Map prior,
-                         const PipelineOptions& options = {});
+                         const PipelineOptions& options = {}, const std::vector<RobotPartSpec>& robot_parts = {});
   ~Pipeline();
   Pipeline(Pipeline&&) noexcept;
   Pipeline& operator=(Pipeline&&) noexcept;
@@ -118,7 +135,7 @@ class Pipeline {
   void set_camera_prior(const Eigen::Isometry3d& map_T_depth);
 
   // Tracks, masks and localizes one frame; frames come in time order. vkloco::Error for
-  // images of the wrong size.
+  // images of the wrong size or a robot part that was not given to create().
   FrameResult process(const Frame& frame);
 
   // The camera of the SLAM (the rectified colour camera) and the depth camera in it.
