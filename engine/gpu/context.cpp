@@ -105,6 +105,25 @@ std::string unsupported_reason(const vk::raii::PhysicalDevice& device,
   return {};
 }
 
+DeviceLimits describe_limits(const vk::raii::PhysicalDevice& device, const vk::PhysicalDeviceLimits& limits,
+                             const vk::PhysicalDeviceFeatures& features) {
+  DeviceLimits out;
+  out.max_compute_shared_memory_bytes = limits.maxComputeSharedMemorySize;
+  out.max_compute_workgroup_size = {limits.maxComputeWorkGroupSize[0], limits.maxComputeWorkGroupSize[1],
+                                    limits.maxComputeWorkGroupSize[2]};
+  out.max_compute_workgroup_invocations = limits.maxComputeWorkGroupInvocations;
+  out.timestamp_period_ns = limits.timestampPeriod;
+  // The queue family vkloco submits to, as create_device() picks it.
+  if (const auto family = find_queue_family(device)) {
+    out.timestamp_valid_bits = device.getQueueFamilyProperties()[*family].timestampValidBits;
+  }
+  out.timestamp_compute_and_graphics = limits.timestampComputeAndGraphics == VK_TRUE;
+  out.pipeline_statistics_query = features.pipelineStatisticsQuery == VK_TRUE;
+  out.max_storage_buffer_range_bytes = limits.maxStorageBufferRange;
+  out.max_image_dimension_2d = limits.maxImageDimension2D;
+  return out;
+}
+
 DeviceInfo describe(const vk::raii::PhysicalDevice& device, std::uint32_t index) {
   const auto chain = device.getProperties2<vk::PhysicalDeviceProperties2,
                                            vk::PhysicalDeviceSubgroupProperties,
@@ -120,7 +139,9 @@ DeviceInfo describe(const vk::raii::PhysicalDevice& device, std::uint32_t index)
   info.driver_info = driver.driverInfo.data();
   info.api_version = props.apiVersion;
   info.subgroup_size = subgroup.subgroupSize;
-  info.shader_float64 = device.getFeatures().shaderFloat64 == VK_TRUE;
+  const vk::PhysicalDeviceFeatures features = device.getFeatures();
+  info.shader_float64 = features.shaderFloat64 == VK_TRUE;
+  info.limits = describe_limits(device, props.limits, features);
   const auto memory = device.getMemoryProperties();
   for (std::uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
     info.heaps.push_back({memory.memoryHeaps[h].size,

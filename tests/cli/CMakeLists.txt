@@ -11,6 +11,11 @@ endfunction()
 
 vkloco_cli_test(DevicesListsLavapipe ARGS devices EXPECT_RC 0 EXPECT_OUTPUT "llvmpipe.*subgroup size")
 vkloco_cli_test(DevicesAsJson ARGS devices --json EXPECT_RC 0 EXPECT_OUTPUT "\"subgroup_size\"")
+vkloco_cli_test(DevicesLimitsOnLavapipe ARGS devices --limits EXPECT_RC 0
+                EXPECT_OUTPUT "llvmpipe.*compute: shared memory [0-9]+ B.*timestamps: [0-9]+ valid bits.*warning: llvmpipe.* is a CPU device: its timestamps measure serialized work")
+add_test(NAME cli.DevicesLimitsJson
+         COMMAND ${CMAKE_COMMAND} -DVKLOCO=$<TARGET_FILE:vkloco> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_devices_limits_json.cmake)
+set_tests_properties(cli.DevicesLimitsJson PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
 vkloco_cli_test(SelfcheckPassesValidationClean ARGS selfcheck EXPECT_RC 0
                 EXPECT_OUTPUT "ok   validation 0 validation messages.*self-check passed")
 vkloco_cli_test(SelfcheckJson ARGS selfcheck --json EXPECT_RC 0 EXPECT_OUTPUT "\"passed\": true")

@@ -1,6 +1,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <memory>
 
 #include "commands.hpp"
 #include "vkloco/error.hpp"
@@ -21,12 +22,42 @@ std::string heaps_text(const gpu::DeviceInfo& d) {
   return out;
 }
 
-nlohmann::json to_json(const gpu::DeviceInfo& d) {
+const char* yes_no(bool value) { return value ? "yes" : "no"; }
+
+nlohmann::json limits_json(const gpu::DeviceInfo& d) {
+  const gpu::DeviceLimits& l = d.limits;
+  return {{"max_compute_shared_memory_bytes", l.max_compute_shared_memory_bytes},
+          {"max_compute_workgroup_size", l.max_compute_workgroup_size},
+          {"max_compute_workgroup_invocations", l.max_compute_workgroup_invocations},
+          {"timestamp_period_ns", l.timestamp_period_ns},
+          {"timestamp_valid_bits", l.timestamp_valid_bits},
+          {"timestamp_compute_and_graphics", l.timestamp_compute_and_graphics},
+          {"shader_float64", d.shader_float64},
+          {"pipeline_statistics_query", l.pipeline_statistics_query},
+          {"max_storage_buffer_range_bytes", l.max_storage_buffer_range_bytes},
+          {"max_image_dimension_2d", l.max_image_dimension_2d}};
+}
+
+void print_limits(const gpu::DeviceInfo& d) {
+  const gpu::DeviceLimits& l = d.limits;
+  std::printf("     compute: shared memory %u B, workgroup %ux%ux%u (%u invocations), float64 %s\n",
+              l.max_compute_shared_memory_bytes, l.max_compute_workgroup_size[0], l.max_compute_workgroup_size[1],
+              l.max_compute_workgroup_size[2], l.max_compute_workgroup_invocations, yes_no(d.shader_float64));
+  std::printf("     timestamps: %u valid bits, period %g ns, timestampComputeAndGraphics %s; "
+              "pipeline statistics %s\n",
+              l.timestamp_valid_bits, double(l.timestamp_period_ns), yes_no(l.timestamp_compute_and_graphics),
+              yes_no(l.pipeline_statistics_query));
+  std::printf("     storage buffer range %u B, 2-D images up to %u px\n", l.max_storage_buffer_range_bytes,
+              l.max_image_dimension_2d);
+  for (const std::string& warning : gpu::timing_warnings(d)) std::printf("     warning: %s\n", warning.c_str());
+}
+
+nlohmann::json to_json(const gpu::DeviceInfo& d, bool limits) {
   nlohmann::json heaps = nlohmann::json::array();
   for (const gpu::MemoryHeap& h : d.heaps) {
     heaps.push_back({{"size_bytes", h.size_bytes}, {"device_local", h.device_local}});
   }
-  return {{"index", d.index},
+  nlohmann::json out = {{"index", d.index},
           {"name", d.name},
           {"type", gpu::to_string(d.type)},
           {"driver", d.driver_name},
@@ -38,13 +69,18 @@ nlohmann::json to_json(const gpu::DeviceInfo& d) {
           {"memory_heaps", heaps},
           {"usable", d.unsupported_reason.empty()},
           {"unusable_reason", d.unsupported_reason}};
+  if (limits) {
+    out["limits"] = limits_json(d);
+    out["warnings"] = gpu::timing_warnings(d);
+  }
+  return out;
 }
 
-int print_devices(const GlobalOptions& global) {
+int print_devices(const GlobalOptions& global, bool limits) {
   const std::vector<gpu::DeviceInfo> devices = gpu::list_devices();
   if (global.json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const auto& d : devices) out.push_back(to_json(d));
+    for (const auto& d : devices) out.push_back(to_json(d, limits));
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
@@ -63,6 +99,7 @@ int print_devices(const GlobalOptions& global) {
                 d.subgroup_size, d.min_subgroup_size, d.max_subgroup_size, d.pinned_subgroup_size);
     std::printf("     memory heaps: %s\n", heaps_text(d).c_str());
     if (!d.unsupported_reason.empty()) std::printf("     unusable: %s\n", d.unsupported_reason.c_str());
+    if (limits) print_limits(d);
   }
   if (devices.empty()) std::printf("no Vulkan devices\n");
   else if (chosen < devices.size()) std::printf("(* = the device vkloco uses with these options)\n");
@@ -73,7 +110,11 @@ int print_devices(const GlobalOptions& global) {
 
 void add_devices_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   CLI::App* cmd = app.add_subcommand("devices", "List the Vulkan devices and which one vkloco uses");
-  cmd->callback([&global, &run] { run = [&global] { return print_devices(global); }; });
+  auto limits = std::make_shared<bool>(false);
+  cmd->add_flag("--limits", *limits,
+                "also the limits the pipeline depends on (shared memory, workgroups, timestamps, float64) "
+                "and warnings where GPU timestamps would mislead");
+  cmd->callback([&global, &run, limits] { run = [&global, limits] { return print_devices(global, *limits); }; });
 }
 
 }  // namespace vkloco::cli
