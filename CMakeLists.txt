@@ -19,6 +19,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(VklocoWarnings)
 include(VklocoShaders)
 
@@ -66,6 +67,7 @@ add_subdirectory(engine)
 add_subdirectory(slam)
 add_subdirectory(control)
 add_subdirectory(tools)
+include(VklocoInstall)
 
 if(VKLOCO_BUILD_TESTS)
   enable_testing()

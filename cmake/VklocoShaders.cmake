@@ -70,6 +70,7 @@ std::span<const std::pair<std::string_view, std::span<const std::uint32_t>>> all
 }  // namespace vkloco::shaders
 ]=] @ONLY)
   add_library(${target} STATIC ${embedded_sources} ${registry} ${CMAKE_CURRENT_SOURCE_DIR}/embedded.cpp)
-  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp_include)
-  target_link_libraries(${target} PRIVATE vkloco_warnings vkloco_error)
+  # Only engine/gpu includes the registry: its header is not installed.
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp_include>)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:vkloco_warnings> vkloco_error)
 endfunction()

@@ -7,11 +7,11 @@ file(GLOB vkloco_control_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
      ${CMAKE_CURRENT_SOURCE_DIR}/actions/*.cpp)
 add_library(vkloco_control STATIC ${vkloco_control_sources})
 target_include_directories(vkloco_control
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vkloco_control
   PUBLIC vkloco_error Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE vkloco_warnings vkloco_files)
+  PRIVATE $<BUILD_INTERFACE:vkloco_warnings> vkloco_files)
 add_library(vkloco::control ALIAS vkloco_control)
 
 add_subdirectory(sim)

@@ -1,17 +1,20 @@
 # vkloco::engine: GPU runtime and perception kernels. Each folder is its own static
 # library so that a folder's dependencies stay visible (only gpu links Vulkan).
 add_library(vkloco_error INTERFACE)
-target_include_directories(vkloco_error INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Include folders are the source's in the build tree and the prefix's include/ once
+# installed (cmake/VklocoInstall.cmake); vkloco_warnings is the build's own, never a consumer's.
+target_include_directories(vkloco_error INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 function(vkloco_engine_module name)
   cmake_parse_arguments(ARG "" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   add_library(vkloco_${name} STATIC ${sources})
   target_include_directories(vkloco_${name}
-    PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${name})
   target_link_libraries(vkloco_${name} PUBLIC vkloco_error ${ARG_PUBLIC_DEPS}
-                                       PRIVATE vkloco_warnings ${ARG_PRIVATE_DEPS})
+                                       PRIVATE $<BUILD_INTERFACE:vkloco_warnings> ${ARG_PRIVATE_DEPS})
 endfunction()
 
 vkloco_engine_module(files)

@@ -1,7 +1,10 @@
 # GLSL sources of every GPU stage. shaders/include holds what GLSL and C++ share: the
 # layout headers (*.h, included by both) and GLSL libraries such as camera.glsl.
 add_library(vkloco_shader_layouts INTERFACE)
-target_include_directories(vkloco_shader_layouts INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Installed in include/vkloco/shader_layouts: engine's public headers include them by name.
+target_include_directories(vkloco_shader_layouts INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/vkloco/shader_layouts>)
 
 vkloco_add_shaders(vkloco_shaders SOURCES
   gpu/reduce_sum_partials.comp

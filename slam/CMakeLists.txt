@@ -8,11 +8,12 @@ file(GLOB vkloco_slam_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
      ${CMAKE_CURRENT_SOURCE_DIR}/enrich/*.cpp)
 add_library(vkloco_slam STATIC ${vkloco_slam_sources})
 target_include_directories(vkloco_slam
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# OpenCV's core is public: vkloco/slam/slam.hpp takes frames as cv::Mat.
 target_link_libraries(vkloco_slam
-  PUBLIC vkloco_camera vkloco_mesh Eigen3::Eigen
-  PRIVATE vkloco_warnings vkloco_files opencv_core opencv_features2d opencv_calib3d
+  PUBLIC vkloco_camera vkloco_mesh Eigen3::Eigen opencv_core
+  PRIVATE $<BUILD_INTERFACE:vkloco_warnings> vkloco_files opencv_features2d opencv_calib3d
           opencv_flann opencv_imgproc Ceres::ceres SQLite::SQLite3 Open3D::Open3D
           nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 add_library(vkloco::slam ALIAS vkloco_slam)

@@ -50,3 +50,4 @@ vkloco_test_suite(mission LIBS vkloco_mission vkloco_camera nlohmann_json::nlohm
 # The tools' libraries: the SLAM's input frames and object masks, the top view.
 vkloco_test_suite(tools LIBS vkloco_slam_input vkloco_top_view vkloco_perception vkloco_sensor)
 add_subdirectory(cli)
+add_subdirectory(install)

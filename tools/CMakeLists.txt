@@ -40,9 +40,11 @@ target_link_libraries(vkloco PRIVATE vkloco::engine CLI11::CLI11 spdlog::spdlog
                                      nlohmann_json::nlohmann_json opencv_core opencv_rgbd opencv_imgproc opencv_imgcodecs
                                      vkloco_slam vkloco_slam_input vkloco_top_view vkloco_mission vkloco_control glfw OpenGL::GL
                                      vkloco_warnings)
-target_compile_definitions(vkloco PRIVATE
-  VKLOCO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
-  VKLOCO_DEFAULT_CALIBRATION="${PROJECT_SOURCE_DIR}/assets/calibrations/azure_kinect_wfov_2x2binned.json")
+# Where the program finds assets/ (tools/vkloco/assets.cpp): installed, share/vkloco beside
+# its bin/; in the build tree, the source's.
+file(RELATIVE_PATH vkloco_installed_assets ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/vkloco)
+set_source_files_properties(vkloco/assets.cpp PROPERTIES COMPILE_DEFINITIONS
+  "VKLOCO_SOURCE_ASSETS_DIR=\"${PROJECT_SOURCE_DIR}/assets\";VKLOCO_INSTALLED_ASSETS_FROM_BIN=\"${vkloco_installed_assets}\"")
 
 if(VISP_FOUND)
   # C++17: ViSP 3.5's headers do not compile as C++20 (constructors named as template-ids).

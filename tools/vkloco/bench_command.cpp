@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 
+#include "assets.hpp"
 #include "bench_visp.hpp"
 #include "commands.hpp"
 #include "vkloco/camera/calibration.hpp"
@@ -30,8 +31,8 @@ namespace {
 
 struct BenchOptions {
   int frames = 60;
-  std::string calibration = VKLOCO_DEFAULT_CALIBRATION;
-  std::string assets = VKLOCO_ASSETS_DIR;
+  std::string calibration = default_calibration();
+  std::string assets = assets_dir().string();
   VispOptions visp;
   // The bench runs ViSP twice: with these track() calls per frame and, as its API is mostly
   // used, with one.

@@ -13,6 +13,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "assets.hpp"
 #include "commands.hpp"
 #include "map_metadata.hpp"
 #include "vkloco/error.hpp"
@@ -27,13 +28,13 @@ namespace {
 namespace fs = std::filesystem;
 
 struct MissionOptions {
-  std::string file = VKLOCO_ASSETS_DIR "/missions/bobbin-insertion.json";
+  std::string file = (assets_dir() / "missions" / "bobbin-insertion.json").string();
   std::string profile;  // the mission's own when empty
   std::uint64_t seed = 0;
   std::string out;
   std::string perception = "real";
   std::string map;
-  std::string calibration = VKLOCO_DEFAULT_CALIBRATION;
+  std::string calibration = default_calibration();
   bool worn_bobbin = false;
   std::vector<double> inject_loss;  // start s, duration s
   std::string record;
@@ -137,7 +138,7 @@ fs::path cached_lab_map(const std::string& machine) {
   std::fprintf(stderr, "mission: the lab's enriched map is built once (a few minutes) and cached in %s\n",
                map.string().c_str());
   const std::string vkloco = quoted(self) + " ";
-  const std::string assets = VKLOCO_ASSETS_DIR;
+  const fs::path& assets = assets_dir();
   run_step("a hand-held walk of the lab (vkloco synth --scenario lab-map)",
            vkloco + "synth --scenario lab-map --frames " + std::to_string(kLabMapFrames) + " --out " +
                quoted(work / "walk") + " >/dev/null");
@@ -145,10 +146,10 @@ fs::path cached_lab_map(const std::string& machine) {
            vkloco + "map build --sequence " + quoted(work / "walk") + " --out " + quoted(work / "map.vklm") + " >/dev/null");
   run_step("the " + machine + " registered (vkloco map register)",
            vkloco + "map register --map " + quoted(work / "map.vklm") + " --model " +
-               quoted(fs::path(assets) / "models" / (machine + ".glb")) + " --name " + machine + " >/dev/null");
+               quoted(assets / "models" / (machine + ".glb")) + " --name " + machine + " >/dev/null");
   run_step("its waypoints (vkloco map waypoints)",
            vkloco + "map waypoints --map " + quoted(work / "map.vklm") + " --file " +
-               quoted(fs::path(assets) / "waypoints" / (machine + ".json")) + " >/dev/null");
+               quoted(assets / "waypoints" / (machine + ".json")) + " >/dev/null");
   fs::rename(work / "map.vklm", map, error);
   if (error) throw Error(map.string() + ": cannot store the built map: " + error.message());
   fs::remove_all(work, error);
@@ -159,7 +160,7 @@ int run_mission_command(const MissionOptions& o, const GlobalOptions& global) {
   mission::MissionSetup setup;
   setup.mission = control::load_mission(o.file);
   setup.profile = control::find_robot_profile(o.profile.empty() ? setup.mission.profile : o.profile,
-                                              VKLOCO_ASSETS_DIR "/profiles");
+                                              (assets_dir() / "profiles").string());
   setup.seed = o.seed;
   setup.perception = perception_mode(o.perception);
   setup.worn_bobbin = o.worn_bobbin;
@@ -168,8 +169,8 @@ int run_mission_command(const MissionOptions& o, const GlobalOptions& global) {
   if (!o.record.empty() && setup.perception != mission::PerceptionMode::real) {
     throw Error("--record writes the head camera's frames, which only the real perception renders");
   }
-  setup.models_folder = VKLOCO_ASSETS_DIR "/models";
-  setup.machine_waypoints = fs::path(VKLOCO_ASSETS_DIR "/waypoints") / (setup.mission.machine.name + ".json");
+  setup.models_folder = (assets_dir() / "models").string();
+  setup.machine_waypoints = (assets_dir() / "waypoints") / (setup.mission.machine.name + ".json");
   const fs::path map_file = !o.map.empty() ? fs::path(o.map)
                            : setup.perception == mission::PerceptionMode::real ? cached_lab_map(setup.mission.machine.name)
                                                                                : fs::path();

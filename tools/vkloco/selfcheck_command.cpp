@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "assets.hpp"
 #include "commands.hpp"
 #include "vkloco/gpu/buffer.hpp"
 #include "vkloco/gpu/command_stream.hpp"
@@ -204,7 +205,7 @@ int run_selfcheck(const GlobalOptions& global, const std::string& calibration_fi
 void add_selfcheck_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   CLI::App* cmd = app.add_subcommand(
       "selfcheck", "Compute and render on the chosen device and report what was verified");
-  auto calibration = std::make_shared<std::string>(VKLOCO_DEFAULT_CALIBRATION);
+  auto calibration = std::make_shared<std::string>(default_calibration());
   cmd->add_option("--calibration", *calibration, "depth camera calibration.json to render through")
       ->capture_default_str();
   cmd->callback([&global, &run, calibration] {

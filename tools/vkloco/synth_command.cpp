@@ -13,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "assets.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 #include "vkloco/camera/calibration.hpp"
@@ -33,9 +34,8 @@ struct SynthOptions {
   int frames = 0;
   std::string out;
   std::uint64_t seed = 0;
-  std::string calibration = VKLOCO_DEFAULT_CALIBRATION;
-  // assets/models, beside the default calibration's assets/calibrations.
-  std::string models = (std::filesystem::path(VKLOCO_DEFAULT_CALIBRATION).parent_path().parent_path() / "models").string();
+  std::string calibration = default_calibration();
+  std::string models = (assets_dir() / "models").string();
   double noise_at_1m_mm = 1.5;
   std::vector<double> depth_range_m;  // min, max; empty: the Azure Kinect WFOV's
   bool noise_free = false;
@@ -64,9 +64,9 @@ camera::Calibration read_synth_calibration(const SynthOptions& o) {
   // places none (a pinhole's, TUM's), it is where the default calibration, the Azure Kinect
   // SDK test unit's, places it.
   if (!calibration.imu_T_depth) {
-    calibration.imu_T_depth = camera::read_calibration(VKLOCO_DEFAULT_CALIBRATION).imu_T_depth;
+    calibration.imu_T_depth = camera::read_calibration(default_calibration()).imu_T_depth;
     if (!calibration.imu_T_depth) {
-      throw Error(std::string(VKLOCO_DEFAULT_CALIBRATION) + ": the default calibration has no imu_T_depth");
+      throw Error(default_calibration() + ": the default calibration has no imu_T_depth");
     }
   }
   if (o.depth_scale) {

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "assets.hpp"
 #include "commands.hpp"
 #include "view_scene.hpp"
 #include "vkloco/error.hpp"
@@ -28,7 +29,7 @@ constexpr double kPlaybackRateHz = 30.0;
 struct ViewOptions {
   std::string sequence;
   std::vector<std::string> trajectories;
-  std::string models = (std::filesystem::path(VKLOCO_ASSETS_DIR) / "models").string();
+  std::string models = (assets_dir() / "models").string();
   std::string calibration;
   std::size_t frame = 0;
   std::string screenshot;
