@@ -18,6 +18,8 @@
 namespace vkloco::shader_layout {
 #endif
 
+// A camera's intrinsics as the shaders read them (camera.glsl), built by
+// camera::to_gpu_params.
 struct CameraParams {
   vec4 focal_principal;     // fx, fy, cx, cy in pixels
   vec4 radial_k1234;        // k1, k2, k3 (numerator), k4 (denominator)

@@ -10,12 +10,15 @@
 
 namespace vkloco::shader_layout {
 
+// GLSL's vec4 in std430/std140 layout.
 struct alignas(16) vec4 {
   float x, y, z, w;
 };
+// GLSL's ivec4.
 struct alignas(16) ivec4 {
   std::int32_t x, y, z, w;
 };
+// GLSL's uvec4.
 struct alignas(16) uvec4 {
   std::uint32_t x, y, z, w;
 };
@@ -24,6 +27,7 @@ struct alignas(16) uvec4 {
 struct alignas(32) dvec4 {
   double x, y, z, w;
 };
+// GLSL's mat4.
 struct alignas(16) mat4 {
   vec4 columns[4];  // column-major, as GLSL
 };

@@ -8,8 +8,11 @@
 
 namespace vkloco {
 
+// The one error type of every mistake a user can cause (files, options, calibrations,
+// devices): its message names the input and what was expected.
 class Error : public std::runtime_error {
  public:
+  // `message` names the offending input and the expectation.
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 

@@ -15,6 +15,7 @@
 
 namespace vkloco::control {
 
+// Hands out an interactive mission's actions one at a time, in the map's frame.
 class ActionFeed {
  public:
   // The mission file's actions. `map_machine`: the machine's floor frame in the map; a

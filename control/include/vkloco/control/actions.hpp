@@ -31,11 +31,13 @@
 
 namespace vkloco::control {
 
+// A waypoint the object is moved to, by name.
 struct NamedTarget {
   std::string name;
   MoveTarget target;  // in the map
 };
 
+// What the action states did during a mission, for its summary.
 struct ActionCounts {
   std::map<std::string, int> started;  // by the paper's action name (StraightObject, ...)
   int grasps = 0;
@@ -43,6 +45,8 @@ struct ActionCounts {
   int stops_on_lost = 0;  // actions stopped because an estimate was lost or degraded
 };
 
+// What the action states share: the robot, how the object is held and moved, the
+// waypoints and obstacles, and the mission's progress.
 struct ActionContext {
   RobotProfile profile;
   // How the object is held: between its spokes (`object`), or, when `grips_o` is set (a

@@ -56,7 +56,9 @@ class State {
   // Once, in the tick in which run() returned true.
   virtual void teardown(Tick& tick);
 
+  // The state's name in the FSM.
   const std::string& name() const { return name_; }
+  // Its parameters (see the constructor).
   const nlohmann::json& config() const { return config_; }
   // What the state ended with; empty from its entry until it sets one.
   const std::string& output() const { return output_; }
@@ -65,6 +67,7 @@ class State {
   virtual std::string inner_path() const;
 
  protected:
+  // Sets output(): what the state ends with, for the FSM's transitions.
   void set_output(std::string output) { output_ = std::move(output); }
 
  private:
@@ -100,6 +103,7 @@ class StateFactory {
     });
   }
 
+  // Whether a state type called `type` is registered.
   bool has(const std::string& type) const { return creators_.count(type) != 0; }
   // The registered type names, sorted.
   std::vector<std::string> types() const;
@@ -134,6 +138,7 @@ class Fsm {
   // Back to the initial state, not yet started, as a Meta state does on each entry.
   void restart();
 
+  // Whether a state has ended with an output that no transition leads on from.
   bool finished() const { return finished_; }
   // The output the FSM finished with; empty while it runs.
   const std::string& output() const { return output_; }
@@ -171,6 +176,7 @@ class Fsm {
 // inner FSM finishes, with the inner FSM's output.
 class MetaState : public State {
  public:
+  // Builds the inner FSM from `config` with `factory`'s state types.
   MetaState(const std::string& name, const nlohmann::json& config, const StateFactory& factory);
   void start(Tick& tick) override;
   bool run(Tick& tick) override;
@@ -187,6 +193,7 @@ class MetaState : public State {
 // finish early stay as they are until the Parallel state's teardown tears all of them down.
 class ParallelState : public State {
  public:
+  // Builds the listed states from `config` with `factory`'s state types.
   ParallelState(const std::string& name, const nlohmann::json& config, const StateFactory& factory);
   void start(Tick& tick) override;
   bool run(Tick& tick) override;

@@ -43,8 +43,11 @@ struct HandGrasp {
 struct GraspTargets {
   std::array<HandGrasp, 2> hands;
 
+  // The target of one hand.
   const HandGrasp& hand(Side side) const { return hands[static_cast<int>(side)]; }
+  // Whether both hands reach their targets.
   bool within_reach() const { return hands[0].within_reach && hands[1].within_reach; }
+  // Both targets on the rim, left then right, in the object's frame.
   std::array<Eigen::Vector3d, 2> points_o() const { return {hands[0].point_o, hands[1].point_o}; }
 };
 

@@ -18,6 +18,7 @@ namespace vkloco::control {
 // look on, but no action starts or continues on it. lost: no usable estimate.
 enum class Quality { good, degraded, lost };
 
+// "good", "degraded" or "lost".
 std::string_view to_string(Quality quality);
 
 // Perception's output at one camera tick, everything in the enriched map's frame.
@@ -34,6 +35,7 @@ struct Estimates {
   Quality object_quality = Quality::lost;
 };
 
+// A hand or a foot: left or right.
 enum class Side { left, right };
 
 // One foot placement of a footstep plan, in the map's frame: the foot's sole centre and

@@ -24,12 +24,15 @@ struct FloorBox {
   Eigen::Vector2d max_m = Eigen::Vector2d::Zero();
 };
 
+// The machine a mission's poses are given in: its name in the enriched map, its model
+// and its footprint.
 struct MissionMachine {
   std::string name;             // as registered in the enriched map ("unwinder")
   std::filesystem::path model;  // relative to assets/models
   FloorBox footprint;           // what a drawn start keeps clear of
 };
 
+// What the robot moves.
 enum class ObjectKind { bobbin, wheelbarrow };
 
 // The manipulated object and what grasping and rolling it needs (paper III-B: a bobbin's
@@ -49,6 +52,7 @@ struct MissionObject {
   Eigen::Vector2d turn_pivot_o = Eigen::Vector2d::Zero();
 };
 
+// What a waypoint is for: approaching the machine, a point on the way, or the insertion.
 enum class WaypointKind { approach, milestone, insertion };
 
 // A waypoint of the object, in the machine's frame (the format of assets/waypoints/).
@@ -61,12 +65,14 @@ struct MissionWaypoint {
   double tolerance_rad = 0.0;
 };
 
+// Where the object's waypoints come from.
 enum class WaypointSource {
   none,     // an interactive mission without waypoints
   map,      // the machine's waypoints stored in the enriched map
   mission,  // listed in the mission file
 };
 
+// The waypoints the object is moved through.
 struct MissionWaypoints {
   WaypointSource source = WaypointSource::none;
   // map: these names in this order; empty: all of the machine's, in the map's order.
@@ -99,8 +105,11 @@ struct StartDraw {
   std::vector<FloorBox> obstacles;
 };
 
+// How the mission is programmed: MoveObject through the waypoints, or the operator's
+// actions one by one.
 enum class Programming { autonomous, interactive };
 
+// An operator action, by the paper's names.
 enum class ActionKind { walk, walk_relative, grasp_object, release_object, straight_object, turn_object };
 
 // One operator action (interactive programming, paper III-B's task templates), as one
@@ -122,6 +131,7 @@ enum class ActionSource {
   standard_input,  // read at run time, a line at a time
 };
 
+// A whole mission file.
 struct Mission {
   std::string name;
   std::string scene;  // "lab"
@@ -167,8 +177,9 @@ MissionStart draw_start(const Mission& mission, std::uint64_t seed);
 // naming `where` for an unknown action, a wrong count of parameters or a bad number.
 std::optional<Action> parse_action_line(std::string_view line, std::string_view where);
 
+// The names of the mission file's action, object and waypoint kinds.
 std::string_view to_string(ActionKind kind);
-std::string_view to_string(ObjectKind kind);
-std::string_view to_string(WaypointKind kind);
+std::string_view to_string(ObjectKind kind);  // "bobbin", "wheelbarrow"
+std::string_view to_string(WaypointKind kind);  // "approach", "milestone", "insertion"
 
 }  // namespace vkloco::control

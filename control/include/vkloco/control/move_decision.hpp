@@ -38,6 +38,8 @@
 
 namespace vkloco::control {
 
+// MoveObject's next motion: push straight, turn to face the waypoint, turn to its
+// heading, or none (reached).
 enum class ObjectMotion { straight, turn_facing, turn_align, reached };
 
 // "StraightObject", "TurnObjectFacing", "TurnObjectAlign", "Reached" (the paper's names).

@@ -11,6 +11,7 @@
 
 namespace vkloco::control {
 
+// An oriented rectangle on the floor, in the map, that the robot's stances keep clear of.
 struct FloorObstacle {
   std::string name;
   Pose2 centre;  // its x and y along the rectangle's sides

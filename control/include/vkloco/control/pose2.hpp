@@ -7,11 +7,13 @@
 
 namespace vkloco::control {
 
+// A position on the floor and a heading.
 struct Pose2 {
   double x_m = 0.0;
   double y_m = 0.0;
   double yaw_rad = 0.0;  // of the frame's x axis, counter-clockwise from the map's x axis
 
+  // The position as a vector.
   Eigen::Vector2d position() const { return {x_m, y_m}; }
 };
 

@@ -9,6 +9,7 @@
 
 namespace vkloco::control {
 
+// A robot profile's numbers, grouped by what they govern.
 struct RobotProfile {
   std::string name;
 

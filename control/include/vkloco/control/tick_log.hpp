@@ -25,22 +25,27 @@ class TickLog {
 
   // Columns whose value is read from `value` whenever a row is recorded.
   void add_number(std::string name, std::function<double()> value);
+  // A text column read from `value` whenever a row is recorded.
   void add_text(std::string name, std::function<std::string()> value);
   // Columns set with set() during a tick. Adding one that exists with the same kind does
   // nothing, so that a state may add its columns at every start.
   void add_number(std::string name);
+  // A text column set with set() during a tick.
   void add_text(std::string name);
 
   // The value of a set() column in the row being filled (the last set() before
   // record_row wins).
   void set(std::string_view name, double value);
+  // Sets a text column's value in the row being filled.
   void set(std::string_view name, std::string_view value);
 
   // Ends the tick: appends a row at time_s with every callback's value and every value
   // set since the last row.
   void record_row(double time_s);
 
+  // The rows recorded so far.
   std::size_t row_count() const { return row_count_; }
+  // The column names, in the order they were added ("t" first).
   std::vector<std::string> column_names() const;
 
   // The log as CSV (RFC 4180): a header row of the column names, then one line per row;

@@ -14,6 +14,7 @@
 
 namespace vkloco::camera {
 
+// A depth camera, optionally its colour camera and IMU, as calibration.json holds them.
 struct Calibration {
   double depth_scale = 0.001;  // metres per depth unit (Azure Kinect: millimetres)
   Intrinsics depth;
@@ -41,10 +42,12 @@ enum class ColorResolution { res_720p, res_1080p, res_1440p, res_1536p, res_2160
 // The command-line names: "nfov-2x2-binned", "nfov-unbinned", "wfov-2x2-binned",
 // "wfov-unbinned", "passive-ir"; and "720p", "1080p", "1440p", "1536p", "2160p", "3072p".
 std::string_view to_string(DepthMode mode);
+// The command-line name of a colour resolution, as listed above.
 std::string_view to_string(ColorResolution resolution);
 
 // The mode or resolution called `name`; throws vkloco::Error listing the valid names.
 DepthMode parse_depth_mode(std::string_view name);
+// The resolution called `name`; throws vkloco::Error listing the valid names.
 ColorResolution parse_color_resolution(std::string_view name);
 
 // Imports an Azure Kinect calibration JSON (CalibrationInformation with cameras D0 and,

@@ -21,14 +21,18 @@ struct PixelAndJacobian {
 };
 
 template <typename Scalar>
+// One camera's distorted projection and unprojection in Scalar (float or double).
 class CameraModel {
  public:
+  // A pixel or a normalized point.
   using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+  // A camera-frame point, metres.
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
 
   // Validates the intrinsics (vkloco::Error if invalid) and converts them to Scalar.
   explicit CameraModel(const Intrinsics& intrinsics);
 
+  // The intrinsics it was made from.
   const Intrinsics& intrinsics() const { return intrinsics_; }
 
   // Pixel of camera-frame point p_c; nullopt when z <= 0 or the point lies beyond the

@@ -8,6 +8,8 @@
 
 namespace vkloco::camera {
 
+// The lens model of a camera: ideal pinhole or Brown-Conrady (rational radial, as the
+// Azure Kinect SDK's).
 enum class LensModel { pinhole, brown_conrady };
 
 // The model's name in calibration.json: "pinhole" or "brown_conrady".
@@ -39,7 +41,7 @@ struct Intrinsics {
   double cody = 0.0;
   double metric_radius = 0.0;  // largest valid normalized radius; <= 1e-4 means 1.7
 
-  bool operator==(const Intrinsics&) const = default;
+  bool operator==(const Intrinsics&) const = default;  // field by field
 };
 
 // Throws vkloco::Error naming the field as `<name>.<field>` and its value when a

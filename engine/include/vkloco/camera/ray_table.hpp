@@ -16,12 +16,16 @@
 
 namespace vkloco::camera {
 
+// Every pixel's unprojected ray at z = 1 for one camera, computed once per calibration
+// and level: depth times ray is the pixel's point.
 class RayTable {
  public:
   // Unprojects every pixel centre of `intrinsics` (vkloco::Error if they are invalid).
   explicit RayTable(const Intrinsics& intrinsics);
 
+  // The camera's image size in pixels.
   int width() const { return width_; }
+  // The image's rows; width() its columns.
   int height() const { return height_; }
 
   // Whether pixel (u, v) has a ray; pixels that the model cannot unproject (beyond the
@@ -36,6 +40,7 @@ class RayTable {
 
   // Row-major rays, (0, 0) where invalid, and the matching 0/1 validity flags, for upload.
   std::span<const Eigen::Vector2f> rays() const { return rays_; }
+  // Row-major 0/1 flags, 1 where rays() has a ray.
   std::span<const std::uint8_t> validity() const { return valid_; }
 
  private:

@@ -36,13 +36,16 @@ struct ErrorStatistics {
   double min = 0.0;
   double max = 0.0;
 };
+// The statistics of `errors`; all zero for none.
 ErrorStatistics error_statistics(std::span<const double> errors);
 
+// How EST is associated with and aligned to REF for the ATE.
 struct AteOptions {
   double max_difference_s = 0.02;  // association window, seconds (associate.py's default)
   bool align = true;               // rigid alignment of EST onto REF; false: identity
 };
 
+// The absolute trajectory error of EST against REF.
 struct AteResult {
   std::size_t pairs = 0;                                          // associated poses
   Eigen::Isometry3d ref_T_est = Eigen::Isometry3d::Identity();    // applied to EST's positions
@@ -57,11 +60,13 @@ struct AteResult {
 AteResult absolute_trajectory_error(std::span<const io::StampedPose> ref, std::span<const io::StampedPose> est,
                                     const AteOptions& options = {});
 
+// How EST is associated with REF for the RPE.
 struct RpeOptions {
   double max_difference_s = 0.02;  // association window, seconds
   double delta_s = 1.0;            // the interval the relative motions span, seconds
 };
 
+// The relative pose error of EST against REF over delta_s.
 struct RpeResult {
   std::size_t matched = 0;   // EST poses associated with a REF pose
   std::size_t pairs = 0;     // (i, j) pose pairs compared

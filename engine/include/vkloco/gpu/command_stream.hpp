@@ -26,10 +26,12 @@ enum class Stage : std::uint32_t {
   graphics = 1u << 2,  // vertex input, shaders and attachments of a render pass
   host = 1u << 3,
 };
+// Both stages, for a barrier between several.
 constexpr Stage operator|(Stage a, Stage b) {
   return static_cast<Stage>(static_cast<std::uint32_t>(a) | static_cast<std::uint32_t>(b));
 }
 
+// The GPU time of one named region of a recording, from its timestamp queries.
 struct RegionTime {
   std::string name;
   double ms = 0.0;
@@ -40,6 +42,7 @@ struct Rect {
   std::uint32_t x = 0, y = 0, width = 0, height = 0;
 };
 
+// The images a render pass draws into, and their clear values.
 struct RenderTarget {
   std::vector<const Image*> color;
   std::vector<std::array<float, 4>> clear_color;  // one per colour image
@@ -49,6 +52,9 @@ struct RenderTarget {
   std::optional<Rect> area;
 };
 
+// A recording of GPU commands on the context's queue: copies, dispatches, draws and
+// the barriers between them, with named timed regions; recorded once, submitted as often
+// as needed.
 class CommandStream {
  public:
   struct Impl;
@@ -59,20 +65,27 @@ class CommandStream {
   // Starts a new recording; the previous one must have been submitted and waited for.
   void begin();
 
+  // Makes the writes of stage `from` visible to the reads and writes of stage `to`.
   void barrier(Stage from, Stage to);
 
+  // Copies `size_bytes` between buffers, at the given offsets.
   void copy(const Buffer& src, const Buffer& dst, std::size_t size_bytes,
             std::size_t src_offset_bytes = 0, std::size_t dst_offset_bytes = 0);
+  // Whole-image copies between a row-major buffer of the image's size and the image.
   void copy(const Buffer& src, const Image& dst);
-  void copy(const Image& src, const Buffer& dst);
+  void copy(const Image& src, const Buffer& dst);  // the whole image into the buffer
   // Copies `rect` of an image into a row-major buffer of the image's size, at the same
   // pixels; the rest of the buffer is left as it was.
   void copy(const Image& src, const Buffer& dst, const Rect& rect);
+  // Sets every 32-bit word of `dst` to `value`.
   void fill(const Buffer& dst, std::uint32_t value);
 
+  // Runs a compute pipeline over groups_x x groups_y x groups_z workgroups with `set` bound
+  // and `push_constants` pushed.
   void dispatch(const Pipeline& pipeline, const DescriptorSet& set,
                 std::span<const std::byte> push_constants, std::uint32_t groups_x,
                 std::uint32_t groups_y = 1, std::uint32_t groups_z = 1);
+  // dispatch() with one push-constant struct.
   template <class T>
   void dispatch(const Pipeline& pipeline, const DescriptorSet& set, const T& push_constants,
                 std::uint32_t groups_x, std::uint32_t groups_y = 1, std::uint32_t groups_z = 1) {
@@ -80,13 +93,19 @@ class CommandStream {
              groups_z);
   }
 
+  // Starts drawing into `target` (dynamic rendering), clearing it.
   void begin_rendering(const RenderTarget& target);
+  // Draws `index_count` indices of `indices_u32` from `first_index` with `vertices` bound.
   void draw_indexed(const Pipeline& pipeline, const DescriptorSet* set,
                     std::span<const std::byte> push_constants, const Buffer& vertices,
                     const Buffer& indices_u32, std::uint32_t index_count, std::uint32_t first_index = 0);
+  // Ends the render pass begin_rendering() started.
   void end_rendering();
 
+  // Opens a named region: the commands until end_region() are timed together
+  // (region_times()), where the device has timestamps.
   void begin_region(const std::string& name);
+  // Closes the region begin_region() opened last.
   void end_region();
 
   // Ends the recording without running it; submit_and_wait() then runs it, as often as

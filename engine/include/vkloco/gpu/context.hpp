@@ -12,6 +12,7 @@
 
 namespace vkloco::gpu {
 
+// How Context::create chooses the device and the validation layer.
 struct ContextOptions {
   // Empty: VKLOCO_DEVICE if set, else the default choice of choose_device().
   std::string device_selector;
@@ -27,6 +28,8 @@ struct ValidationMessage {
   std::string text;
 };
 
+// The Vulkan instance, the chosen device and its queue, shared by every GPU object made
+// from it.
 class Context {
  public:
   struct Impl;
@@ -35,7 +38,9 @@ class Context {
   // the device or a required feature is missing.
   static Context create(const ContextOptions& options = {});
 
+  // The chosen device's description.
   const DeviceInfo& device() const;
+  // Whether the Khronos validation layer is on.
   bool validation_enabled() const;
   // Warnings and errors reported by the validation layer so far.
   std::vector<ValidationMessage> validation_messages() const;
@@ -52,6 +57,7 @@ class Context {
 
   // For engine/gpu's own types, which share the device.
   explicit Context(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
+  // The shared device, for the same types.
   const std::shared_ptr<Impl>& impl() const { return impl_; }
 
  private:

@@ -6,6 +6,8 @@
 
 namespace vkloco::gpu {
 
+// Raises glibc's mmap and trim thresholds for the whole process (see above); call it
+// first thing in main().
 void keep_driver_memory_mapped();
 
 }  // namespace vkloco::gpu

@@ -11,6 +11,7 @@
 
 namespace vkloco::gpu {
 
+// The pixel formats vkloco's kernels and renders use.
 enum class ImageFormat {
   r32_float,     // depth in metres, residuals
   r32_uint,      // object ids
@@ -20,24 +21,33 @@ enum class ImageFormat {
   depth32_float  // depth attachment of the renderer
 };
 
+// The size of one pixel of `format`.
 std::size_t bytes_per_pixel(ImageFormat format);
 
+// A 2-D Vulkan image, its memory and its view, owned: copies share it.
 class Image {
  public:
   struct Impl;
 
+  // A device-local image of width x height pixels; throws vkloco::Error when the device
+  // cannot make it.
   static Image create(const Context& context, std::uint32_t width, std::uint32_t height,
                       ImageFormat format);
 
+  // Its size in pixels.
   std::uint32_t width() const;
-  std::uint32_t height() const;
+  std::uint32_t height() const;  // in pixels, as width()
+  // The format it was created with.
   ImageFormat format() const;
+  // width * height * bytes_per_pixel(format()).
   std::size_t size_bytes() const;
 
   // Whole-image copies through a one-off staging buffer (set-up time, not per frame).
   void upload(std::span<const std::byte> pixels) const;
+  // Copies the whole image into `pixels` (size_bytes() long).
   void download(std::span<std::byte> pixels) const;
 
+  // For engine/gpu's own types.
   const std::shared_ptr<Impl>& impl() const { return impl_; }
 
  private:

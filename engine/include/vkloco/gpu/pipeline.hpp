@@ -15,8 +15,10 @@
 
 namespace vkloco::gpu {
 
+// What a descriptor binding of a pipeline holds.
 enum class BindingType { storage_buffer, uniform_buffer, storage_image, sampled_image };
 
+// A compute pipeline: an embedded shader and its bindings, in binding order.
 struct ComputePipelineDesc {
   std::string shader;  // module name, e.g. "gpu/reduce_sum_partials.comp"
   std::vector<BindingType> bindings;
@@ -25,16 +27,20 @@ struct ComputePipelineDesc {
   std::vector<std::uint32_t> specialization;
 };
 
+// The format of one vertex attribute.
 enum class VertexFormat { float32x2, float32x3, float32x4, uint32x1 };
 
+// One attribute of the interleaved vertex buffer.
 struct VertexAttribute {
   std::uint32_t location = 0;
   VertexFormat format = VertexFormat::float32x3;
   std::uint32_t offset_bytes = 0;
 };
 
+// Which triangles a graphics pipeline discards by their winding.
 enum class CullMode { none, back, front };
 
+// A graphics pipeline: embedded shaders, vertex layout, bindings and render state.
 struct GraphicsPipelineDesc {
   std::string vertex_shader;
   std::string geometry_shader;  // optional
@@ -48,15 +54,19 @@ struct GraphicsPipelineDesc {
   CullMode cull = CullMode::none;
 };
 
+// A compiled compute or graphics pipeline and its layout, owned: copies share it.
 class Pipeline {
  public:
   struct Impl;
 
   // Throws vkloco::Error if the shader is not embedded or the driver rejects it.
   static Pipeline create_compute(const Context& context, const ComputePipelineDesc& desc);
+  // Throws vkloco::Error as create_compute does.
   static Pipeline create_graphics(const Context& context, const GraphicsPipelineDesc& desc);
 
+  // The pipeline's shader name, for messages and timings.
   const std::string& name() const;
+  // For engine/gpu's own types.
   const std::shared_ptr<Impl>& impl() const { return impl_; }
 
  private:
@@ -70,11 +80,14 @@ class DescriptorSet {
  public:
   struct Impl;
 
+  // A set with the layout of `pipeline`'s bindings; bind each before use.
   static DescriptorSet create(const Context& context, const Pipeline& pipeline);
 
+  // Binds `buffer` or `image` at `binding`; returns the set, so bindings chain.
   DescriptorSet& bind(std::uint32_t binding, const Buffer& buffer);
-  DescriptorSet& bind(std::uint32_t binding, const Image& image);
+  DescriptorSet& bind(std::uint32_t binding, const Image& image);  // an image at `binding`
 
+  // For engine/gpu's own types.
   const std::shared_ptr<Impl>& impl() const { return impl_; }
 
  private:

@@ -11,6 +11,8 @@
 
 namespace vkloco::gpu {
 
+// The fixed-order two-pass float sum on the GPU (shaders/gpu/reduce_sum_*.comp): the same
+// bits on every run of a device.
 class SumReduction {
  public:
   // Sums the first `count` floats of `input` (a device buffer).
@@ -18,6 +20,7 @@ class SumReduction {
 
   // Records both passes into `stream`; the sum is in result() after submit_and_wait().
   void record(CommandStream& stream) const;
+  // The sum the last submitted record() computed.
   float result() const;
 
  private:

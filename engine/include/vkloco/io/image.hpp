@@ -31,11 +31,14 @@ inline constexpr int kFastPngCompression = 1;
 // PNG files in memory; the same image and level always give the same bytes. Throws
 // vkloco::Error when the pixel count does not match the size.
 std::string encode_depth_png(const DepthImage& image, int compression_level = kFastPngCompression);
+// A colour image as an 8-bit RGB PNG file's bytes; vkloco::Error when the pixel count
+// does not match the size.
 std::string encode_color_png(const ColorImage& image, int compression_level = kFastPngCompression);
 
 // Atomic writes (a temporary file, then a rename); vkloco::Error naming the file.
 void write_depth_png(const std::filesystem::path& path, const DepthImage& image,
                      int compression_level = kFastPngCompression);
+// write_depth_png() for a colour image (8-bit RGB PNG).
 void write_color_png(const std::filesystem::path& path, const ColorImage& image,
                      int compression_level = kFastPngCompression);
 

@@ -10,6 +10,7 @@
 
 namespace vkloco::io {
 
+// One line of imu.txt: an accelerometer and gyroscope sample in the IMU's frame.
 struct ImuSample {
   double timestamp_s = 0.0;
   // Specific force, R_wi^T (a_w - g_w): at rest it points up, 9.81 m/s^2 long.

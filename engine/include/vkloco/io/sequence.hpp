@@ -25,6 +25,8 @@ struct ImageEntry {
   std::filesystem::path path;  // relative to the sequence folder, as written in the list
 };
 
+// An opened sequence folder: its calibration and its frame lists (the images are read on
+// demand).
 struct Sequence {
   std::filesystem::path folder;
   camera::Calibration calibration;
@@ -35,6 +37,7 @@ struct Sequence {
   std::vector<ImuSample> imu;  // in the frame of calibration.imu_T_depth, empty without imu.txt
 };
 
+// How read_sequence() opens a folder.
 struct SequenceReadOptions {
   // Used instead of the folder's calibration.json; required for plain TUM datasets, which
   // have none (TUM's depth_scale is 1/5000).
@@ -50,6 +53,7 @@ Sequence read_sequence(const std::filesystem::path& folder, const SequenceReadOp
 // The depth or colour image of entry `index`; vkloco::Error naming the file when it cannot
 // be read or its size differs from the calibration's camera.
 DepthImage read_depth(const Sequence& sequence, std::size_t index);
+// Colour frame `index` of rgb.txt, as read_depth() reads depth.
 ColorImage read_rgb(const Sequence& sequence, std::size_t index);
 
 // A depth frame and the colour frame nearest in time, if one is within the tolerance.
@@ -62,6 +66,7 @@ struct FramePair {
 // associate.py uses 0.02 s), each rgb entry used at most once.
 std::vector<FramePair> associate_frames(const Sequence& sequence, double max_difference_s = 0.02);
 
+// How a SequenceWriter starts a folder.
 struct SequenceWriterOptions {
   // Replace the sequence in a non-empty folder: its calibration.json, lists, trajectories,
   // imu.txt and depth/ and rgb/ folders are removed first; other files stay. Without it a
@@ -83,8 +88,12 @@ class SequenceWriter {
 
   // Adds an image; its size must match the calibration's camera (vkloco::Error).
   void add_depth(double timestamp_s, const DepthImage& image);
+  // Adds a colour image; its size must match the calibration's colour camera
+  // (vkloco::Error).
   void add_rgb(double timestamp_s, const ColorImage& image);
+  // The depth camera in the world at `timestamp_s`, for groundtruth.txt.
   void add_groundtruth(double timestamp_s, const Eigen::Isometry3d& w_T_c);
+  // Object `name` in the depth camera at `timestamp_s`, for objects.txt.
   void add_object(double timestamp_s, const std::string& name, const Eigen::Isometry3d& c_T_o);
   // A sample of the IMU whose pose is the calibration's imu_T_depth.
   void add_imu(const ImuSample& sample);
@@ -93,6 +102,7 @@ class SequenceWriter {
   // (when poses were added) and imu.txt (when samples were added), each atomically.
   void finish();
 
+  // The folder being written.
   const std::filesystem::path& folder() const { return folder_; }
   // Bytes of all files written so far.
   std::uintmax_t bytes_written() const { return bytes_written_; }

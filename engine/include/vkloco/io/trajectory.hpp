@@ -12,11 +12,13 @@
 
 namespace vkloco::io {
 
+// A timestamped pose: a TUM trajectory line.
 struct StampedPose {
   double timestamp_s = 0.0;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
 };
 
+// A timestamped pose of a named object: an objects.txt line.
 struct StampedObjectPose {
   double timestamp_s = 0.0;
   std::string name;  // no white space
@@ -35,11 +37,13 @@ void write_tum_trajectory(const std::filesystem::path& path, std::span<const Sta
 
 // objects.txt; timestamps must not decrease (several objects share one).
 std::vector<StampedObjectPose> read_object_poses(const std::filesystem::path& path);
+// Writes objects.txt atomically; vkloco::Error naming the file.
 void write_object_poses(const std::filesystem::path& path, std::span<const StampedObjectPose> poses);
 
 // A pose file: 16 numbers (any line breaks), a row-major 4x4 rigid transform whose last
 // row is 0 0 0 1 and whose rotation is orthonormal (to 1e-5).
 Eigen::Isometry3d read_pose_file(const std::filesystem::path& path);
+// Writes a pose file (16 numbers, row-major) atomically; vkloco::Error naming the file.
 void write_pose_file(const std::filesystem::path& path, const Eigen::Isometry3d& pose);
 
 // A Redwood / Open3D .log trajectory: per frame a line of three integers (frame, frame,

@@ -12,15 +12,18 @@
 
 namespace vkloco::mask {
 
+// ColorUndistortion on the GPU: the same pinhole image from the same colour image.
 class GpuColorUndistortion {
  public:
   // Uploads `reference`'s source pixels and sets up buffers for RGBA images of its colour
   // camera.
   static GpuColorUndistortion create(const gpu::Context& context, const ColorUndistortion& reference);
   ~GpuColorUndistortion();
+  // Movable, not copyable: it owns GPU buffers and recorded commands.
   GpuColorUndistortion(GpuColorUndistortion&&) noexcept;
-  GpuColorUndistortion& operator=(GpuColorUndistortion&&) noexcept;
+  GpuColorUndistortion& operator=(GpuColorUndistortion&&) noexcept;  // the same by assignment
 
+  // The undistorted pinhole camera of the output.
   const camera::Intrinsics& pinhole() const;
 
   // reference.apply(rgb), computed on the GPU; the same image and the same errors.

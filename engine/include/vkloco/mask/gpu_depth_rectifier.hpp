@@ -18,6 +18,8 @@
 
 namespace vkloco::mask {
 
+// rectify_depth_to_color on the GPU (shaders/mask/rectify_*.comp): the same depth in the
+// undistorted colour pinhole, bit for bit.
 class GpuDepthRectifier {
  public:
   // Kernels, buffers and recorded commands for depth of `depth_rays`' camera rectified into
@@ -28,9 +30,11 @@ class GpuDepthRectifier {
                                   const camera::Intrinsics& color, const Eigen::Isometry3d& color_T_depth,
                                   int width, int height, const RectifyOptions& options = {});
   ~GpuDepthRectifier();
+  // Movable, not copyable: it owns GPU buffers and recorded commands.
   GpuDepthRectifier(GpuDepthRectifier&&) noexcept;
-  GpuDepthRectifier& operator=(GpuDepthRectifier&&) noexcept;
+  GpuDepthRectifier& operator=(GpuDepthRectifier&&) noexcept;  // the same by assignment
 
+  // The pinhole camera the depth is rectified into.
   const camera::Intrinsics& pinhole() const;
 
   // rectify_depth_to_color(depth_m, ...) with the set-up's arguments; vkloco::Error when

@@ -11,17 +11,20 @@
 
 namespace vkloco::mask {
 
+// The object mask of an id image and its application to depth and colour, on the GPU.
 class GpuObjectMask {
  public:
   // Kernels and buffers for id images of width x height, made once. Throws vkloco::Error
   // for a size that is not positive.
   static GpuObjectMask create(const gpu::Context& context, int width, int height);
   ~GpuObjectMask();
+  // Movable, not copyable: it owns GPU buffers and pipelines.
   GpuObjectMask(GpuObjectMask&&) noexcept;
-  GpuObjectMask& operator=(GpuObjectMask&&) noexcept;
+  GpuObjectMask& operator=(GpuObjectMask&&) noexcept;  // the same by assignment
 
+  // The size of the id images it was made for.
   int width() const;
-  int height() const;
+  int height() const;  // as width()
 
   // object_mask(object_ids, width(), height(), margin_px, only_ids), computed on the GPU;
   // the same mask and the same errors.

@@ -19,6 +19,7 @@ namespace vkloco::mask {
 // (same for y). Throws vkloco::Error for invalid intrinsics or a size that is not positive.
 camera::Intrinsics undistorted_pinhole(const camera::Intrinsics& color, int width, int height);
 
+// How rectify_depth_to_color fills and rejects pixels.
 struct RectifyOptions {
   // A hole is filled only where the neighbours it is filled from agree within this
   // fraction of the nearest one's depth (max - min <= tolerance * min); elsewhere it sits

@@ -21,6 +21,7 @@
 
 namespace vkloco::mask {
 
+// When the id render at the predicted poses may stand in for one at the final poses.
 struct RenderReuseOptions {
   // The mask's margin around the silhouettes at the final poses, pixels. The render is
   // reused while the extra dilation it needs is at most this margin ("within the
@@ -47,6 +48,8 @@ struct ObjectMotion {
   Eigen::Isometry3d final_c_T_o = Eigen::Isometry3d::Identity();
 };
 
+// How far one object's surface moved in the image between its rendered and its final
+// pose.
 struct ObjectDisplacement {
   // Every part of the surface that the final pose shows in the image (within the range)
   // was drawn at the rendered pose: inside the image, within the range, never beyond the
@@ -60,6 +63,7 @@ struct ObjectDisplacement {
   double interpolation_px = 0.0;
 };
 
+// Whether to reuse the tracker's id render for the mask, and what to dilate it by.
 struct ReuseDecision {
   bool reuse = false;
   // What to dilate by: margin_px + extra_px on the reused ids, or margin_px on a second
@@ -71,6 +75,8 @@ struct ReuseDecision {
   std::vector<ObjectDisplacement> objects;  // in the order given to decide()
 };
 
+// Bounds how far each object's silhouette moved between the tracker's render and the
+// final poses, and decides whether that render can make the mask.
 class RenderReuse {
  public:
   // Set-up for the depth camera the id render was drawn through. Throws vkloco::Error for
@@ -93,6 +99,7 @@ class RenderReuse {
   // extra_px <= margin_px.
   ReuseDecision decide(std::span<const ObjectMotion> objects) const;
 
+  // The options it was made with.
   const RenderReuseOptions& options() const { return options_; }
 
  private:

@@ -26,7 +26,9 @@ class ColorUndistortion {
   // does not have the colour camera's size or has other than 3 or 4 channels.
   io::ColorImage apply(const io::ColorImage& rgb) const;
 
+  // The distorted colour camera it reads.
   const camera::Intrinsics& color() const { return color_; }
+  // The undistorted pinhole camera it writes.
   const camera::Intrinsics& pinhole() const { return pinhole_; }
   // Row-major, the colour pixel each pinhole pixel samples (clamped to the border pixels'
   // centres), NaN where it has none: what GpuColorUndistortion uploads.

@@ -19,6 +19,7 @@ struct Texture {
   std::vector<std::uint8_t> rgba;  // width * height * 4 bytes
 };
 
+// A mesh's surface colour: a base colour and an optional texture.
 struct Material {
   Eigen::Vector4f base_color{1.0f, 1.0f, 1.0f, 1.0f};  // linear RGBA, multiplies the texture
   std::shared_ptr<const Texture> texture;              // optional; meshes may share one
@@ -43,10 +44,12 @@ struct Model {
 
 // Number of triangles of a mesh, or of all meshes of a model.
 std::size_t triangle_count(const Mesh& mesh);
+// The triangles of all of the model's meshes.
 std::size_t triangle_count(const Model& model);
 
 // Axis-aligned box around all positions; empty for a mesh or model without positions.
 Eigen::AlignedBox3f bounding_box(const Mesh& mesh);
+// The box around all of the model's meshes.
 Eigen::AlignedBox3f bounding_box(const Model& model);
 
 // Concatenates all meshes into one with positions, normals and indices only, which is all

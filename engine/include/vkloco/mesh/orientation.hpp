@@ -8,6 +8,7 @@
 
 namespace vkloco::mesh {
 
+// Whether a mesh encloses a volume, judged from how its directed edges pair up.
 enum class Closure {
   open,            // some edge is not used as often in one direction as in the other:
                    // a sheet, a hole, a crack or inconsistent winding

@@ -26,6 +26,7 @@
 
 namespace vkloco::mesh {
 
+// How subdivide_long_edges bounds the edges and the mesh's growth.
 struct SubdivisionOptions {
   double max_edge_m = 0.0;  // required, > 0: no edge is longer after subdivision
   // Refuses (vkloco::Error) to grow a mesh beyond this, so that a far too small
@@ -46,6 +47,7 @@ double max_edge_length_for_camera(double angular_resolution_rad_per_px,
 // UV or normal seams and between meshes), so no cracks or T-junctions appear. UVs are
 // interpolated, normals interpolated and renormalized.
 Mesh subdivide_long_edges(const Mesh& mesh, const SubdivisionOptions& options);
+// subdivide_long_edges() of every mesh of a model.
 Model subdivide_long_edges(const Model& model, const SubdivisionOptions& options);
 
 // A camera's distorted projection: a camera-frame point (metres) to its pixel, nullopt
@@ -81,6 +83,7 @@ std::optional<double> projected_sagitta_px(const PixelProjection& project,
 double max_crease_edge_for_sagitta(const PixelProjection& project, double nearest_distance_m,
                                    double max_sagitta_px);
 
+// How subdivide_creases bounds crease and boundary edges.
 struct CreaseSubdivisionOptions {
   // Required, > 0: no crease or boundary edge is longer after subdivision; typically
   // max_crease_edge_for_sagitta().
@@ -105,6 +108,7 @@ struct CreaseSubdivisionOptions {
 // a UV or normal seam and in a triangle soup; an edge shared between meshes is a boundary
 // of each and is split the same way in both. Attributes as in subdivide_long_edges.
 Mesh subdivide_creases(const Mesh& mesh, const CreaseSubdivisionOptions& options);
+// subdivide_creases() of every mesh of a model.
 Model subdivide_creases(const Model& model, const CreaseSubdivisionOptions& options);
 
 }  // namespace vkloco::mesh

@@ -7,6 +7,7 @@
 
 namespace vkloco::mesh {
 
+// How write_gltf encodes a model.
 struct GltfWriteOptions {
   // Compress each mesh with KHR_draco_mesh_compression.
   bool draco = false;

@@ -20,6 +20,7 @@
 
 namespace vkloco::render {
 
+// The depth range a DepthRenderer draws.
 struct DepthRenderOptions {
   double near_m = 0.05;  // nothing closer is drawn
   double far_m = 20.0;   // nor anything farther
@@ -43,6 +44,8 @@ struct DepthFrame {
   std::vector<std::uint32_t> normal_code;
 };
 
+// Renders posed meshes into a distorted depth image (and object ids) through one
+// camera's real projection, exact per pixel.
 class DepthRenderer {
  public:
   // Set-up for one camera: pipeline, ray table and output images. Throws vkloco::Error
@@ -72,8 +75,9 @@ class DepthRenderer {
   DepthFrame download() const;
 
   ~DepthRenderer();
+  // Movable, not copyable: it owns GPU images, buffers and pipelines.
   DepthRenderer(DepthRenderer&&) noexcept;
-  DepthRenderer& operator=(DepthRenderer&&) noexcept;
+  DepthRenderer& operator=(DepthRenderer&&) noexcept;  // the same by assignment
 
  private:
   struct State;

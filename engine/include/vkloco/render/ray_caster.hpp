@@ -11,6 +11,7 @@
 
 namespace vkloco::render {
 
+// Posed triangles for ray_cast: positions and indices, viewed, not owned.
 struct TriangleMesh {
   std::span<const Eigen::Vector3f> positions_m;
   std::span<const std::uint32_t> triangle_indices;

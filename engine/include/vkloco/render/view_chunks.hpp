@@ -16,6 +16,7 @@
 
 namespace vkloco::render {
 
+// A run of ChunkedTriangles::indices and the sphere around its triangles.
 struct ViewChunk {
   std::uint32_t first_index = 0;  // into ChunkedTriangles::indices
   std::uint32_t index_count = 0;
@@ -23,6 +24,7 @@ struct ViewChunk {
   double radius_m = 0.0;
 };
 
+// The triangles of a mesh regrouped into ViewChunks.
 struct ChunkedTriangles {
   std::vector<std::uint32_t> indices;  // the input triangles, reordered; each keeps its winding
   std::vector<ViewChunk> chunks;
@@ -34,6 +36,7 @@ struct ChunkedTriangles {
 ChunkedTriangles chunk_triangles(std::span<const Eigen::Vector3f> positions_m,
                                  std::span<const std::uint32_t> indices, std::uint32_t max_triangles = 64);
 
+// Where a chunk's bounding sphere lies for a distorting camera.
 enum class SphereView {
   outside,    // nothing of it can be seen: skip it
   inside,     // all of it at z >= near_m and, for Brown-Conrady, inside the metric radius

@@ -17,6 +17,7 @@
 
 namespace vkloco::sensor {
 
+// The depth range and lighting of a ColorRenderer.
 struct ColorRenderOptions {
   double near_m = 0.05;
   double far_m = 30.0;
@@ -30,6 +31,7 @@ struct ColorInstance {
   Eigen::Isometry3d c_T_o;  // object into the colour camera, metres
 };
 
+// Renders textured, lit meshes through the colour camera's distorted projection.
 class ColorRenderer {
  public:
   // Pipeline, uniforms and the colour and depth targets; vkloco::Error for invalid
@@ -48,14 +50,16 @@ class ColorRenderer {
               const Eigen::Vector3d& light_c) const;
 
   const gpu::Image& image() const;  // rgba8_unorm, sRGB-encoded values
+  // The colour camera it renders through.
   const camera::Intrinsics& intrinsics() const;
 
   // RGB of an RGBA8 download of image().
   static io::ColorImage to_rgb(std::span<const std::uint8_t> rgba, int width, int height);
 
   ~ColorRenderer();
+  // Movable, not copyable: it owns GPU images, buffers and pipelines.
   ColorRenderer(ColorRenderer&&) noexcept;
-  ColorRenderer& operator=(ColorRenderer&&) noexcept;
+  ColorRenderer& operator=(ColorRenderer&&) noexcept;  // the same by assignment
 
  private:
   struct State;

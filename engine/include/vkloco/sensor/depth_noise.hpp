@@ -12,6 +12,8 @@
 
 namespace vkloco::sensor {
 
+// The Azure Kinect's depth errors: its range, noise growing with depth, dropouts and
+// mixed pixels at depth edges.
 struct DepthNoiseOptions {
   // Working range on z; WFOV 2x2 binned (Microsoft hardware specification).
   double min_depth_m = 0.25;

@@ -11,6 +11,7 @@
 
 namespace vkloco::sensor {
 
+// An arm's segment lengths and thickness, its hand's size and its colour.
 struct ArmGeometry {
   double upper_arm_m = 0.30;  // shoulder to elbow
   double forearm_m = 0.30;    // elbow to the hand's centre
@@ -22,8 +23,10 @@ struct ArmGeometry {
 // A segment from its origin along its +x for `length_m` (a box of the given section), and a
 // hand (a box centred on its origin).
 mesh::Model arm_segment_model(double length_m, const ArmGeometry& geometry);
+// The hand: a box centred on its origin.
 mesh::Model hand_model(const ArmGeometry& geometry);
 
+// Where an arm's segments and hand stand in the world in one frame.
 struct ArmPlacement {
   Eigen::Isometry3d upper_arm_w = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d forearm_w = Eigen::Isometry3d::Identity();

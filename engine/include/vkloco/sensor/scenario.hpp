@@ -15,6 +15,8 @@
 
 namespace vkloco::sensor {
 
+// One model of a scenario: what the GPU draws, what the CPU ray caster casts, and
+// whether its pose is written as ground truth.
 struct ScenarioModel {
   std::string name;  // objects.txt name when ground_truth is set
   mesh::Model model;  // subdivided for the depth camera's distortion: what the GPU draws
@@ -31,6 +33,7 @@ struct ScenarioPoses {
   std::vector<Eigen::Isometry3d> w_T_o;  // one per ScenarioModel, same order
 };
 
+// A scripted scene: its models and the camera's and objects' motion over time.
 struct Scenario {
   std::string name;
   std::vector<ScenarioModel> models;

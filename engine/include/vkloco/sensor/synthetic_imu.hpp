@@ -47,6 +47,7 @@ struct ImuNoiseOptions {
 // No noise and no bias: samples are the exact motion.
 ImuNoiseOptions imu_noise_free();
 
+// The synthetic IMU's rate, noise, seed and the world's gravity.
 struct ImuOptions {
   double rate_hz = kAzureKinectImuRateHz;
   ImuNoiseOptions noise;
@@ -60,6 +61,7 @@ struct ImuBias {
   Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();
 };
+// The constant accelerometer and gyroscope biases drawn for `options`' seed.
 ImuBias imu_bias(const ImuOptions& options);
 
 // The depth camera in the world, w_T_c, at any time (also somewhat before 0 and after the

@@ -29,11 +29,13 @@
 
 namespace vkloco::sensor {
 
+// Where the synthetic depth comes from.
 enum class DepthSource {
   gpu_render,  // render::DepthRenderer of the models given for rendering
   ray_cast,    // render::ray_cast of the exact models, on the CPU
 };
 
+// The synthetic sensor's noise, seed, depth source and colour rendering.
 struct SensorOptions {
   DepthNoiseOptions noise;
   std::uint64_t seed = 0;
@@ -63,11 +65,13 @@ struct ColorInstant {
   std::vector<Placement> scene;
 };
 
+// An object's ground truth in one frame.
 struct ObjectTruth {
   std::string name;
   Eigen::Isometry3d c_T_o;  // in the depth camera
 };
 
+// One synthetic frame: depth, optional colour, and their ground truth.
 struct SensorFrame {
   std::uint64_t index = 0;
   io::DepthImage depth;               // measured, units of the calibration's depth_scale
@@ -77,6 +81,7 @@ struct SensorFrame {
   std::vector<ObjectTruth> objects;
 };
 
+// The synthetic Azure Kinect: frames of posed models with the sensor's errors.
 class SyntheticKinect {
  public:
   // Set-up for one calibration. Throws vkloco::Error for invalid options or when colour
@@ -101,12 +106,15 @@ class SyntheticKinect {
   SensorFrame capture(std::uint64_t index, const Eigen::Isometry3d& w_T_c, std::span<const Placement> scene,
                       std::span<const ColorInstant> color_exposure = {});
 
+  // The calibration it renders through.
   const camera::Calibration& calibration() const;
+  // The options it was made with.
   const SensorOptions& options() const;
 
   ~SyntheticKinect();
+  // Movable, not copyable: it owns GPU renderers.
   SyntheticKinect(SyntheticKinect&&) noexcept;
-  SyntheticKinect& operator=(SyntheticKinect&&) noexcept;
+  SyntheticKinect& operator=(SyntheticKinect&&) noexcept;  // the same by assignment
 
  private:
   struct State;

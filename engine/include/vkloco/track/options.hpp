@@ -7,8 +7,10 @@
 
 namespace vkloco::track {
 
+// The robust weight of an ICP residual: none (least squares), Huber or Tukey.
 enum class RobustKernel { none, huber, tukey };
 
+// The association and solve of each ICP step (DESIGN.md, tracker step 5).
 struct IcpOptions {
   double delta_d_m = 0.05;                   // largest 3-D distance of a correspondence
   // Largest angle between their normals, widened to 3x the captured normal's own angular
@@ -50,6 +52,7 @@ struct IcpOptions {
   double depth_sigma_exponent = 2.0;
 };
 
+// How the captured and model pyramids are built (tracker steps 2 and 4).
 struct PyramidOptions {
   // Depths farther apart than this belong to different surfaces: downsampling does not
   // average them and normals are not taken across them.

@@ -22,6 +22,8 @@
 
 namespace vkloco::track {
 
+// The tracker's iterations, ICP and pyramid options, early stop, motion prediction,
+// tracking-state thresholds and sensor range, shared by every object.
 struct TrackerOptions {
   // ICP iterations per pyramid level, coarsest first (the paper's 10 / 5 / 4); the number
   // of entries is the number of levels (1 to 4).
@@ -71,8 +73,10 @@ struct TrackerOptions {
 // frame's data said of the pose (ObjectEstimate's figures).
 enum class TrackingState { uninitialized, initialized, tracking, degraded, lost };
 
+// "uninitialized", "initialized", "tracking", "degraded" or "lost".
 std::string_view to_string(TrackingState state);
 
+// An object's pose in the depth camera after a frame, and how well it is supported.
 struct ObjectEstimate {
   Eigen::Isometry3d c_T_o = Eigen::Isometry3d::Identity();
   TrackingState state = TrackingState::uninitialized;
@@ -96,6 +100,7 @@ struct ObjectEstimate {
   } gpu_times;
 };
 
+// Where the time of one track() call went.
 struct FrameTimings {
   double prepare_ms = 0.0;  // upload, renders and all pyramids (one submission, wall clock)
   double icp_ms = 0.0;      // every ICP step and the final evaluation (wall clock)
@@ -108,8 +113,10 @@ struct FrameTimings {
   std::vector<std::pair<std::string, double>> gpu_regions_ms;
 };
 
+// An object's handle, as add_object() returns it.
 using ObjectId = std::uint32_t;
 
+// How one object is tracked beyond TrackerOptions: its rolling axis.
 struct ObjectOptions {
   // The object's rolling axis in its own frame (the bobbin's axle, a wheelbarrow's wheel
   // axis). With gravity set (Tracker::set_gravity), every pose is turned by the smallest
@@ -130,6 +137,8 @@ mesh::Mesh tracked_mesh(const mesh::Model& model, const camera::Intrinsics& dept
 Eigen::Isometry3d with_horizontal_axis(const Eigen::Isometry3d& c_T_o, const Eigen::Vector3d& axis_o,
                                        const Eigen::Vector3d& gravity_c);
 
+// The dense model-based tracker of several objects in one depth camera (DESIGN.md,
+// "The tracker, step by step").
 class Tracker {
  public:
   // Set-up for one depth camera: ray tables, pyramids and pipelines. Throws vkloco::Error
@@ -157,8 +166,11 @@ class Tracker {
   // which the next frames try again.
   const FrameTimings& track(std::span<const std::uint16_t> depth, double depth_scale);
 
+  // How many objects were added.
   std::size_t object_count() const;
+  // The name an object was added with.
   const std::string& name(ObjectId object) const;
+  // The object's estimate after the last track().
   const ObjectEstimate& estimate(ObjectId object) const;
 
   // The last track()'s render of every object at once, for a mask at the final poses
@@ -173,8 +185,9 @@ class Tracker {
   std::optional<Eigen::Isometry3d> rendered_pose(ObjectId object) const;
 
   ~Tracker();
+  // Movable, not copyable: it owns GPU images, buffers and pipelines.
   Tracker(Tracker&&) noexcept;
-  Tracker& operator=(Tracker&&) noexcept;
+  Tracker& operator=(Tracker&&) noexcept;  // the same by assignment
 
  private:
   struct State;

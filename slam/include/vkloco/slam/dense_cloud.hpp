@@ -19,6 +19,7 @@
 
 namespace vkloco::slam {
 
+// The voxel size, depth range and normals of a CloudFusion.
 struct CloudFusionOptions {
   double voxel_m = 0.02;
   // Depth beyond this is left out: a structured-light or ToF camera's noise grows with the
@@ -32,6 +33,7 @@ struct CloudFusionOptions {
   double normal_radius_voxels = 2.5;
 };
 
+// Fuses depth images into one voxel-grid point cloud, an image at a time.
 class CloudFusion {
  public:
   // Throws vkloco::Error for a voxel <= 0, a range <= 0 or min_images < 1.
@@ -42,7 +44,9 @@ class CloudFusion {
   // the pose is not finite.
   void add_depth(const camera::RayTable& rays, std::span<const float> depth_m, const Eigen::Isometry3d& w_T_c);
 
+  // The depth images added so far.
   std::size_t images() const { return images_; }
+  // The voxels that hold points so far, however many images saw each.
   std::size_t voxels() const { return voxels_.size(); }
 
   // The cloud: one point per voxel seen by min_images images, in the order of the voxels'

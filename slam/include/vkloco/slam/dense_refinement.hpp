@@ -15,6 +15,7 @@
 
 namespace vkloco::slam {
 
+// Which keyframe pairs refine_with_depth constrains, and its ICP's settings.
 struct DenseRefinementOptions {
   double voxel_m = 0.04;               // each keyframe's depth points, downsampled
   double max_correspondence_m = 0.05;  // ICP's
@@ -26,6 +27,7 @@ struct DenseRefinementOptions {
   int iterations = 20;                 // per ICP
 };
 
+// What refine_with_depth did: its constraints and its largest pose change.
 struct DenseRefinementStats {
   std::size_t constraints = 0;  // ICP pairs kept in the pose graph
   double max_correction_m = 0.0;

@@ -20,6 +20,7 @@
 
 namespace vkloco::slam {
 
+// A waypoint file's content: the machine and its waypoints in the machine's frame.
 struct WaypointFile {
   std::string machine;
   std::vector<Waypoint> waypoints;  // machine_T_waypoint set, map_T_waypoint not yet

@@ -22,6 +22,7 @@ struct SpecificForce {
   Eigen::Vector3d force_w = Eigen::Vector3d::Zero();
 };
 
+// Up in the map from the accelerometer, and how far to trust it.
 struct GravityEstimate {
   Eigen::Vector3d up_w = Eigen::Vector3d::UnitZ();  // unit
   // |mean force| / 9.81: near 1 when the walk's own accelerations averaged out.
@@ -40,6 +41,7 @@ GravityEstimate estimate_gravity(std::span<const SpecificForce> samples);
 // held upright has y pointing down). Throws vkloco::Error for a map without keyframes.
 Eigen::Vector3d up_from_cameras(const Map& map);
 
+// The RANSAC plane search of fit_ground_plane.
 struct GroundPlaneOptions {
   double distance_m = 0.02;         // RANSAC inlier distance
   double max_tilt_rad = 0.35;       // a floor candidate's normal is within 20 deg of up

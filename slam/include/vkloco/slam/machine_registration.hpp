@@ -31,6 +31,7 @@ struct FloorPlacement {
 // The placement as a pose, map_T_machine.
 Eigen::Isometry3d to_pose(const FloorPlacement& placement);
 
+// The search, ICP and verdict thresholds of register_machine.
 struct RegistrationOptions {
   // Where the machine roughly stands. With it, only placements within guess_radius_m and
   // guess_yaw_rad of it are searched; without it, the whole map is.
@@ -70,6 +71,7 @@ struct RegistrationOptions {
   double floor_margin_m = 0.05;
 };
 
+// The verdict of register_machine.
 enum class RegistrationStatus {
   registered,
   not_found,      // too little is covered, and that does not fit closely or covers no side
@@ -81,6 +83,7 @@ enum class RegistrationStatus {
 // "registered" / "not-found" / "partly-mapped" / "poor-fit" / "ambiguous".
 std::string_view to_string(RegistrationStatus status);
 
+// A registration's placement, verdict and the figures it was judged on.
 struct RegistrationResult {
   RegistrationStatus status = RegistrationStatus::not_found;
   // Why the registration was refused, for a user; empty when registered.
@@ -114,6 +117,7 @@ struct RegistrationResult {
   double runner_up_fitness = 0.0;  // 0 without a runner-up
   int placements_refined = 0;      // the global search's best placements that ICP refined
 
+  // Whether the machine was registered (status registered).
   bool registered() const { return status == RegistrationStatus::registered; }
 };
 

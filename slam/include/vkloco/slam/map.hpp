@@ -18,7 +18,9 @@
 
 namespace vkloco::slam {
 
+// A keyframe's id, unique in a map.
 using KeyframeId = std::int64_t;
+// A map point's id, unique in a map; kNoPoint for none.
 using PointId = std::int64_t;
 inline constexpr PointId kNoPoint = -1;
 
@@ -44,6 +46,7 @@ struct Feature {
   PointId point = kNoPoint;  // the map point it observes, if any
 };
 
+// A keyframe: the camera's pose in the map and the features seen from it.
 struct Keyframe {
   KeyframeId id = 0;
   double timestamp_s = 0.0;
@@ -52,6 +55,7 @@ struct Keyframe {
   std::vector<Feature> features;
 };
 
+// A 3-D point of the map, seen by the features of one or more keyframes.
 struct MapPoint {
   PointId id = 0;
   Eigen::Vector3d position_w = Eigen::Vector3d::Zero();
@@ -60,6 +64,7 @@ struct MapPoint {
   KeyframeId reference_keyframe = 0;  // the keyframe that created it
 };
 
+// Why two keyframes are linked.
 enum class LinkKind : std::uint8_t {
   neighbour = 0,  // consecutive keyframes of one tracking run
   loop = 1,       // a verified loop closure
@@ -117,11 +122,13 @@ struct Machine {
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
+// What a waypoint is for: approaching the machine, a point on the way, or the insertion.
 enum class WaypointKind : std::uint8_t { approach = 0, milestone = 1, insertion = 2 };
 
 // "approach" / "milestone" / "insertion"; parse_waypoint_kind throws vkloco::Error listing
 // the names for another one.
 std::string_view to_string(WaypointKind kind);
+// The kind called `name` (see to_string above).
 WaypointKind parse_waypoint_kind(std::string_view name);
 
 // An operator waypoint or target pose for the manipulated object, defined in a machine's
@@ -136,6 +143,7 @@ struct Waypoint {
   double tolerance_rad = 0.0;  // allowed angle of its orientation
 };
 
+// The layers `vkloco map` adds to a SLAM map: dense cloud, floor, machines, waypoints.
 struct Enrichment {
   DenseCloud cloud;
   std::optional<GroundPlane> ground;
@@ -143,6 +151,8 @@ struct Enrichment {
   std::vector<Waypoint> waypoints;  // in mission order
 };
 
+// A SLAM map: keyframes, points, links, metadata and its enrichment (one SQLite file on
+// disk, map_file.hpp).
 struct Map {
   // The camera the features were detected in (their uv_px) and undistorted from (xy).
   camera::Intrinsics camera;

@@ -19,11 +19,13 @@
 
 namespace vkloco::slam {
 
+// A stored keyframe proposed for a query, with its similarity score.
 struct PlaceCandidate {
   KeyframeId keyframe = 0;
   double score = 0.0;  // larger is more similar; comparable within one query only
 };
 
+// The vocabulary tree's shape and training of a PlaceIndex.
 struct PlaceIndexOptions {
   int branching = 10;  // k: children per vocabulary node (DBoW2's ORB vocabulary: 10)
   int depth = 5;       // L: at most branching^depth words
@@ -36,6 +38,7 @@ struct PlaceIndexOptions {
   int max_iterations = 8;  // k-majority rounds per node
 };
 
+// The keyframes' bag-of-words index: add, remove and query (see above).
 class PlaceIndex {
  public:
   PlaceIndex();
@@ -43,8 +46,9 @@ class PlaceIndex {
   // max_training_descriptors is 0.
   explicit PlaceIndex(const PlaceIndexOptions& options);
   ~PlaceIndex();
+  // Movable, not copyable: it owns the vocabulary and the inverted file.
   PlaceIndex(PlaceIndex&&) noexcept;
-  PlaceIndex& operator=(PlaceIndex&&) noexcept;
+  PlaceIndex& operator=(PlaceIndex&&) noexcept;  // the same by assignment
 
   // Adds a keyframe's descriptors. Ids must be new (vkloco::Error otherwise). Retrains
   // the vocabulary (and re-quantizes every keyframe) when the stored descriptors have
@@ -52,6 +56,7 @@ class PlaceIndex {
   void add(KeyframeId keyframe, std::span<const Descriptor> descriptors);
   // Removes keyframes (forget_temporary()); unknown ids are ignored. The vocabulary stays.
   void remove(std::span<const KeyframeId> keyframes);
+  // The keyframes it holds.
   std::size_t size() const;
 
   // Up to `max_candidates` keyframes most similar to the query, best first (ties by

@@ -21,6 +21,8 @@
 
 namespace vkloco::slam {
 
+// What the SLAM does with the map: build one, localize in a loaded one, or localize in a
+// loaded one while adding temporary keyframes.
 enum class Mode { mapping, localization, map_localize };
 
 // "mapping" / "localization" / "map-localize", the names of `vkloco slam --mode`.
@@ -28,6 +30,7 @@ std::string_view to_string(Mode mode);
 // The mode named `name`; vkloco::Error listing the names otherwise.
 Mode parse_mode(std::string_view name);
 
+// The SLAM's mode, features, keyframe spacing, loop closure, determinism and depth ranges.
 struct SlamOptions {
   Mode mode = Mode::mapping;
   int orb_features = 1000;       // per frame
@@ -64,14 +67,17 @@ struct RgbdFrame {
   std::optional<Eigen::Isometry3d> odom_T_c;
 };
 
+// How a frame's pose was found, or that it was not.
 enum class TrackingState {
   tracking,     // pose from tracking against the local map
   relocalized,  // pose from relocalization in the map after a loss (or at the start)
   lost,         // no pose: too few verified matches
 };
 
+// "tracking", "relocalized" or "lost".
 std::string_view to_string(TrackingState state);
 
+// What track() found for one frame.
 struct TrackResult {
   TrackingState state = TrackingState::lost;
   std::optional<Eigen::Isometry3d> w_T_c;  // set unless lost
@@ -81,6 +87,7 @@ struct TrackResult {
   bool loop_closed = false;
 };
 
+// Counts over the frames tracked so far.
 struct SlamStats {
   std::size_t frames = 0;
   std::size_t tracked_frames = 0;  // tracking or relocalized
@@ -98,6 +105,8 @@ struct FramePose {
   TrackingState state = TrackingState::tracking;
 };
 
+// The CPU keyframe RGB-D SLAM (DESIGN.md, "SLAM"): tracks frames, builds or localizes
+// in a map, closes loops.
 class Slam {
  public:
   // `camera` is the camera of every frame's grey image (distortion allowed: features are
@@ -106,8 +115,9 @@ class Slam {
   static Slam create(const camera::Intrinsics& camera, const SlamOptions& options,
                      std::optional<Map> prior = {});
   ~Slam();
+  // Movable, not copyable: it owns the map and the tracking state.
   Slam(Slam&&) noexcept;
-  Slam& operator=(Slam&&) noexcept;
+  Slam& operator=(Slam&&) noexcept;  // the same by assignment
 
   // Tracks one frame; frames come in time order. vkloco::Error when the images do not
   // have the camera's size and types.
@@ -130,7 +140,9 @@ class Slam {
   // Waits for pending optimizations, then: the map, every tracked frame's pose with the
   // optimized keyframes, and the counts.
   Map map() const;
+  // Every tracked frame's pose in the map as the SLAM now knows it (FramePose).
   std::vector<FramePose> trajectory() const;
+  // The counts so far.
   SlamStats stats() const;
 
  private:
