@@ -57,9 +57,15 @@ run("vkloco mission --help" ${PREFIX}/bin/vkloco mission --help)
 if(NOT output MATCHES "${share}/missions/bobbin-insertion.json")
   message(FATAL_ERROR "the installed vkloco's default mission is not in ${share}:\n${output}")
 endif()
-# And renders through that calibration.
+# And works from them: renders through that calibration, and runs the default mission
+# (its mission file, robot profile, models and waypoints) with the oracle perception, which
+# takes seconds.
 run("vkloco selfcheck" ${PREFIX}/bin/vkloco selfcheck)
 if(NOT output MATCHES "self-check passed")
   message(FATAL_ERROR "the installed vkloco's self-check did not pass:\n${output}")
+endif()
+run("vkloco mission" ${PREFIX}/bin/vkloco mission --perception oracle --out ${CONSUMER_BUILD}/mission)
+if(NOT output MATCHES "mission: INSERTED after")
+  message(FATAL_ERROR "the installed vkloco's oracle mission did not insert the bobbin:\n${output}")
 endif()
 message(STATUS "installed into ${PREFIX}; the consumer built and ran; vkloco reads ${share}")
