@@ -9,6 +9,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(VKLOCO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VKLOCO_VALIDATION_DEFAULT "Enable the Khronos validation layer unless VKLOCO_VALIDATION=0" OFF)
 option(VKLOCO_WERROR "Treat compiler warnings as errors" OFF)
+# The fuzz preset: fuzz/'s targets link with libFuzzer (clang) instead of their replay main.
+option(VKLOCO_FUZZ "Build the fuzz targets as libFuzzer binaries (clang, the fuzz preset)" OFF)
 # Public data the SLAM tests and benchmarks measure against (ICL-NUIM's micro cut), kept
 # beside the repository, not in it; tests that need it skip, saying so, where it is absent.
 set(VKLOCO_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -70,4 +72,5 @@ add_subdirectory(tools)
 if(VKLOCO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(fuzz)
 endif()
