@@ -1,5 +1,7 @@
 #include <tiny_gltf.h>
 
+#include <cstdint>
+#include <cstring>
 #include <map>
 #include <numeric>
 #include <span>
@@ -28,8 +30,40 @@ std::string trimmed(std::string text) {
   return text;
 }
 
+std::uint32_t glb_u32(const std::string& bytes, std::size_t at) {
+  std::uint32_t value = 0;
+  std::memcpy(&value, bytes.data() + at, 4);  // glb is little-endian, as are our targets
+  return value;
+}
+
+// Debian's tinygltf 2.7 checks a .glb's BIN chunk against the file without the chunk's own
+// 8-byte header, and then copies up to 8 bytes past the end of the file (found by
+// fuzz/glb.cpp). The chunk layout is checked here first, against the length the header
+// gives and the bytes there are.
+void check_glb_chunks(const std::string& bytes, const std::filesystem::path& path) {
+  constexpr std::size_t kHeader = 12;
+  constexpr std::size_t kChunkHeader = 8;
+  const auto fail = [&](const std::string& problem) {
+    throw Error(path.string() + ": not a valid glTF 2.0 binary (.glb): " + problem);
+  };
+  if (bytes.size() < kHeader + kChunkHeader) fail("shorter than its 20-byte header");
+  const std::uint64_t length = glb_u32(bytes, 8);
+  if (length > bytes.size()) {
+    fail("its header gives a length of " + std::to_string(length) + " bytes, the file has " +
+         std::to_string(bytes.size()));
+  }
+  const std::uint64_t json_end = kHeader + kChunkHeader + std::uint64_t(glb_u32(bytes, kHeader));
+  if (json_end > length) fail("its JSON chunk ends beyond the " + std::to_string(length) + " bytes of the file");
+  if (json_end == length) return;
+  if (json_end + kChunkHeader > length) fail("it ends inside the header of its second (BIN) chunk");
+  const std::uint64_t bin_end = json_end + kChunkHeader + std::uint64_t(glb_u32(bytes, std::size_t(json_end)));
+  if (bin_end > length) fail("its BIN chunk ends beyond the " + std::to_string(length) + " bytes of the file");
+}
+
 tinygltf::Model parse_gltf(const std::filesystem::path& path, bool binary) {
-  const std::string bytes = without_draco_index_accessors(files::read_file_bytes(path, "model file"), binary);
+  std::string bytes = files::read_file_bytes(path, "model file");
+  if (binary) check_glb_chunks(bytes, path);
+  bytes = without_draco_index_accessors(std::move(bytes), binary);
   const std::string base_dir = path.parent_path().string();
   tinygltf::TinyGLTF parser;
   tinygltf::Model gltf;
