@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <bit>
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 #include <sstream>
@@ -184,6 +186,18 @@ class PlyValueReader {
 // running through the rest of the data.
 constexpr double kMaxListLength = 1 << 16;
 
+// A list's count or a vertex index as the file gave it: every value reads as a double,
+// so it may be NaN, huge or fractional, which no cast to an integer type may meet.
+bool is_whole_in(double value, double min, double max) {
+  return value >= min && value <= max && value == std::floor(value);
+}
+
+std::string value_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
 // One element's scalar properties by position; list properties are read and returned
 // separately (only faces have one that matters).
 struct PlyRecord {
@@ -202,9 +216,9 @@ PlyRecord read_record(PlyValueReader& reader, const PlyElement& element, std::si
     }
     record.scalars.push_back(0.0);
     const double count = reader.read(property.count_type, context);
-    if (count < 0.0 || count > kMaxListLength) {
-      throw Error(reader.file() + ": a PLY list of " + std::to_string(static_cast<long long>(count)) +
-                  " items in " + context);
+    if (!is_whole_in(count, 0.0, kMaxListLength)) {
+      throw Error(reader.file() + ": a PLY list of " + value_text(count) + " items in " + context +
+                  ", expected a whole number from 0 to " + value_text(kMaxListLength));
     }
     for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i) {
       const double value = reader.read(property.type, context);
@@ -261,10 +275,9 @@ void add_face(Mesh& mesh, const PlyRecord& record, std::size_t face, std::size_t
   }
   std::vector<std::uint32_t> polygon;
   for (double index : record.list) {
-    if (index < 0.0 || index >= static_cast<double>(vertex_count)) {
-      throw Error(file + ": PLY face " + std::to_string(face) + " index " +
-                  std::to_string(static_cast<long long>(index)) + " is out of range, the file has " +
-                  std::to_string(vertex_count) + " vertices");
+    if (!is_whole_in(index, 0.0, static_cast<double>(vertex_count) - 1.0)) {
+      throw Error(file + ": PLY face " + std::to_string(face) + " index " + value_text(index) +
+                  " is out of range, the file has " + std::to_string(vertex_count) + " vertices");
     }
     polygon.push_back(static_cast<std::uint32_t>(index));
   }
