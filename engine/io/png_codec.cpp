@@ -4,6 +4,7 @@
 #include <png.h>
 
 #include <csetjmp>
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -119,6 +120,20 @@ Decoded decode(const std::string& bytes, bool for_depth) {
   png_read_info(png, info);
   decoded.file_color_type = png_get_color_type(png, info);
   decoded.file_bit_depth = png_get_bit_depth(png, info);
+  // Deflate expands at most 1032-fold, so a header whose rows (each with its filter byte)
+  // need more than that of the whole file lies: refused before its size is allocated (a
+  // 69-byte file asked for 20 GB; found by fuzz/depth_png.cpp).
+  constexpr std::uint64_t kMaxDeflateRatio = 1032;
+  const std::uint64_t width = png_get_image_width(png, info);
+  const std::uint64_t height = png_get_image_height(png, info);
+  const std::uint64_t file_row_bytes =
+      (width * png_get_channels(png, info) * std::uint64_t(decoded.file_bit_depth) + 7) / 8 + 1;
+  if (file_row_bytes * height > kMaxDeflateRatio * bytes.size()) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw Error("the header's " + std::to_string(width) + "x" + std::to_string(height) +
+                " image cannot be held by a file of " + std::to_string(bytes.size()) +
+                " bytes; the file is truncated or damaged");
+  }
   if (for_depth) {
     if (decoded.file_bit_depth == 16) png_set_swap(png);
   } else {
@@ -126,6 +141,9 @@ Decoded decode(const std::string& bytes, bool for_depth) {
     png_set_strip_16(png);
     png_set_gray_to_rgb(png);
   }
+  // An Adam7-interlaced file is read in 7 passes over the rows, each filling in its pixels
+  // (libpng's "sparkle" mode); any other in one.
+  const int passes = png_set_interlace_handling(png);
   png_read_update_info(png, info);
   decoded.width = int(png_get_image_width(png, info));
   decoded.height = int(png_get_image_height(png, info));
@@ -133,8 +151,10 @@ Decoded decode(const std::string& bytes, bool for_depth) {
   decoded.bit_depth = png_get_bit_depth(png, info);
   const std::size_t row_bytes = png_get_rowbytes(png, info);
   decoded.pixels.resize(row_bytes * std::size_t(decoded.height));
-  for (int y = 0; y < decoded.height; ++y) {
-    png_read_row(png, reinterpret_cast<png_bytep>(decoded.pixels.data() + std::size_t(y) * row_bytes), nullptr);
+  for (int pass = 0; pass < passes; ++pass) {
+    for (int y = 0; y < decoded.height; ++y) {
+      png_read_row(png, reinterpret_cast<png_bytep>(decoded.pixels.data() + std::size_t(y) * row_bytes), nullptr);
+    }
   }
   png_read_end(png, nullptr);
   png_destroy_read_struct(&png, &info, nullptr);

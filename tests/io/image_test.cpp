@@ -55,6 +55,24 @@ TEST_F(Png, ReadingAColourImageAsDepthNamesTheFileAndTheKind) {
               HasSubstr("rgb.png: expected a 16-bit single-channel depth PNG, got 8-bit RGB"));
 }
 
+TEST_F(Png, ReadsAnAdam7InterlacedDepthImageIntoWholeRows) {
+  // fuzz/corpus/depth_png/grey16_interlaced.png (fuzz/make_seeds.py): 5x4, 16-bit grey,
+  // interlaced, pixel (x, y) = 500 + x * y.
+  const std::string interlaced(
+      "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x05\x00\x00"
+      "\x00\x04\x10\x00\x00\x00\x01\x44\xcf\x46\x49\x00\x00\x00\x29\x49\x44\x41\x54\x78\xda\x63"
+      "\x60\xfc\xc2\x00\x43\x8c\x3f\x18\xff\x80\x28\x20\xfb\x1b\xe3\x2f\x10\xeb\x2b\x90\xf1\x9d"
+      "\xf1\x07\x88\xf9\x9d\xf1\x17\xe3\x5f\x26\x06\x00\xac\x6c\x12\x62\xb4\x76\xa6\x23\x00\x00"
+      "\x00\x00\x49\x45\x4e\x44\xae\x42\x60\x82",
+      98);
+  const DepthImage image = read_depth_png(write_text("interlaced.png", interlaced));
+  ASSERT_EQ(image.width, 5);
+  ASSERT_EQ(image.height, 4);
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 5; ++x) EXPECT_EQ(image.pixels[std::size_t(y * 5 + x)], 500 + x * y) << x << ", " << y;
+  }
+}
+
 TEST_F(Png, MissingTruncatedAndForeignFilesAreErrors) {
   EXPECT_THAT(error_of([&] { read_depth_png(folder() / "none.png"); }), HasSubstr("none.png: no such file"));
   write_text("text.png", "this is not a PNG");
