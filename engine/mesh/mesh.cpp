@@ -40,21 +40,25 @@ Mesh merge_meshes(const Model& model) {
 }
 
 void compute_normals(Mesh& mesh) {
-  std::vector<Eigen::Vector3f> sums(mesh.positions.size(), Eigen::Vector3f::Zero());
+  // In double: the cross product of two float edges overflows float from edges of about
+  // 1.8e19 on (a PLY with such coordinates gave NaN normals; found by fuzz/ply.cpp), double
+  // holds it for any pair of finite floats.
+  std::vector<Eigen::Vector3d> sums(mesh.positions.size(), Eigen::Vector3d::Zero());
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     const std::uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+    const Eigen::Vector3d pa = mesh.positions[a].cast<double>();
     // The cross product's length is twice the triangle's area: the weighting for free.
-    const Eigen::Vector3f n =
-        (mesh.positions[b] - mesh.positions[a]).cross(mesh.positions[c] - mesh.positions[a]);
+    const Eigen::Vector3d n =
+        (mesh.positions[b].cast<double>() - pa).cross(mesh.positions[c].cast<double>() - pa);
     sums[a] += n;
     sums[b] += n;
     sums[c] += n;
   }
-  for (Eigen::Vector3f& n : sums) {
-    const float length = n.norm();
-    n = length > 0.0f ? Eigen::Vector3f(n / length) : Eigen::Vector3f::UnitZ();
+  mesh.normals.resize(sums.size());
+  for (std::size_t v = 0; v < sums.size(); ++v) {
+    const double length = sums[v].norm();
+    mesh.normals[v] = length > 0.0 ? Eigen::Vector3f((sums[v] / length).cast<float>()) : Eigen::Vector3f::UnitZ();
   }
-  mesh.normals = std::move(sums);
 }
 
 void apply_transform(Mesh& mesh, const Eigen::Affine3d& a_T_m) {
