@@ -1,4 +1,6 @@
-// Fuzz target: load_model() on a binary glTF (.glb): its chunks, KHR_draco_mesh_compression decoded by Draco, the Draco index accessor workaround, embedded PNG textures.
+// Fuzz target: load_model() on a binary glTF (.glb): its chunks,
+// KHR_draco_mesh_compression decoded by Draco, the Draco index accessor workaround,
+// embedded PNG textures.
 
 #include <cstddef>
 #include <cstdint>

@@ -1,4 +1,5 @@
-// Fuzz target: load_model() on a glTF 2.0 as JSON (.gltf): tinygltf's parser, node transforms, accessors, materials, data: URI buffers and images.
+// Fuzz target: load_model() on a glTF 2.0 as JSON (.gltf): tinygltf's parser, node
+// transforms, accessors, materials, data: URI buffers and images.
 
 #include <cstddef>
 #include <cstdint>

@@ -3,6 +3,7 @@
 // first tick; then parse_action_line() on each line of the same bytes, the reader of an
 // interactive mission's command file.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

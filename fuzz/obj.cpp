@@ -1,4 +1,5 @@
-// Fuzz target: load_model() on a Wavefront OBJ: vertices, faces (polygons fanned, negative indices), normals and UVs.
+// Fuzz target: load_model() on a Wavefront OBJ: vertices, faces (polygons fanned, negative
+// indices), normals and UVs.
 
 #include <cstddef>
 #include <cstdint>

@@ -1,4 +1,5 @@
-// Fuzz target: load_model() on a PLY: the header, ascii, binary little- and big-endian bodies, huge element counts.
+// Fuzz target: load_model() on a PLY: the header, ascii, binary little- and big-endian
+// bodies, huge element counts.
 
 #include <cstddef>
 #include <cstdint>
