@@ -84,7 +84,14 @@ PlyHeader parse_header(const std::string& bytes, const std::string& file) {
       has_format = true;
     } else if (keyword == "element") {
       PlyElement element;
-      if (!(words >> element.name >> element.count)) throw Error(file + ": malformed PLY line '" + line + "'");
+      std::string count;
+      if (!(words >> element.name >> count)) throw Error(file + ": malformed PLY line '" + line + "'");
+      // Digits only: istream's unsigned extraction reads "-1" as the largest size_t.
+      const auto [stop, error] = std::from_chars(count.data(), count.data() + count.size(), element.count);
+      if (error != std::errc{} || stop != count.data() + count.size()) {
+        throw Error(file + ": the PLY element '" + element.name + "' has the count '" + count +
+                    "', expected a whole number of records");
+      }
       header.elements.push_back(element);
     } else if (keyword == "property") {
       if (header.elements.empty()) throw Error(file + ": PLY property before any element");
@@ -318,6 +325,9 @@ Model load_ply(const std::filesystem::path& path) {
     const bool is_face = element.name == "face";
     const VertexSlots slots = is_vertex ? vertex_slots(element, file) : VertexSlots{};
     const std::string list_name = is_face ? face_list_name(element, file) : "";
+    // Records without properties hold no data; counting through them would only take time
+    // (up to 2^64 records for a count of "-1", found by fuzz/ply.cpp).
+    if (element.properties.empty()) continue;
     for (std::size_t i = 0; i < element.count; ++i) {
       const PlyRecord record = read_record(reader, element, i, list_name);
       if (is_vertex) add_vertex(mesh, record, slots);
