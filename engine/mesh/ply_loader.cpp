@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <bit>
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 #include <sstream>
@@ -82,7 +84,14 @@ PlyHeader parse_header(const std::string& bytes, const std::string& file) {
       has_format = true;
     } else if (keyword == "element") {
       PlyElement element;
-      if (!(words >> element.name >> element.count)) throw Error(file + ": malformed PLY line '" + line + "'");
+      std::string count;
+      if (!(words >> element.name >> count)) throw Error(file + ": malformed PLY line '" + line + "'");
+      // Digits only: istream's unsigned extraction reads "-1" as the largest size_t.
+      const auto [stop, error] = std::from_chars(count.data(), count.data() + count.size(), element.count);
+      if (error != std::errc{} || stop != count.data() + count.size()) {
+        throw Error(file + ": the PLY element '" + element.name + "' has the count '" + count +
+                    "', expected a whole number of records");
+      }
       header.elements.push_back(element);
     } else if (keyword == "property") {
       if (header.elements.empty()) throw Error(file + ": PLY property before any element");
@@ -184,6 +193,18 @@ class PlyValueReader {
 // running through the rest of the data.
 constexpr double kMaxListLength = 1 << 16;
 
+// A list's count or a vertex index as the file gave it: every value reads as a double,
+// so it may be NaN, huge or fractional, which no cast to an integer type may meet.
+bool is_whole_in(double value, double min, double max) {
+  return value >= min && value <= max && value == std::floor(value);
+}
+
+std::string value_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
 // One element's scalar properties by position; list properties are read and returned
 // separately (only faces have one that matters).
 struct PlyRecord {
@@ -202,9 +223,9 @@ PlyRecord read_record(PlyValueReader& reader, const PlyElement& element, std::si
     }
     record.scalars.push_back(0.0);
     const double count = reader.read(property.count_type, context);
-    if (count < 0.0 || count > kMaxListLength) {
-      throw Error(reader.file() + ": a PLY list of " + std::to_string(static_cast<long long>(count)) +
-                  " items in " + context);
+    if (!is_whole_in(count, 0.0, kMaxListLength)) {
+      throw Error(reader.file() + ": a PLY list of " + value_text(count) + " items in " + context +
+                  ", expected a whole number from 0 to " + value_text(kMaxListLength));
     }
     for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i) {
       const double value = reader.read(property.type, context);
@@ -261,10 +282,9 @@ void add_face(Mesh& mesh, const PlyRecord& record, std::size_t face, std::size_t
   }
   std::vector<std::uint32_t> polygon;
   for (double index : record.list) {
-    if (index < 0.0 || index >= static_cast<double>(vertex_count)) {
-      throw Error(file + ": PLY face " + std::to_string(face) + " index " +
-                  std::to_string(static_cast<long long>(index)) + " is out of range, the file has " +
-                  std::to_string(vertex_count) + " vertices");
+    if (!is_whole_in(index, 0.0, static_cast<double>(vertex_count) - 1.0)) {
+      throw Error(file + ": PLY face " + std::to_string(face) + " index " + value_text(index) +
+                  " is out of range, the file has " + std::to_string(vertex_count) + " vertices");
     }
     polygon.push_back(static_cast<std::uint32_t>(index));
   }
@@ -305,6 +325,9 @@ Model load_ply(const std::filesystem::path& path) {
     const bool is_face = element.name == "face";
     const VertexSlots slots = is_vertex ? vertex_slots(element, file) : VertexSlots{};
     const std::string list_name = is_face ? face_list_name(element, file) : "";
+    // Records without properties hold no data; counting through them would only take time
+    // (up to 2^64 records for a count of "-1", found by fuzz/ply.cpp).
+    if (element.properties.empty()) continue;
     for (std::size_t i = 0; i < element.count; ++i) {
       const PlyRecord record = read_record(reader, element, i, list_name);
       if (is_vertex) add_vertex(mesh, record, slots);
