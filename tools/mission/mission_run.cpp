@@ -297,10 +297,10 @@ class RealPerception {
   static std::vector<perception::RobotPartPose> robot_part_poses(const std::vector<ArmState>& arms,
                                                                  const Eigen::Isometry3d& lab_T_depth) {
     const sensor::ArmGeometry geometry;
+    const Eigen::Isometry3d depth_T_lab = lab_T_depth.inverse();
     std::vector<perception::RobotPartPose> poses;
     for (const ArmState& arm : arms) {
       const sensor::ArmPlacement placed = sensor::place_arm(arm.shoulder_w, arm.hand_w, arm.elbow_towards_w, geometry);
-      const Eigen::Isometry3d depth_T_lab = lab_T_depth.inverse();
       poses.push_back({.part = 0, .depth_T_part = depth_T_lab * placed.upper_arm_w});
       poses.push_back({.part = 1, .depth_T_part = depth_T_lab * placed.forearm_w});
       poses.push_back({.part = 2, .depth_T_part = depth_T_lab * placed.hand_w});
