@@ -13,6 +13,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "features.hpp"
+#include "loop_gate.hpp"
 #include "optimization.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/slam/place_recognition.hpp"
@@ -697,11 +698,30 @@ struct Slam::Impl {
       std::erase_if(around, [&](KeyframeId k) { return excluded_set.contains(k); });
       const auto pnp = solve_pnp(kf.keyframe.features, match_by_descriptor(kf.keyframe.features, points_of(around)));
       if (!pnp || pnp->inliers < kMinLoopInliers) continue;
+      if (!within_drift(id, c.keyframe, pnp->w_T_c)) {
+        ++counts.refused_loops;
+        continue;
+      }
       finish_background();
       apply_loop(id, c.keyframe, pnp->w_T_c, pnp->matches, pnp->inlier);
       return true;
     }
     return false;
+  }
+
+  // A loop moves keyframe `id` to `corrected_w_T_c`: by no more than the drift of the walk
+  // since `candidate` (loop_gate.hpp), the keyframes between them in the order they were made.
+  bool within_drift(KeyframeId id, KeyframeId candidate, const Eigen::Isometry3d& corrected_w_T_c) const {
+    double path_m = 0.0;
+    const Eigen::Isometry3d* previous = nullptr;
+    for (auto it = keyframes.lower_bound(candidate); it != keyframes.end() && it->first <= id; ++it) {
+      if (previous != nullptr) path_m += (it->second.keyframe.w_T_c.translation() - previous->translation()).norm();
+      previous = &it->second.keyframe.w_T_c;
+    }
+    const Eigen::Isometry3d& now_w_T_c = keyframes.at(id).keyframe.w_T_c;
+    const double shift_m = (corrected_w_T_c.translation() - now_w_T_c.translation()).norm();
+    const double turn_rad = Eigen::AngleAxisd(now_w_T_c.linear().transpose() * corrected_w_T_c.linear()).angle();
+    return plausible_loop(shift_m, turn_rad, path_m);
   }
 
   void apply_loop(KeyframeId id, KeyframeId candidate, const Eigen::Isometry3d& corrected_w_T_c,

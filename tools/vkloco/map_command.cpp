@@ -238,6 +238,7 @@ int run_map_build(const MapBuildOptions& o, const GlobalOptions& global) {
                          {"keyframes", map.keyframes.size()},
                          {"points", map.points.size()},
                          {"loop_closures", stats.loop_closures},
+                         {"refused_loops", stats.refused_loops},
                          {"relocalizations", stats.relocalizations},
                          {"ms_median", percentile(frame_ms, 0.5)},
                          {"final_optimization_ms", optimization_ms},
@@ -264,10 +265,10 @@ int run_map_build(const MapBuildOptions& o, const GlobalOptions& global) {
   slam::write_cloud_ply(map.enrichment.cloud, ply_path(o));
 
   const std::string ate = summary.contains("ate_m") ? ", ATE " + std::to_string(summary["ate_m"].get<double>()) + " m" : "";
-  std::printf("map build: %zu frames of %s, %zu tracked, %zu keyframes, %zu loop closures%s; cloud %zu points "
+  std::printf("map build: %zu frames of %s, %zu tracked, %zu keyframes, %zu loop closures (%zu refused)%s; cloud %zu points "
               "(%.3f m voxels); floor from %zu points, RMS %.1f mm, up from %s%s; wrote %s and %s\n",
               std::size_t(stats.frames), o.source.sequence.c_str(), std::size_t(stats.tracked_frames),
-              map.keyframes.size(), std::size_t(stats.loop_closures), ate.c_str(), map.enrichment.cloud.points_w.size(),
+              map.keyframes.size(), std::size_t(stats.loop_closures), std::size_t(stats.refused_loops), ate.c_str(), map.enrichment.cloud.points_w.size(),
               o.voxel_m, std::size_t(ground.inliers), ground.rms_m * 1000.0, gravity ? "the IMU" : "the cameras",
               gravity ? (" (" + std::to_string(angle_deg(ground.normal_w, gravity->up_w)).substr(0, 4) +
                          " deg from the floor's normal)").c_str()

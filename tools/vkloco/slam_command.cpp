@@ -122,6 +122,7 @@ int run_slam(const SlamCommandOptions& o, const GlobalOptions& global) {
                          {"lost_frames", stats.lost_frames},
                          {"keyframes", stats.keyframes},
                          {"loop_closures", stats.loop_closures},
+                         {"refused_loops", stats.refused_loops},
                          {"relocalizations", stats.relocalizations},
                          {"poses", trajectory.size()},
                          {"ms_median", percentile(frame_ms, 0.5)},
@@ -197,7 +198,7 @@ void add_slam_command(CLI::App& app, const GlobalOptions& global, Run& run) {
       "map, a line per frame with a pose, stamped with the colour image's instant, which the features\n"
       "give; each feature's depth is read where the motion puts it at the depth's own instant),\n"
       "OUT/map.db, OUT/summary.json (frames, tracked_frames,\n"
-      "lost_frames, keyframes, loop_closures, relocalizations, ms_median, ms_p95 of Slam::track, ate_m\n"
+      "lost_frames, keyframes, loop_closures, refused_loops (loops beyond the walk's drift: a look-alike place), relocalizations, ms_median, ms_p95 of Slam::track, ate_m\n"
       "with groundtruth.txt) and OUT/top_view.png. After the last frame the whole map is bundle-adjusted\n"
       "(Slam::optimize, final_optimization_ms; not in localization).");
   add_slam_source_options(*cmd, o->source);

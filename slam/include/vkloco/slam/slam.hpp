@@ -94,6 +94,9 @@ struct SlamStats {
   std::size_t lost_frames = 0;
   std::size_t keyframes = 0;       // in the map now
   std::size_t loop_closures = 0;
+  // Verified loops refused as beyond the drift of the walk between their keyframes: a
+  // place that looks the same (a repeating texture), not the same place.
+  std::size_t refused_loops = 0;
   std::size_t relocalizations = 0;
 };
 
