@@ -1,4 +1,4 @@
-# `cmake --install <build> --prefix P`: the vkloco program in P/bin, its assets in
+# `cmake --install <build> --prefix P`: the vkloco and vkloco-prof programs in P/bin, its assets in
 # P/share/vkloco, the libraries vkloco::engine, vkloco::slam and vkloco::control (static, as
 # the build makes them) in P/lib, their public headers in P/include and a CMake package
 # (P/lib/cmake/vkloco) with which a consumer's find_package(vkloco CONFIG) links them.
@@ -6,7 +6,7 @@ include(CMakePackageConfigHelpers)
 
 # Developer programs are not installed: vkloco-make-assets rewrites the committed models and
 # the vkloco-bench-* benchmarks read the source tree and ../shared/data.
-install(TARGETS vkloco RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS vkloco vkloco-prof RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vkloco)
 
 # Each library with every library it links: static archives carry no dependencies of their

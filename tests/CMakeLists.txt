@@ -47,6 +47,8 @@ target_compile_definitions(vkloco_slam_tests PRIVATE
 vkloco_test_suite(control LIBS vkloco_control)
 vkloco_test_suite(sim LIBS vkloco_sim)
 vkloco_test_suite(mission LIBS vkloco_mission vkloco_camera nlohmann_json::nlohmann_json)
+# vkloco-prof's reports, traces and comparisons (tools/prof), without a GPU.
+vkloco_test_suite(prof LIBS vkloco_prof_report)
 # The tools' libraries: the SLAM's input frames and object masks, the top view.
 vkloco_test_suite(tools LIBS vkloco_slam_input vkloco_top_view vkloco_perception vkloco_sensor)
 add_subdirectory(cli)

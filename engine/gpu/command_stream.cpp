@@ -8,6 +8,8 @@
 
 namespace vkloco::gpu {
 
+using Clock = std::chrono::steady_clock;
+
 struct CommandStream::Impl {
   std::shared_ptr<Context::Impl> context;
   std::uint32_t max_regions = 0;
@@ -26,14 +28,39 @@ struct CommandStream::Impl {
     const void* vertices = nullptr;
     const void* indices = nullptr;
   } bound;
+  RegionTiming region_timing = RegionTiming::when_profiling;
+  vk::raii::QueryPool statistics = nullptr;  // pipeline statistics, one per region at most
+  // How the current recording's regions are timed, decided at begin().
+  ProfileTiming timing = ProfileTiming::off;
+  std::chrono::steady_clock::time_point record_start;
+  double record_ms = 0.0;  // of the recording not yet submitted; 0 once it was
   std::vector<std::string> region_names;          // in the order they began
+  std::vector<int> region_depths;                 // how many regions were open around each
   std::vector<std::uint32_t> open_regions;        // indices into region_names
+  int open_untimed_regions = 0;                   // opened while the timing is off
   std::vector<RegionTime> region_times;
+  std::vector<RegionSample> region_samples;       // of the last submission, for the profile
+
+  void create_query_pools(bool with_statistics);
+  ProfileTiming timing_of_next_recording() const;
+  void read_timestamps();
+  void log_submission(Clock::time_point submit_start, Clock::time_point wait_start, Clock::time_point done);
 };
 
 namespace {
 
 constexpr auto kSubmitTimeout = std::chrono::seconds(60);
+
+double ms_between(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::milli>(to - from).count();
+}
+
+// Vertex, fragment and compute invocations, in this order (Vulkan returns the counters
+// in the order of their bits).
+constexpr vk::QueryPipelineStatisticFlags kCountedInvocations =
+    vk::QueryPipelineStatisticFlagBits::eVertexShaderInvocations |
+    vk::QueryPipelineStatisticFlagBits::eFragmentShaderInvocations |
+    vk::QueryPipelineStatisticFlagBits::eComputeShaderInvocations;
 
 bool has(Stage set, Stage bit) {
   return (static_cast<std::uint32_t>(set) & static_cast<std::uint32_t>(bit)) != 0;
@@ -100,10 +127,69 @@ void record_host_readback_barrier(const vk::raii::CommandBuffer& commands) {
   memory_barrier(commands, all, scope_of(Stage::host));
 }
 
-CommandStream CommandStream::create(const Context& context, std::uint32_t max_regions) {
+void CommandStream::Impl::create_query_pools(bool with_statistics) {
+  const Context::Impl& ctx = *context;
+  if (max_regions == 0 || ctx.timestamp_valid_bits == 0) return;
+  if (!*queries) {
+    queries = vk::raii::QueryPool(ctx.device, vk::QueryPoolCreateInfo{
+        .queryType = vk::QueryType::eTimestamp, .queryCount = 2 * max_regions});
+  }
+  if (!*statistics && ctx.pipeline_statistics && with_statistics) {
+    statistics = vk::raii::QueryPool(ctx.device, vk::QueryPoolCreateInfo{
+        .queryType = vk::QueryType::ePipelineStatistics, .queryCount = max_regions,
+        .pipelineStatistics = kCountedInvocations});
+  }
+}
+
+ProfileTiming CommandStream::Impl::timing_of_next_recording() const {
+  const ProfileTiming profiling = context->profile.timing;
+  if (profiling != ProfileTiming::off) return profiling;
+  const bool timestamps = region_timing == RegionTiming::always && context->timestamp_valid_bits > 0;
+  return timestamps ? ProfileTiming::timestamps : ProfileTiming::off;
+}
+
+void CommandStream::Impl::read_timestamps() {
+  const Context::Impl& ctx = *context;
+  const auto count = static_cast<std::uint32_t>(2 * region_names.size());
+  const auto [result, stamps] = queries.getResults<std::uint64_t>(
+      0, count, count * sizeof(std::uint64_t), sizeof(std::uint64_t),
+      vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+  require(result == vk::Result::eSuccess, "timestamp queries did not complete");
+  const double ms_per_tick = double(ctx.limits.timestampPeriod) * 1e-6;
+  const std::uint64_t valid_mask = ctx.timestamp_valid_bits >= 64
+                                       ? ~std::uint64_t{0}
+                                       : (std::uint64_t{1} << ctx.timestamp_valid_bits) - 1;
+  const auto ticks = [&](std::uint64_t from, std::uint64_t to) { return double((to - from) & valid_mask); };
+  for (std::size_t i = 0; i < region_names.size(); ++i) {
+    const double ms = ticks(stamps[2 * i], stamps[2 * i + 1]) * ms_per_tick;
+    region_times.push_back({region_names[i], ms});
+    region_samples[i].gpu_ms = ms;
+    region_samples[i].start_ms = ticks(stamps[0], stamps[2 * i]) * ms_per_tick;
+    if (!*statistics || region_depths[i] != 0) continue;
+    const auto [counted, counts] = statistics.getResults<std::uint64_t>(
+        std::uint32_t(i), 1, 3 * sizeof(std::uint64_t), 3 * sizeof(std::uint64_t),
+        vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+    require(counted == vk::Result::eSuccess, "pipeline statistics queries did not complete");
+    region_samples[i].invocations = Invocations{.vertex = counts[0], .fragment = counts[1], .compute = counts[2]};
+  }
+}
+
+void CommandStream::Impl::log_submission(Clock::time_point submit_start, Clock::time_point wait_start,
+                                         Clock::time_point done) {
+  ProfileLog& log = context->profile;
+  if (log.timing == ProfileTiming::off) return;
+  SubmissionSample sample{.begin_ms = ms_between(log.start, submit_start), .record_ms = record_ms,
+                          .submit_ms = ms_between(submit_start, wait_start), .wait_ms = ms_between(wait_start, done),
+                          .regions = region_samples};
+  std::lock_guard lock(log.mutex);
+  log.submissions.push_back(std::move(sample));
+}
+
+CommandStream CommandStream::create(const Context& context, std::uint32_t max_regions, RegionTiming timing) {
   auto impl = std::make_shared<Impl>();
   impl->context = context.impl();
   impl->max_regions = max_regions;
+  impl->region_timing = timing;
   const Context::Impl& ctx = *impl->context;
   impl->pool = vk::raii::CommandPool(ctx.device, vk::CommandPoolCreateInfo{
       .flags = vk::CommandPoolCreateFlagBits::eResetCommandBuffer,
@@ -113,23 +199,31 @@ CommandStream CommandStream::create(const Context& context, std::uint32_t max_re
       .commandBufferCount = 1});
   impl->commands = std::move(buffers.front());
   impl->fence = vk::raii::Fence(ctx.device, vk::FenceCreateInfo{});
-  if (max_regions > 0 && ctx.timestamp_valid_bits > 0) {
-    impl->queries = vk::raii::QueryPool(ctx.device, vk::QueryPoolCreateInfo{
-        .queryType = vk::QueryType::eTimestamp, .queryCount = 2 * max_regions});
-  }
   return CommandStream(std::move(impl));
 }
 
 void CommandStream::begin() {
   require(!impl_->recording, "begin() while a recording is open");
   impl_->commands.reset();
+  impl_->record_start = Clock::now();
   impl_->commands.begin(vk::CommandBufferBeginInfo{});
-  if (bool(*impl_->queries)) impl_->commands.resetQueryPool(*impl_->queries, 0, 2 * impl_->max_regions);
+  impl_->timing = impl_->timing_of_next_recording();
+  // Invocation counts only while profiling: TrackerOptions::gpu_stage_times wants times alone.
+  if (impl_->timing == ProfileTiming::timestamps) {
+    impl_->create_query_pools(impl_->context->profile.timing != ProfileTiming::off);
+  }
+  if (impl_->timing == ProfileTiming::timestamps && !*impl_->queries) impl_->timing = ProfileTiming::submissions;
+  if (impl_->timing == ProfileTiming::timestamps) {
+    impl_->commands.resetQueryPool(*impl_->queries, 0, 2 * impl_->max_regions);
+    if (*impl_->statistics) impl_->commands.resetQueryPool(*impl_->statistics, 0, impl_->max_regions);
+  }
   record_submission_start(impl_->commands);
   impl_->recording = true;
   impl_->recorded = false;
   impl_->region_names.clear();
+  impl_->region_depths.clear();
   impl_->open_regions.clear();
+  impl_->open_untimed_regions = 0;
 }
 
 void CommandStream::barrier(Stage from, Stage to) {
@@ -283,62 +377,75 @@ void CommandStream::end_rendering() {
 
 void CommandStream::begin_region(const std::string& name) {
   require(impl_->recording && !impl_->rendering, "begin_region() outside a recording or inside rendering");
-  if (!*impl_->queries) return;
-  require(impl_->region_names.size() < impl_->max_regions, "more timestamp regions than max_regions");
-  const auto index = static_cast<std::uint32_t>(impl_->region_names.size());
-  impl_->region_names.push_back(name);
-  impl_->open_regions.push_back(index);
-  impl_->commands.writeTimestamp2(vk::PipelineStageFlagBits2::eAllCommands, *impl_->queries, 2 * index);
+  Impl& r = *impl_;
+  if (r.timing == ProfileTiming::off) {
+    ++r.open_untimed_regions;
+    return;
+  }
+  require(r.region_names.size() < r.max_regions, "more named regions than max_regions");
+  const auto index = static_cast<std::uint32_t>(r.region_names.size());
+  const bool outermost = r.open_regions.empty();
+  r.region_names.push_back(name);
+  r.region_depths.push_back(int(r.open_regions.size()));
+  r.open_regions.push_back(index);
+  if (r.timing != ProfileTiming::timestamps) return;
+  r.commands.writeTimestamp2(vk::PipelineStageFlagBits2::eAllCommands, *r.queries, 2 * index);
+  // A pipeline statistics query cannot run inside another: outermost regions only.
+  if (*r.statistics && outermost) r.commands.beginQuery(*r.statistics, index, {});
 }
 
 void CommandStream::end_region() {
   require(impl_->recording && !impl_->rendering, "end_region() outside a recording or inside rendering");
-  if (!*impl_->queries) return;
-  require(!impl_->open_regions.empty(), "end_region() without begin_region()");
-  const std::uint32_t index = impl_->open_regions.back();
-  impl_->open_regions.pop_back();
-  impl_->commands.writeTimestamp2(vk::PipelineStageFlagBits2::eAllCommands, *impl_->queries, 2 * index + 1);
+  Impl& r = *impl_;
+  if (r.timing == ProfileTiming::off) {
+    require(r.open_untimed_regions > 0, "end_region() without begin_region()");
+    --r.open_untimed_regions;
+    return;
+  }
+  require(!r.open_regions.empty(), "end_region() without begin_region()");
+  const std::uint32_t index = r.open_regions.back();
+  r.open_regions.pop_back();
+  if (r.timing != ProfileTiming::timestamps) return;
+  if (*r.statistics && r.open_regions.empty()) r.commands.endQuery(*r.statistics, index);
+  r.commands.writeTimestamp2(vk::PipelineStageFlagBits2::eAllCommands, *r.queries, 2 * index + 1);
 }
 
 void CommandStream::end() {
   require(impl_->recording, "end() without an open recording");
   require(!impl_->rendering, "end() inside rendering");
-  require(impl_->open_regions.empty(), "a timestamp region is still open");
+  require(impl_->open_regions.empty() && impl_->open_untimed_regions == 0, "a named region is still open");
   record_host_readback_barrier(impl_->commands);
   impl_->commands.end();
   impl_->recording = false;
   impl_->recorded = true;
+  impl_->record_ms = ms_between(impl_->record_start, Clock::now());
 }
 
 void CommandStream::submit_and_wait() {
   require(impl_->recording || impl_->recorded, "submit_and_wait() without a recording");
   if (impl_->recording) end();
-  const Context::Impl& ctx = *impl_->context;
-  ctx.device.resetFences(*impl_->fence);
-  const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *impl_->commands};
-  ctx.queue.submit2(vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &command_info},
-                    *impl_->fence);
+  Impl& r = *impl_;
+  const Context::Impl& ctx = *r.context;
+  ctx.device.resetFences(*r.fence);
+  const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *r.commands};
+  const auto submit_start = Clock::now();
+  ctx.queue.submit2(vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &command_info}, *r.fence);
+  const auto wait_start = Clock::now();
   const auto timeout_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kSubmitTimeout).count();
-  if (ctx.device.waitForFences(*impl_->fence, VK_TRUE, static_cast<std::uint64_t>(timeout_ns)) !=
+  if (ctx.device.waitForFences(*r.fence, VK_TRUE, static_cast<std::uint64_t>(timeout_ns)) !=
       vk::Result::eSuccess) {
     throw Error("the GPU did not finish its work within " + std::to_string(kSubmitTimeout.count()) +
                 " s (" + ctx.info.name + ")");
   }
-  impl_->region_times.clear();
-  if (impl_->region_names.empty()) return;
-  const auto count = static_cast<std::uint32_t>(2 * impl_->region_names.size());
-  const auto [result, stamps] = impl_->queries.getResults<std::uint64_t>(
-      0, count, count * sizeof(std::uint64_t), sizeof(std::uint64_t),
-      vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
-  require(result == vk::Result::eSuccess, "timestamp queries did not complete");
-  const double ns_per_tick = ctx.limits.timestampPeriod;
-  const std::uint64_t valid_mask = ctx.timestamp_valid_bits >= 64
-                                       ? ~std::uint64_t{0}
-                                       : (std::uint64_t{1} << ctx.timestamp_valid_bits) - 1;
-  for (std::size_t i = 0; i < impl_->region_names.size(); ++i) {
-    const double ticks = static_cast<double>((stamps[2 * i + 1] - stamps[2 * i]) & valid_mask);
-    impl_->region_times.push_back({impl_->region_names[i], ticks * ns_per_tick * 1e-6});
+  const auto done = Clock::now();
+  r.region_times.clear();
+  r.region_samples.clear();
+  for (std::size_t i = 0; i < r.region_names.size(); ++i) {
+    r.region_samples.push_back({.name = r.region_names[i], .depth = r.region_depths[i]});
   }
+  if (r.timing == ProfileTiming::timestamps && !r.region_names.empty()) r.read_timestamps();
+  r.log_submission(submit_start, wait_start, done);
+  r.record_ms = 0.0;
 }
 
 const std::vector<RegionTime>& CommandStream::region_times() const { return impl_->region_times; }

@@ -240,8 +240,9 @@ void create_instance(Context::Impl& impl, bool validation) {
 
 void create_device(Context::Impl& impl) {
   impl.queue_family = *find_queue_family(impl.physical_device);
-  const auto families = impl.physical_device.getQueueFamilyProperties();
-  impl.timestamp_valid_bits = families[impl.queue_family].timestampValidBits;
+  impl.timestamp_valid_bits = impl.info.limits.timestamp_valid_bits;
+  // Invocation counts per region for profiling (command_stream.cpp); free unless queried.
+  impl.pipeline_statistics = impl.info.limits.pipeline_statistics_query;
   const float priority = 1.0f;
   const vk::DeviceQueueCreateInfo queue_info{.queueFamilyIndex = impl.queue_family,
                                              .queueCount = 1,
@@ -254,6 +255,7 @@ void create_device(Context::Impl& impl) {
   vk::PhysicalDeviceVulkan12Features f12{.pNext = &f13, .hostQueryReset = VK_FALSE};
   const vk::PhysicalDeviceFeatures2 features{.pNext = &f12,
                                              .features = {.geometryShader = VK_TRUE,
+                                                          .pipelineStatisticsQuery = impl.pipeline_statistics ? VK_TRUE : VK_FALSE,
                                                           .shaderFloat64 = impl.info.shader_float64 ? VK_TRUE : VK_FALSE}};
   const vk::DeviceCreateInfo info{.pNext = &features,
                                   .queueCreateInfoCount = 1,
@@ -326,6 +328,7 @@ Context Context::create(const ContextOptions& options) {
     const std::size_t chosen = choose_device(infos, selector);
     impl->physical_device = std::move(devices[chosen]);
     impl->info = infos[chosen];
+    if (options.without_timestamps) impl->info.limits.timestamp_valid_bits = 0;
     impl->limits = impl->physical_device.getProperties().limits;
     impl->memory = impl->physical_device.getMemoryProperties();
     create_device(*impl);
@@ -348,6 +351,28 @@ std::vector<ValidationMessage> Context::validation_messages() const {
 }
 
 void Context::wait_idle() const { impl_->device.waitIdle(); }
+
+ProfileTiming Context::start_profiling(ProfileTiming timing) const {
+  if (timing == ProfileTiming::timestamps && impl_->timestamp_valid_bits == 0) timing = ProfileTiming::submissions;
+  ProfileLog& log = impl_->profile;
+  std::lock_guard lock(log.mutex);
+  log.submissions.clear();
+  log.start = std::chrono::steady_clock::now();
+  log.timing = timing;
+  return timing;
+}
+
+void Context::stop_profiling() const { impl_->profile.timing = ProfileTiming::off; }
+
+ProfileTiming Context::profile_timing() const { return impl_->profile.timing; }
+
+Profile Context::take_profile() const {
+  ProfileLog& log = impl_->profile;
+  std::lock_guard lock(log.mutex);
+  Profile out{.timing = log.timing, .submissions = std::move(log.submissions)};
+  log.submissions.clear();
+  return out;
+}
 
 std::uint32_t Context::grid_stride_groups(std::uint32_t items) const {
   const std::uint32_t needed = std::max<std::uint32_t>(1, (items + 255) / 256);

@@ -21,4 +21,17 @@ std::vector<std::string> timing_warnings(const DeviceInfo& device) {
   return {};
 }
 
+ProfileTiming default_profile_timing(const DeviceInfo& device) {
+  return timing_warnings(device).empty() ? ProfileTiming::timestamps : ProfileTiming::submissions;
+}
+
+std::string_view to_string(ProfileTiming timing) {
+  switch (timing) {
+    case ProfileTiming::off: return "off";
+    case ProfileTiming::timestamps: return "timestamps";
+    case ProfileTiming::submissions: return "submissions";
+  }
+  return "?";
+}
+
 }  // namespace vkloco::gpu

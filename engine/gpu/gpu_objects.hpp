@@ -1,6 +1,8 @@
 #pragma once
 // Definitions of the public GPU types' implementations, shared by engine/gpu's sources.
 
+#include <atomic>
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -23,6 +25,15 @@ struct ValidationLog {
   std::vector<ValidationMessage> messages;
 };
 
+// What a profiling context collects (profile.hpp). `timing` is read at every region and
+// submission, so it is atomic; the samples are guarded by the mutex.
+struct ProfileLog {
+  std::atomic<ProfileTiming> timing{ProfileTiming::off};
+  std::chrono::steady_clock::time_point start;
+  std::mutex mutex;
+  std::vector<SubmissionSample> submissions;
+};
+
 struct Context::Impl {
   VulkanLibrary library;
   vk::raii::Context context;
@@ -35,6 +46,8 @@ struct Context::Impl {
   vk::PhysicalDeviceMemoryProperties memory;
   std::uint32_t queue_family = 0;
   std::uint32_t timestamp_valid_bits = 0;
+  bool pipeline_statistics = false;  // the feature, enabled where the device has it
+  ProfileLog profile;
   vk::raii::Device device = nullptr;
   vk::raii::Queue queue = nullptr;
   vk::raii::CommandPool transient_pool = nullptr;  // one-off set-up copies

@@ -71,7 +71,7 @@ GpuColorUndistortion GpuColorUndistortion::create(const gpu::Context& context, c
       .color_bytes = gpu::Buffer::create(context, color_bytes, BufferKind::device),
       .undistorted = gpu::Buffer::create(context, undistorted_bytes, BufferKind::device),
       .undistorted_readback = gpu::Buffer::create(context, undistorted_bytes, BufferKind::readback),
-      .stream = gpu::CommandStream::create(context, 0)});
+      .stream = gpu::CommandStream::create(context)});
   // The kernel marks "no source" with x < 0: source pixels are clamped to >= 0, and a NaN
   // test is one that a driver's fast-math may drop.
   std::vector<Eigen::Vector2f> source(reference.source_pixels().begin(), reference.source_pixels().end());
@@ -96,11 +96,13 @@ io::ColorImage GpuColorUndistortion::apply(const io::ColorImage& rgb) {
       .output_size = {std::uint32_t(pinhole_pixels), std::uint32_t(out_bytes), 0u, 0u}};
   gpu::CommandStream& s = r.stream;
   s.begin();
+  s.begin_region("undistort colour");
   s.copy(r.color_upload, r.color_bytes, word_bytes(rgb.pixels.size()));
   s.barrier(gpu::Stage::transfer, gpu::Stage::compute);
   s.dispatch(r.undistort, r.set, push, r.groups);
   s.barrier(gpu::Stage::compute, gpu::Stage::transfer);
   s.copy(r.undistorted, r.undistorted_readback, word_bytes(out_bytes));
+  s.end_region();
   s.submit_and_wait();
   io::ColorImage out{r.pinhole.width, r.pinhole.height, rgb.channels, std::vector<std::uint8_t>(out_bytes)};
   r.undistorted_readback.download(std::as_writable_bytes(std::span(out.pixels)));

@@ -162,8 +162,8 @@ GpuDepthRectifier GpuDepthRectifier::create(const gpu::Context& context, const c
       .fill_counts = buffer(kPassesPerBatch * sizeof(std::uint32_t), BufferKind::device),
       .fill_counts_readback = buffer(kPassesPerBatch * sizeof(std::uint32_t), BufferKind::readback),
       .result_readback = buffer(pinhole_pixels * sizeof(float), BufferKind::readback),
-      .first_batch = gpu::CommandStream::create(context, 0),
-      .next_batch = gpu::CommandStream::create(context, 0)});
+      .first_batch = gpu::CommandStream::create(context),
+      .next_batch = gpu::CommandStream::create(context)});
   r->params.upload_span(std::span<const layout::RectifyParams>(&params, 1));
   const std::vector<Eigen::Vector2f> rays = camera::to_gpu_rays(depth_rays);
   r->rays.upload_span(std::span<const Eigen::Vector2f>(rays));
@@ -183,10 +183,13 @@ GpuDepthRectifier GpuDepthRectifier::create(const gpu::Context& context, const c
     s.barrier(Stage::compute, Stage::transfer);
     s.copy(r->rectified, r->result_readback, r->result_readback.size_bytes());
     s.copy(r->fill_counts, r->fill_counts_readback, r->fill_counts_readback.size_bytes());
+    s.end_region();
     s.end();
   };
   gpu::CommandStream& first = r->first_batch;
+  // Recorded once here: a profile holds these regions when it started before create().
   first.begin();
+  first.begin_region("rectify depth");
   first.copy(r->depth_upload, r->depth, r->depth.size_bytes());
   first.fill(r->z_bits, RECTIFY_EMPTY_Z);
   first.fill(r->fill_counts, 0u);
@@ -201,6 +204,7 @@ GpuDepthRectifier GpuDepthRectifier::create(const gpu::Context& context, const c
   record_readback(first);
   gpu::CommandStream& next = r->next_batch;
   next.begin();
+  next.begin_region("rectify depth, more fill passes");
   next.fill(r->fill_counts, 0u);
   next.barrier(Stage::transfer, Stage::compute);
   record_fill_passes(next, r->evaluate, r->apply, r->evaluate_sets, r->apply_sets, pinhole_groups, false);

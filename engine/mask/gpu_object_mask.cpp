@@ -89,7 +89,7 @@ GpuObjectMask GpuObjectMask::create(const gpu::Context& context, int width, int 
       .depth_upload = gpu::Buffer::create(context, pixels * sizeof(float), BufferKind::upload),
       .depth = gpu::Buffer::create(context, pixels * sizeof(float), BufferKind::device),
       .depth_readback = gpu::Buffer::create(context, pixels * sizeof(float), BufferKind::readback),
-      .stream = gpu::CommandStream::create(context, 0)});
+      .stream = gpu::CommandStream::create(context)});
   r->rows_set.bind(0, r->ids).bind(1, r->only_ids).bind(2, r->row_distance);
   r->disc_set.bind(0, r->row_distance).bind(1, r->mask).bind(2, r->depth);
   return GpuObjectMask(std::move(r));
@@ -135,6 +135,7 @@ Mask GpuObjectMask::run(std::span<const std::uint32_t> object_ids, int margin_px
       .flags = {zero_depth ? 1u : 0u, 0u, 0u, 0u}};
   gpu::CommandStream& s = r.stream;
   s.begin();
+  s.begin_region(zero_depth ? "mask and apply" : "mask");
   s.copy(r.ids_upload, r.ids, r.ids.size_bytes());
   if (zero_depth) s.copy(r.depth_upload, r.depth, r.depth.size_bytes());
   s.barrier(gpu::Stage::transfer, gpu::Stage::compute);
@@ -144,6 +145,7 @@ Mask GpuObjectMask::run(std::span<const std::uint32_t> object_ids, int margin_px
   s.barrier(gpu::Stage::compute, gpu::Stage::transfer);
   s.copy(r.mask, r.mask_readback, r.mask.size_bytes());
   if (zero_depth) s.copy(r.depth, r.depth_readback, r.depth.size_bytes());
+  s.end_region();
   s.submit_and_wait();
 
   std::vector<std::uint32_t> flags(pixels);

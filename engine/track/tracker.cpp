@@ -232,12 +232,10 @@ struct Tracker::State {
   }
   Eigen::Vector3d centre_c(const Object& o) const { return o.T * (o.rendered_c_T_o * o.centre_o); }
   PixelRect model_rect(const Object& o) const;
-  // Timestamp regions only when asked for: on lavapipe each costs about 0.1 ms.
-  void begin_region(gpu::CommandStream& s, const std::string& name) const {
-    if (options.gpu_stage_times) s.begin_region(name);
-  }
-  void end_region(gpu::CommandStream& s) const {
-    if (options.gpu_stage_times) s.end_region();
+  // Regions timed on every frame only when asked for (on lavapipe each costs about
+  // 0.1 ms), else only while the context profiles.
+  gpu::RegionTiming region_timing() const {
+    return options.gpu_stage_times ? gpu::RegionTiming::always : gpu::RegionTiming::when_profiling;
   }
   void record_prepare();
   void record_level_streams();
@@ -267,12 +265,12 @@ PixelRect Tracker::State::model_rect(const Object& o) const {
 void Tracker::State::record_prepare() {
   gpu::CommandStream& s = prepare_stream;
   s.begin();
-  begin_region(s, "upload");
+  s.begin_region("upload");
   s.copy(captured_upload, captured.depth(0), captured_upload.size_bytes());
-  end_region(s);
-  begin_region(s, "captured pyramid");
+  s.end_region();
+  s.begin_region("captured pyramid");
   captured.record(s, captured_rect);
-  end_region(s);
+  s.end_region();
   // All objects at once, so that each hides what it hides of the others.
   std::vector<render::MeshInstance> instances;
   PixelRect drawn{intrinsics.width, intrinsics.height, 0, 0};
@@ -286,20 +284,20 @@ void Tracker::State::record_prepare() {
   drawn_rect.reset();
   if (!instances.empty()) {
     drawn_rect = drawn;
-    begin_region(s, "render");
+    s.begin_region("render");
     renderer.record(s, instances, to_gpu_rect(drawn));
     s.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
     s.copy(renderer.depth_image(), rendered_depth, to_gpu_rect(drawn));
     s.copy(renderer.id_image(), rendered_ids, to_gpu_rect(drawn));
     s.copy(renderer.normal_image(), rendered_normals, to_gpu_rect(drawn));
     s.barrier(gpu::Stage::transfer, gpu::Stage::compute);
-    end_region(s);
+    s.end_region();
   }
   // One region per object, so that each object reports its own GPU times.
   for (std::size_t i = 0; i < objects.size(); ++i) {
     Object& o = objects[i];
     if (!o.active) continue;
-    begin_region(s, o.pyramid_region);
+    s.begin_region(o.pyramid_region);
     if (o.rect.area() > 0) {
       const layout::SelectPush push{
           .size_id = {std::uint32_t(intrinsics.width), std::uint32_t(intrinsics.height), std::uint32_t(i + 1), 0},
@@ -309,7 +307,7 @@ void Tracker::State::record_prepare() {
     }
     o.model.record(s, o.rect);
     o.icp.record_model_points(s, o.rect);
-    end_region(s);
+    s.end_region();
   }
 }
 
@@ -325,12 +323,14 @@ void Tracker::State::read_prepare_times() {
 void Tracker::State::record_level_streams() {
   level_streams.clear();
   for (int l = 0; l < levels(); ++l) {
-    gpu::CommandStream& s = level_streams.emplace_back(gpu::CommandStream::create(context, std::uint32_t(objects.size())));
+    gpu::CommandStream& s = level_streams.emplace_back(
+        gpu::CommandStream::create(context, std::uint32_t(objects.size()), region_timing()));
     s.begin();
     for (const Object& o : objects) {
-      begin_region(s, o.icp_region);
+      // Association and reduction of one step at one level; a frame runs it once per step.
+      s.begin_region(o.icp_region + " L" + std::to_string(l));
       o.icp.record(s, l);
-      end_region(s);
+      s.end_region();
     }
     s.end();
   }
@@ -506,7 +506,7 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
                                     .icp = std::move(icp)});
   s.level_streams_recorded = false;
   // Timestamp regions: upload, captured pyramid, render, and one per object.
-  s.prepare_stream = gpu::CommandStream::create(s.context, std::uint32_t(3 + s.objects.size()));
+  s.prepare_stream = gpu::CommandStream::create(s.context, std::uint32_t(3 + s.objects.size()), s.region_timing());
   return ObjectId(s.objects.size() - 1);
 }
 
@@ -582,13 +582,15 @@ std::vector<std::uint32_t> Tracker::rendered_ids() const {
   const PixelRect& r = *s.drawn_rect;
   if (!s.ids_readback) {
     s.ids_readback = gpu::Buffer::create(s.context, ids.size() * sizeof(std::uint32_t), gpu::BufferKind::readback);
-    s.ids_stream = gpu::CommandStream::create(s.context, 0);
+    s.ids_stream = gpu::CommandStream::create(s.context, 1);
   }
   // The renderer's image, not the tracker's buffer copy of it: the image is left alone
   // until the next frame's render, and the copy costs the frame nothing when no one asks.
   gpu::CommandStream& stream = *s.ids_stream;
   stream.begin();
+  stream.begin_region("rendered ids readback");
   stream.copy(s.renderer.id_image(), *s.ids_readback, to_gpu_rect(r));
+  stream.end_region();
   stream.submit_and_wait();
   // Only the drawn rows come back; outside the rectangle the readback holds older copies.
   const std::size_t first = std::size_t(r.y0) * width, count = std::size_t(r.y1 - r.y0) * width;

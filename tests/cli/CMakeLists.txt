@@ -603,3 +603,24 @@ vkloco_cli_test(MissionUnknownProfile ARGS mission --perception oracle --profile
 vkloco_cli_test(MissionMapWithoutGroundTruth
                 ARGS mission --map ${PROJECT_SOURCE_DIR}/tests/data/maps/version1.vklm --out ${mission_out}/never
                 EXPECT_RC 1 EXPECT_OUTPUT "version1.vklm: the map has no groundtruth_T_map")
+
+# vkloco-prof (issue 11): the real pipeline's regions in its JSON, trace and CSV; a
+# report compared with itself passes; usage errors.
+add_test(NAME cli.ProfRunOutputsHoldEveryStage
+         COMMAND ${CMAKE_COMMAND} -DPROF=$<TARGET_FILE:vkloco-prof> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/prof_run
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_prof_outputs.cmake)
+set_tests_properties(cli.ProfRunOutputsHoldEveryStage PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+function(vkloco_prof_cli_test name)
+  cmake_parse_arguments(ARG "" "EXPECT_RC;EXPECT_OUTPUT" "ARGS" ${ARGN})
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:vkloco-prof>;${ARG_ARGS}"
+                   -DEXPECT_RC=${ARG_EXPECT_RC} "-DEXPECT_OUTPUT=${ARG_EXPECT_OUTPUT}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+endfunction()
+vkloco_prof_cli_test(ProfRunNeedsAnInput ARGS run EXPECT_RC 1
+                     EXPECT_OUTPUT "error: give one of --sequence DIR or --scenario NAME")
+vkloco_prof_cli_test(ProfCompareOfAMissingReport ARGS compare /nonexistent/base.json /nonexistent/new.json
+                     EXPECT_RC 1 EXPECT_OUTPUT "/nonexistent/base.json")
+vkloco_prof_cli_test(ProfCompareBadThreshold ARGS compare a.json b.json --threshold ten EXPECT_RC 1
+                     EXPECT_OUTPUT "--threshold must be a percentage")

@@ -94,7 +94,7 @@ TEST_F(GpuRuntime, CopiesThroughStagingBuffersInOneRecording) {
   Buffer readback = Buffer::create(context(), pixels.size() * 4, BufferKind::readback);
   Image image = Image::create(context(), kWidth, kHeight, ImageFormat::r32_float);
   upload.upload_span(std::span<const float>(pixels));
-  CommandStream stream = CommandStream::create(context());
+  CommandStream stream = CommandStream::create(context(), 2, RegionTiming::always);
   stream.begin();
   stream.begin_region("upload");
   stream.copy(upload, image);

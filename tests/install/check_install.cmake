@@ -16,7 +16,7 @@ file(REMOVE_RECURSE ${PREFIX} ${CONSUMER_BUILD})
 run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX})
 
 set(share ${PREFIX}/share/vkloco)
-foreach(file bin/vkloco include/vkloco/error.hpp include/vkloco/track/tracker.hpp include/vkloco/slam/slam.hpp
+foreach(file bin/vkloco bin/vkloco-prof include/vkloco/error.hpp include/vkloco/track/tracker.hpp include/vkloco/slam/slam.hpp
              include/vkloco/control/fsm.hpp include/vkloco/shader_layouts/camera_params.h
              share/vkloco/calibrations/azure_kinect_wfov_2x2binned.json share/vkloco/missions/bobbin-insertion.json
              share/vkloco/models/bobbin.glb)

@@ -1,7 +1,8 @@
 #pragma once
 // Records GPU work into one command buffer, submits it and waits. Synchronization is
 // explicit: work that reads what earlier work wrote needs a barrier() between them.
-// Named regions are timed with GPU timestamps.
+// Named regions are timed with GPU timestamps, always or only while the context profiles
+// (Context::start_profiling, profile.hpp).
 
 #include <array>
 #include <cstddef>
@@ -37,6 +38,16 @@ struct RegionTime {
   double ms = 0.0;
 };
 
+// When a stream's named regions are timed.
+enum class RegionTiming {
+  // Only while the context profiles (Context::start_profiling), as it says; otherwise a
+  // region costs one branch.
+  when_profiling,
+  // With timestamps on every submission (region_times()), where the device has them, and
+  // as the context says while it profiles.
+  always,
+};
+
 // A pixel rectangle [x, x + width) x [y, y + height).
 struct Rect {
   std::uint32_t x = 0, y = 0, width = 0, height = 0;
@@ -59,8 +70,9 @@ class CommandStream {
  public:
   struct Impl;
 
-  // `max_regions` bounds the timestamp regions of one recording.
-  static CommandStream create(const Context& context, std::uint32_t max_regions = 64);
+  // `max_regions` bounds the named regions of one recording.
+  static CommandStream create(const Context& context, std::uint32_t max_regions = 64,
+                              RegionTiming timing = RegionTiming::when_profiling);
 
   // Starts a new recording; the previous one must have been submitted and waited for.
   void begin();
@@ -103,7 +115,9 @@ class CommandStream {
   void end_rendering();
 
   // Opens a named region: the commands until end_region() are timed together
-  // (region_times()), where the device has timestamps.
+  // (region_times(), and the context's profile) when the stream's RegionTiming and the
+  // context's profiling say so. Regions nest; every stage of the engine names its own,
+  // so that profiling needs no list of them.
   void begin_region(const std::string& name);
   // Closes the region begin_region() opened last.
   void end_region();
@@ -117,7 +131,8 @@ class CommandStream {
   // again without begin(), it runs the same recording again: per-iteration work whose
   // inputs change only in host-written buffers is recorded once.
   void submit_and_wait();
-  // Times of the regions of the last submitted recording, in recording order.
+  // Times of the regions of the last submitted recording, in recording order, when it was
+  // timed with timestamps.
   const std::vector<RegionTime>& region_times() const;
 
  private:

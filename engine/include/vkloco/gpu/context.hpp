@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vkloco/gpu/device_selection.hpp"
+#include "vkloco/gpu/profile.hpp"
 
 namespace vkloco::gpu {
 
@@ -19,6 +20,9 @@ struct ContextOptions {
   // Khronos validation layer; unset: VKLOCO_VALIDATION (1/0) if set, else on in debug
   // builds. Asking for it without the layer installed is an error.
   std::optional<bool> validation;
+  // A test seam: the device behaves as one whose queue has no timestamps
+  // (timestampValidBits 0, in device().limits too), as some do.
+  bool without_timestamps = false;
 };
 
 // A message the validation layer reported at warning or error severity.
@@ -54,6 +58,18 @@ class Context {
   // function of the device and the count only, never of the environment (LP_NUM_THREADS,
   // cores), so that fixed-order reductions give the same bits everywhere.
   std::uint32_t grid_stride_groups(std::uint32_t items) const;
+
+  // Starts collecting every submission of every command stream of this context, with its
+  // named regions (profile.hpp), timed by `timing`; timestamps on a device without them
+  // fall back to submissions. Regions are those of recordings begun from now on: a
+  // recording made once at set-up must be made after this call. Returns the timing used.
+  ProfileTiming start_profiling(ProfileTiming timing) const;
+  // Stops collecting; regions then cost one branch each again.
+  void stop_profiling() const;
+  // The timing of the current profile (off when not profiling).
+  ProfileTiming profile_timing() const;
+  // What was collected since profiling started or since the last call, which it clears.
+  Profile take_profile() const;
 
   // For engine/gpu's own types, which share the device.
   explicit Context(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "vkloco/gpu/profile.hpp"
+
 namespace vkloco::gpu {
 
 // The kind of a physical device, as Vulkan reports it (VkPhysicalDeviceType).
@@ -86,6 +88,11 @@ std::string api_version_string(std::uint32_t api_version);
 // timestamps measure serialized work: in both cases vkloco-prof times per submission
 // on the CPU instead.
 std::vector<std::string> timing_warnings(const DeviceInfo& device);
+
+// How vkloco-prof times regions on `device` by default (profile.hpp): with timestamps
+// where the queue has them and the device overlaps work as a GPU does; per submission on
+// the CPU where timing_warnings() warns (no timestamps, or a CPU device such as lavapipe).
+ProfileTiming default_profile_timing(const DeviceInfo& device);
 
 // The device to use. `selector` is empty (default: first usable discrete GPU, else
 // integrated, else virtual, else CPU such as lavapipe, else other), an index, or a

@@ -65,6 +65,8 @@ struct TrackerOptions {
   // GPU timestamps around every stage of every object (ObjectEstimate::gpu_times,
   // FrameTimings::gpu_regions_ms). Off by default: on lavapipe a timestamp waits for all
   // earlier work, which cost 10 ms per frame in `vkloco bench track`; on GPUs it is cheap.
+  // A profiling context (gpu::Context::start_profiling) collects the same regions
+  // whatever this says, each ICP level's as "icp <name> L<level>".
   bool gpu_stage_times = false;
 };
 
