@@ -3,6 +3,7 @@
 # time serialized work) and checks that the JSON and the trace parse and hold every
 # stage's region, that the CSV has a row per region, and that a report compared with
 # itself passes (exit 0).
+cmake_policy(SET CMP0057 NEW)  # if(IN_LIST)
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 execute_process(COMMAND ${PROF} run --scenario bobbin-handheld --frames 2 --warmup 1 --timing timestamps

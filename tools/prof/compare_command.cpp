@@ -40,7 +40,9 @@ Report read_report(const std::string& path) {
 
 int run_compare(const CompareOptions& o) {
   const double threshold = parse_threshold(o.threshold);
-  const Comparison comparison = compare(read_report(o.base), read_report(o.next), threshold);
+  const Report base = read_report(o.base);
+  const Report next = read_report(o.next);
+  const Comparison comparison = compare(base, next, threshold);
   std::fputs(to_table(comparison, threshold).c_str(), stdout);
   if (!comparison.regressed()) return 0;
   std::fprintf(stderr, "vkloco-prof: %s is slower than %s beyond the threshold and the spread\n", o.next.c_str(),

@@ -162,6 +162,20 @@ MaskStages mask_stages(const gpu::Context& context, const camera::Calibration& c
   return stages;
 }
 
+// What the report must say about how its figures were taken.
+std::vector<std::string> timing_notes(const gpu::DeviceInfo& device, gpu::ProfileTiming timing) {
+  const std::vector<std::string> warnings = gpu::timing_warnings(device);
+  switch (timing) {
+    case gpu::ProfileTiming::off: return {"--timing off: frame wall times only, no regions"};
+    case gpu::ProfileTiming::submissions: return warnings;
+    case gpu::ProfileTiming::timestamps:
+      if (warnings.empty()) return {};
+      return {"--timing timestamps on " + device.name + ", a CPU device: its timestamps measure serialized work, "
+              "so the regions' times add up to the waits instead of overlapping as on a GPU"};
+  }
+  return {};
+}
+
 void write_outputs(const RunOptions& o, const Report& report, const std::vector<FrameRecord>& frames) {
   if (!o.json.empty()) files::write_file_atomically(o.json, to_json(report).dump(1) + "\n");
   if (!o.csv.empty()) files::write_file_atomically(o.csv, to_csv(report));
@@ -174,13 +188,12 @@ int run_profile(const cli::GlobalOptions& global, const RunOptions& o) {
   const gpu::Context context = gpu::Context::create({.device_selector = global.device});
   const gpu::ProfileTiming wanted = parse_timing(o.timing, context.device());
   const Input in = o.scenario.empty() ? sequence_input(o) : scenario_input(context, o);
-  std::vector<std::string> notes = gpu::timing_warnings(context.device());
   // Before the stages are made: the tracker's ICP steps and the rectification are recorded
   // once, and their regions are those of the profiling in force then.
   const gpu::ProfileTiming timing = wanted == gpu::ProfileTiming::off ? wanted : context.start_profiling(wanted);
   // The clock of the submissions' begin_ms (from start_profiling()), for the frames' too.
   const auto profile_start = Clock::now();
-  if (wanted == gpu::ProfileTiming::timestamps && timing != wanted) notes.push_back("timed per submission on the CPU");
+  std::vector<std::string> notes = timing_notes(context.device(), timing);
   track::Tracker tracker = track::Tracker::create(context, in.calibration.depth);
   for (const TrackedObject& object : in.objects) tracker.initialize(tracker.add_object(object.mesh, object.name), object.c_T_o);
   MaskStages stages = mask_stages(context, in.calibration, notes);
