@@ -11,7 +11,7 @@ namespace vkloco::prof {
 namespace {
 
 // A report of 40 frames whose region "icp" takes `median_ms` with lognormal noise of
-// `sigma` (lavapipe on a loaded machine: about 0.1), drawn with `seed`.
+// `sigma`, drawn with `seed`.
 Report run(double median_ms, double sigma, unsigned seed) {
   std::mt19937 random(seed);
   std::lognormal_distribution<double> noise(0.0, sigma);
@@ -35,16 +35,20 @@ const RegionComparison& region(const Comparison& c, const std::string& name) {
 }
 
 TEST(ProfCompare, ThirtyPercentSlowerIsARegression) {
-  const Comparison c = compare(run(4.0, 0.1, 1), run(5.2, 0.1, 2), 0.10);
-  EXPECT_TRUE(c.regressed());
-  EXPECT_EQ(region(c, "icp [gpu timestamps]").verdict, Verdict::regressed);
-  EXPECT_NEAR(region(c, "icp [gpu timestamps]").change, 0.3, 0.1);
-  EXPECT_EQ(region(c, "frame").verdict, Verdict::regressed);
+  // Frames varying by about 14 % between median and p95, as lavapipe's larger regions do
+  // on a quiet machine.
+  for (unsigned seed = 1; seed < 11; ++seed) {
+    const Comparison c = compare(run(4.0, 0.08, seed), run(5.2, 0.08, seed + 100), 0.10);
+    EXPECT_TRUE(c.regressed()) << "seed " << seed;
+    EXPECT_EQ(region(c, "icp [gpu timestamps]").verdict, Verdict::regressed) << "seed " << seed;
+    EXPECT_NEAR(region(c, "icp [gpu timestamps]").change, 0.3, 0.1) << "seed " << seed;
+    EXPECT_EQ(region(c, "frame").verdict, Verdict::regressed) << "seed " << seed;
+  }
 }
 
 TEST(ProfCompare, AnUnchangedRunPasses) {
   for (unsigned seed = 10; seed < 20; ++seed) {
-    const Comparison c = compare(run(4.0, 0.1, seed), run(4.0, 0.1, seed + 100), 0.10);
+    const Comparison c = compare(run(4.0, 0.08, seed), run(4.0, 0.08, seed + 100), 0.10);
     EXPECT_FALSE(c.regressed()) << "seed " << seed;
   }
 }

@@ -25,7 +25,9 @@ RegionComparison compare_one(const Series& base, const Series& next, double thre
   RegionComparison c{.name = base.name, .base_median_ms = base.ms.median, .new_median_ms = next.ms.median};
   const double delta = next.ms.median - base.ms.median;
   c.change = base.ms.median > 0.0 ? delta / base.ms.median : 0.0;
-  c.spread_ms = base.ms.p95 - base.ms.median;
+  // Both runs' spread: a loaded machine's noise moves between runs, and a region measured
+  // quiet in the base and noisy in the new run would otherwise be flagged for the noise.
+  c.spread_ms = std::max(base.ms.p95 - base.ms.median, next.ms.p95 - next.ms.median);
   const double beyond_threshold = threshold * base.ms.median;
   if (delta > beyond_threshold && delta > c.spread_ms) c.verdict = Verdict::regressed;
   if (-delta > beyond_threshold && -delta > c.spread_ms) c.verdict = Verdict::improved;

@@ -1,7 +1,7 @@
 #pragma once
 // `vkloco-prof compare`: two reports region by region, with a verdict that noise cannot
 // trip. A region has regressed only if its median grew by more than the threshold AND by
-// more than its own spread (the base run's p95 - median): lavapipe on a loaded
+// more than its own spread (the larger p95 - median of the two runs): lavapipe on a loaded
 // machine varies by tens of percent from frame to frame, and a fixed threshold alone
 // would flag that.
 
@@ -22,7 +22,7 @@ struct RegionComparison {
   double base_median_ms = 0.0;
   double new_median_ms = 0.0;
   double change = 0.0;     // (new - base) / base; 0 when base is 0
-  double spread_ms = 0.0;  // the base's p95 - median
+  double spread_ms = 0.0;  // the larger p95 - median of the two runs
   Verdict verdict = Verdict::unchanged;
 };
 
