@@ -1,32 +1,21 @@
-// `vkloco-prof run`: the real per-frame pipeline (tracker: upload, captured pyramid,
-// render, model pyramids, association + reduction per level and step; then the object
-// mask and the depth's rectification to the colour camera) on frames of a sequence or of
-// a scenario of the synthetic Kinect, with the context profiling every submission. The
-// regions are those the engine's stages name (CommandStream::begin_region): a new kernel
-// shows up here without a change to this file.
-#include <algorithm>
+// `vkloco-prof run`: the real per-frame pipeline (profiled_pipeline.hpp) on frames of a
+// sequence or of a scenario of the synthetic Kinect, with the context profiling every
+// submission. The regions are those the engine's stages name (CommandStream::
+// begin_region): a new kernel shows up here without a change to this file.
+#include <array>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
-#include <optional>
 
 #include "../vkloco/assets.hpp"
 #include "../vkloco/progress.hpp"
 #include "prof_commands.hpp"
-#include "vkloco/camera/calibration.hpp"
-#include "vkloco/camera/ray_table.hpp"
+#include "profiled_input.hpp"
+#include "profiled_pipeline.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/files/files.hpp"
 #include "vkloco/gpu/context.hpp"
-#include "vkloco/io/sequence.hpp"
-#include "vkloco/mask/gpu_depth_rectifier.hpp"
-#include "vkloco/mask/gpu_object_mask.hpp"
-#include "vkloco/mesh/load_model.hpp"
 #include "vkloco/prof/report.hpp"
 #include "vkloco/prof/trace.hpp"
-#include "vkloco/sensor/scenario.hpp"
-#include "vkloco/sensor/synthetic_kinect.hpp"
-#include "vkloco/track/tracker.hpp"
 
 namespace vkloco::prof {
 namespace {
@@ -45,85 +34,11 @@ struct RunOptions {
   int warmup = 3;
   std::string json, csv, trace;
   std::string timing = "auto";
+  bool overhead = false;
   std::string calibration = cli::default_calibration();
   std::string models_dir = (cli::assets_dir() / "models").string();
   int mask_margin_px = 8;
 };
-
-struct TrackedObject {
-  std::string name;
-  mesh::Mesh mesh;
-  Eigen::Isometry3d c_T_o;  // at the first frame
-};
-
-struct Input {
-  camera::Calibration calibration;
-  std::vector<io::DepthImage> depth;
-  std::vector<TrackedObject> objects;
-};
-
-constexpr double kScenarioRateHz = 30.0;
-
-// The scenario's frames from the synthetic Kinect (depth only, GPU render), before
-// profiling starts; its objects with ground truth are tracked from their true first pose.
-Input scenario_input(const gpu::Context& context, const RunOptions& o) {
-  const sensor::Scenario scenario = sensor::make_scenario(o.scenario, o.models_dir);
-  Input in{.calibration = camera::read_calibration(o.calibration)};
-  sensor::SyntheticKinect kinect = sensor::SyntheticKinect::create(context, in.calibration, {.color = false});
-  std::vector<std::uint32_t> ids;
-  for (const sensor::ScenarioModel& m : scenario.models) ids.push_back(kinect.add_model(m.model, m.original));
-  const int total = o.warmup + o.frames;
-  const cli::Progress progress("render " + o.scenario, total);
-  const auto start = Clock::now();
-  for (int f = 0; f < total; ++f) {
-    const sensor::ScenarioPoses poses = scenario.poses_at(f / kScenarioRateHz);
-    std::vector<sensor::Placement> scene;
-    for (std::size_t i = 0; i < scenario.models.size(); ++i) {
-      const sensor::ScenarioModel& m = scenario.models[i];
-      scene.push_back({.model = ids[i], .w_T_o = poses.w_T_o[i], .name = m.ground_truth ? m.name : ""});
-    }
-    sensor::SensorFrame frame = kinect.capture(std::uint64_t(f), poses.w_T_c, scene);
-    if (f == 0) {
-      for (const sensor::ObjectTruth& truth : frame.objects) {
-        const auto model = std::find_if(scenario.models.begin(), scenario.models.end(),
-                                        [&](const sensor::ScenarioModel& m) { return m.name == truth.name; });
-        in.objects.push_back({.name = truth.name, .mesh = track::tracked_mesh(model->original, in.calibration.depth),
-                              .c_T_o = truth.c_T_o});
-      }
-    }
-    in.depth.push_back(std::move(frame.depth));
-    progress.frame_done(f + 1, ms_between(start, Clock::now()) * 1e-3);
-  }
-  if (in.objects.empty()) throw Error("scenario '" + o.scenario + "' has no object with ground truth to track");
-  return in;
-}
-
-// The sequence's first frames, its objects (--model) from objects.txt's first poses.
-Input sequence_input(const RunOptions& o) {
-  if (o.models.empty()) throw Error("--sequence needs at least one --model to track");
-  const io::Sequence sequence = io::read_sequence(o.sequence);
-  const auto needed = std::size_t(o.warmup + o.frames);
-  if (sequence.depth.size() < needed) {
-    throw Error(o.sequence + ": " + std::to_string(sequence.depth.size()) + " depth frames, --warmup + --frames need " +
-                std::to_string(needed));
-  }
-  Input in{.calibration = sequence.calibration};
-  const double t0 = sequence.depth.front().timestamp_s;
-  for (const std::string& path : o.models) {
-    const std::string name = std::filesystem::path(path).stem().string();
-    const auto pose = std::find_if(sequence.objects.begin(), sequence.objects.end(), [&](const io::StampedObjectPose& p) {
-      return p.name == name && std::abs(p.timestamp_s - t0) < 1e-6;
-    });
-    if (pose == sequence.objects.end()) {
-      throw Error((sequence.folder / "objects.txt").string() + ": no pose of '" + name +
-                  "' at the first depth frame, needed to start tracking it");
-    }
-    in.objects.push_back({.name = name, .mesh = track::tracked_mesh(mesh::load_model(path), in.calibration.depth),
-                          .c_T_o = pose->c_T_o});
-  }
-  for (std::size_t f = 0; f < needed; ++f) in.depth.push_back(io::read_depth(sequence, f));
-  return in;
-}
 
 gpu::ProfileTiming parse_timing(const std::string& name, const gpu::DeviceInfo& device) {
   if (name == "auto") return gpu::default_profile_timing(device);
@@ -131,35 +46,6 @@ gpu::ProfileTiming parse_timing(const std::string& name, const gpu::DeviceInfo& 
   if (name == "submissions") return gpu::ProfileTiming::submissions;
   if (name == "off") return gpu::ProfileTiming::off;
   throw Error("--timing must be auto, timestamps, submissions or off, got '" + name + "'");
-}
-
-// The rectified pinhole's default size, as the SLAM's input uses it: the colour image
-// halved until it is at most 1.25 times as wide as the depth (Azure Kinect: 640x360).
-std::pair<int, int> rectified_size(const camera::Calibration& c) {
-  int width = c.color->width, height = c.color->height;
-  while (width > 1.25 * c.depth.width && width % 2 == 0 && height % 2 == 0) width /= 2, height /= 2;
-  return {width, height};
-}
-
-// The mask and rectification stages after the tracker, as the SLAM's input makes them.
-struct MaskStages {
-  mask::GpuObjectMask mask;
-  std::optional<camera::RayTable> rays;
-  std::optional<mask::GpuDepthRectifier> rectifier;
-};
-
-MaskStages mask_stages(const gpu::Context& context, const camera::Calibration& c, std::vector<std::string>& notes) {
-  MaskStages stages{.mask = mask::GpuObjectMask::create(context, c.depth.width, c.depth.height)};
-  if (!c.color || !c.color_T_depth) {
-    notes.push_back("the calibration has no colour camera: no rectification");
-  } else if (!context.device().shader_float64) {
-    notes.push_back("the device has no shaderFloat64: no GPU rectification");
-  } else {
-    stages.rays.emplace(c.depth);
-    const auto [width, height] = rectified_size(c);
-    stages.rectifier.emplace(mask::GpuDepthRectifier::create(context, *stages.rays, *c.color, *c.color_T_depth, width, height));
-  }
-  return stages;
 }
 
 // What the report must say about how its figures were taken.
@@ -176,57 +62,114 @@ std::vector<std::string> timing_notes(const gpu::DeviceInfo& device, gpu::Profil
   return {};
 }
 
-void write_outputs(const RunOptions& o, const Report& report, const std::vector<FrameRecord>& frames) {
-  if (!o.json.empty()) files::write_file_atomically(o.json, to_json(report).dump(1) + "\n");
-  if (!o.csv.empty()) files::write_file_atomically(o.csv, to_csv(report));
-  if (!o.trace.empty()) files::write_file_atomically(o.trace, chrome_trace(report.device, frames).dump() + "\n");
+// Profiling as `timing` says from now on (off: none); returns the timing in force.
+gpu::ProfileTiming set_profiling(const gpu::Context& context, gpu::ProfileTiming timing) {
+  if (timing != gpu::ProfileTiming::off) return context.start_profiling(timing);
+  context.stop_profiling();
+  return timing;
 }
 
-int run_profile(const cli::GlobalOptions& global, const RunOptions& o) {
+ProfiledInput read_input(const gpu::Context& context, const RunOptions& o) {
   if (o.sequence.empty() == o.scenario.empty()) throw Error("give one of --sequence DIR or --scenario NAME");
   if (o.frames < 1 || o.warmup < 0) throw Error("--frames must be >= 1 and --warmup >= 0");
-  const gpu::Context context = gpu::Context::create({.device_selector = global.device});
+  const int total = o.warmup + o.frames;
+  return o.scenario.empty() ? sequence_input(o.sequence, o.models, total)
+                            : scenario_input(context, o.scenario, o.models_dir, o.calibration, total);
+}
+
+int run_profile(const gpu::Context& context, const RunOptions& o) {
   const gpu::ProfileTiming wanted = parse_timing(o.timing, context.device());
-  const Input in = o.scenario.empty() ? sequence_input(o) : scenario_input(context, o);
-  // Before the stages are made: the tracker's ICP steps and the rectification are recorded
-  // once, and their regions are those of the profiling in force then.
-  const gpu::ProfileTiming timing = wanted == gpu::ProfileTiming::off ? wanted : context.start_profiling(wanted);
+  const ProfiledInput in = read_input(context, o);
+  // Before the stages are made: some record their commands once.
+  const gpu::ProfileTiming timing = set_profiling(context, wanted);
   // The clock of the submissions' begin_ms (from start_profiling()), for the frames' too.
   const auto profile_start = Clock::now();
   std::vector<std::string> notes = timing_notes(context.device(), timing);
-  track::Tracker tracker = track::Tracker::create(context, in.calibration.depth);
-  for (const TrackedObject& object : in.objects) tracker.initialize(tracker.add_object(object.mesh, object.name), object.c_T_o);
-  MaskStages stages = mask_stages(context, in.calibration, notes);
-
+  ProfiledPipeline pipeline = ProfiledPipeline::create(context, in, o.mask_margin_px, notes);
   std::vector<FrameRecord> frames;
   const int total = o.warmup + o.frames;
   const cli::Progress progress("profile", total);
-  const auto start = Clock::now();
-  std::vector<float> depth_m;
   for (int f = 0; f < total; ++f) {
     if (f == o.warmup) context.take_profile();
     const auto frame_start = Clock::now();
-    const io::DepthImage& depth = in.depth[std::size_t(f)];
-    tracker.track(depth.pixels, in.calibration.depth_scale);
-    const std::vector<std::uint32_t> ids = tracker.rendered_ids();
-    depth_m.resize(depth.pixels.size());
-    std::transform(depth.pixels.begin(), depth.pixels.end(), depth_m.begin(),
-                   [&](std::uint16_t d) { return float(double(d) * in.calibration.depth_scale); });
-    stages.mask.apply(ids, o.mask_margin_px, {}, depth_m);
-    if (stages.rectifier) stages.rectifier->rectify(depth_m);
+    pipeline.run_frame(std::size_t(f));
     const auto frame_end = Clock::now();
     if (f >= o.warmup) {
       frames.push_back({.begin_ms = ms_between(profile_start, frame_start), .wall_ms = ms_between(frame_start, frame_end),
                         .profile = context.take_profile()});
       frames.back().profile.timing = timing;
     }
-    progress.frame_done(f + 1, ms_between(start, Clock::now()) * 1e-3);
+    progress.frame_done(f + 1, ms_between(profile_start, Clock::now()) * 1e-3);
   }
   context.stop_profiling();
   const Report report = summarize(context.device().name, notes, o.warmup, frames);
-  write_outputs(o, report, frames);
+  if (!o.json.empty()) files::write_file_atomically(o.json, to_json(report).dump(1) + "\n");
+  if (!o.csv.empty()) files::write_file_atomically(o.csv, to_csv(report));
+  if (!o.trace.empty()) files::write_file_atomically(o.trace, chrome_trace(report.device, frames).dump() + "\n");
   std::fputs(to_table(report).c_str(), stdout);
   return 0;
+}
+
+// What profiling costs: three pipelines, made and run under profiling off, per submission
+// and with timestamps, take turns on every frame, so that the machine's load, which moves
+// frame times on lavapipe by tens of percent within a minute, hits all three alike; each
+// timing's cost is the median of its per-frame differences from off.
+int run_overhead(const gpu::Context& context, const RunOptions& o) {
+  const ProfiledInput in = read_input(context, o);
+  constexpr std::array kTimings{gpu::ProfileTiming::off, gpu::ProfileTiming::submissions, gpu::ProfileTiming::timestamps};
+  std::vector<std::string> notes;
+  std::vector<ProfiledPipeline> pipelines;
+  for (gpu::ProfileTiming timing : kTimings) {
+    set_profiling(context, timing);
+    pipelines.push_back(ProfiledPipeline::create(context, in, o.mask_margin_px, notes));
+  }
+  std::array<std::vector<double>, kTimings.size()> wall_ms;
+  const int total = o.warmup + o.frames;
+  const cli::Progress progress("overhead", total);
+  const auto start = Clock::now();
+  for (int f = 0; f < total; ++f) {
+    for (std::size_t t = 0; t < kTimings.size(); ++t) {
+      set_profiling(context, kTimings[t]);
+      const auto frame_start = Clock::now();
+      pipelines[t].run_frame(std::size_t(f));
+      if (f >= o.warmup) wall_ms[t].push_back(ms_between(frame_start, Clock::now()));
+      context.take_profile();
+    }
+    progress.frame_done(f + 1, ms_between(start, Clock::now()) * 1e-3);
+  }
+  context.stop_profiling();
+  nlohmann::json rows = nlohmann::json::array();
+  std::printf("device: %s\n%d frames after %d warm-up, the three timings in turn on each frame\n",
+              context.device().name.c_str(), o.frames, o.warmup);
+  std::printf("%-12s %10s %10s %22s\n", "timing", "median ms", "p95 ms", "cost over off (median)");
+  for (std::size_t t = 0; t < kTimings.size(); ++t) {
+    std::vector<double> differences;
+    for (std::size_t f = 0; f < wall_ms[t].size(); ++f) differences.push_back(wall_ms[t][f] - wall_ms[0][f]);
+    const Quantiles q = quantiles(wall_ms[t]);
+    const double cost_ms = quantiles(differences).median;
+    const double relative = q.median > 0.0 ? cost_ms / quantiles(wall_ms[0]).median : 0.0;
+    std::printf("%-12s %10.2f %10.2f %12.2f ms (%+.1f %%)\n", std::string(gpu::to_string(kTimings[t])).c_str(),
+                q.median, q.p95, cost_ms, 100.0 * relative);
+    rows.push_back({{"timing", gpu::to_string(kTimings[t])},
+                    {"frame_ms", {{"min", q.min}, {"median", q.median}, {"p95", q.p95}, {"max", q.max}}},
+                    {"frame_samples_ms", wall_ms[t]},
+                    {"cost_over_off_ms", cost_ms},
+                    {"cost_over_off_relative", relative}});
+  }
+  if (!o.json.empty()) {
+    const nlohmann::json out = {{"device", context.device().name}, {"frames", o.frames}, {"warmup", o.warmup},
+                                {"overhead", rows}};
+    files::write_file_atomically(o.json, out.dump(1) + "\n");
+  }
+  return 0;
+}
+
+int run_command(const cli::GlobalOptions& global, const RunOptions& o) {
+  if (o.overhead && (!o.csv.empty() || !o.trace.empty() || o.timing != "auto")) {
+    throw Error("--overhead runs every timing itself and writes only --json");
+  }
+  const gpu::Context context = gpu::Context::create({.device_selector = global.device});
+  return o.overhead ? run_overhead(context, o) : run_profile(context, o);
 }
 
 }  // namespace
@@ -247,10 +190,12 @@ void add_run_command(CLI::App& app, const cli::GlobalOptions& global, cli::Run& 
                   "auto (timestamps on a GPU, per submission on a CPU device or without timestamps), "
                   "timestamps, submissions or off (frame times only)")
       ->capture_default_str();
+  sub->add_flag("--overhead", o->overhead,
+               "measure what profiling costs: pipelines under each timing take turns on every frame");
   sub->add_option("--calibration", o->calibration, "--scenario: the camera to render through")->capture_default_str();
   sub->add_option("--models-dir", o->models_dir, "--scenario: the folder of the scenario's models")->capture_default_str();
   sub->add_option("--mask-margin", o->mask_margin_px, "dilation of the object mask, pixels")->capture_default_str();
-  sub->callback([&global, &run, o] { run = [&global, o] { return run_profile(global, *o); }; });
+  sub->callback([&global, &run, o] { run = [&global, o] { return run_command(global, *o); }; });
 }
 
 }  // namespace vkloco::prof
