@@ -60,6 +60,20 @@ TEST(ProfCompare, SlowerWithinItsOwnSpreadIsNoRegression) {
   EXPECT_EQ(region(c, "icp [gpu timestamps]").verdict, Verdict::unchanged);
 }
 
+TEST(ProfCompare, ATinyRegionSlowerByLessThanOnePercentOfTheFrameIsNoRegression) {
+  Report base = run(4.0, 0.08, 9), next = run(4.0, 0.08, 10);
+  for (Report* r : {&base, &next}) {
+    RegionReport copy{.name = "readback", .source = kFromTimestamps, .calls_per_frame = 1.0};
+    copy.samples_ms.assign(40, r == &base ? 0.05 : 0.09);  // +80 %, no spread, 0.5 % of the frame
+    copy.ms = quantiles(copy.samples_ms);
+    r->regions.push_back(copy);
+  }
+  EXPECT_EQ(region(compare(base, next, 0.10), "readback [gpu timestamps]").verdict, Verdict::unchanged);
+  next.regions.back().samples_ms.assign(40, 0.15);  // +0.1 ms: 1.25 % of the frame
+  next.regions.back().ms = quantiles(next.regions.back().samples_ms);
+  EXPECT_EQ(region(compare(base, next, 0.10), "readback [gpu timestamps]").verdict, Verdict::regressed);
+}
+
 TEST(ProfCompare, FasterIsAnImprovementAndRegionsMayComeAndGo) {
   Report faster = run(2.8, 0.1, 5);
   faster.regions.front().name = "icp, renamed";

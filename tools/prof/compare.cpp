@@ -21,14 +21,14 @@ std::vector<Series> series_of(const Report& report) {
   return out;
 }
 
-RegionComparison compare_one(const Series& base, const Series& next, double threshold) {
+RegionComparison compare_one(const Series& base, const Series& next, double threshold, double floor_ms) {
   RegionComparison c{.name = base.name, .base_median_ms = base.ms.median, .new_median_ms = next.ms.median};
   const double delta = next.ms.median - base.ms.median;
   c.change = base.ms.median > 0.0 ? delta / base.ms.median : 0.0;
   // Both runs' spread: a loaded machine's noise moves between runs, and a region measured
   // quiet in the base and noisy in the new run would otherwise be flagged for the noise.
   c.spread_ms = std::max(base.ms.p95 - base.ms.median, next.ms.p95 - next.ms.median);
-  const double beyond_threshold = threshold * base.ms.median;
+  const double beyond_threshold = std::max(threshold * base.ms.median, floor_ms);
   if (delta > beyond_threshold && delta > c.spread_ms) c.verdict = Verdict::regressed;
   if (-delta > beyond_threshold && -delta > c.spread_ms) c.verdict = Verdict::improved;
   return c;
@@ -56,13 +56,14 @@ Comparison compare(const Report& base, const Report& next, double threshold) {
     throw Error("the threshold must be between 0 % and 1000 %, got " + std::to_string(threshold * 100.0) + " %");
   }
   const std::vector<Series> before = series_of(base), after = series_of(next);
+  const double floor_ms = kFloorOfFrame * base.frame_ms.median;
   Comparison out;
   for (const Series& b : before) {
     const auto match = std::find_if(after.begin(), after.end(), [&](const Series& a) { return a.name == b.name; });
     if (match == after.end()) {
       out.regions.push_back({.name = b.name, .base_median_ms = b.ms.median, .verdict = Verdict::removed});
     } else {
-      out.regions.push_back(compare_one(b, *match, threshold));
+      out.regions.push_back(compare_one(b, *match, threshold, floor_ms));
     }
   }
   for (const Series& a : after) {

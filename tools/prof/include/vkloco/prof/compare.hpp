@@ -3,7 +3,9 @@
 // trip. A region has regressed only if its median grew by more than the threshold AND by
 // more than its own spread (the larger p95 - median of the two runs): lavapipe on a loaded
 // machine varies by tens of percent from frame to frame, and a fixed threshold alone
-// would flag that.
+// would flag that. Nor does a change smaller than kFloorOfFrame of the base's frame time
+// count: a 0.1 ms copy measured 0.05 ms slower in a rerun of the same code under
+// another load, and that cannot move the frame.
 
 #include <string>
 #include <vector>
@@ -11,6 +13,9 @@
 #include "vkloco/prof/report.hpp"
 
 namespace vkloco::prof {
+
+// The smallest change that counts, as a fraction of the base run's median frame time.
+inline constexpr double kFloorOfFrame = 0.01;
 
 enum class Verdict { unchanged, regressed, improved, added, removed };
 
