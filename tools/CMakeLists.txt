@@ -59,11 +59,11 @@ endif()
 
 # vkloco-prof (issue 11): the per-frame pipeline profiled region by region. Its reports,
 # traces and comparisons are a library of their own, pure logic tested in tests/prof.
-add_library(vkloco_prof_report STATIC prof/report.cpp prof/trace.cpp prof/compare.cpp)
+add_library(vkloco_prof_report STATIC prof/report.cpp prof/trace.cpp prof/compare.cpp prof/sweep_summary.cpp)
 target_include_directories(vkloco_prof_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/prof/include)
 target_link_libraries(vkloco_prof_report PUBLIC vkloco_gpu nlohmann_json::nlohmann_json PRIVATE vkloco_error vkloco_warnings)
 add_executable(vkloco-prof prof/main.cpp prof/run_command.cpp prof/compare_command.cpp prof/profiled_input.cpp
-                           prof/profiled_pipeline.cpp vkloco/assets.cpp)
+                           prof/profiled_pipeline.cpp prof/sweep_points.cpp vkloco/assets.cpp)
 target_link_libraries(vkloco-prof PRIVATE vkloco_prof_report vkloco::engine CLI11::CLI11 spdlog::spdlog
                                           nlohmann_json::nlohmann_json vkloco_warnings)
 

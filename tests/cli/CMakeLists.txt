@@ -624,3 +624,8 @@ vkloco_prof_cli_test(ProfCompareOfAMissingReport ARGS compare /nonexistent/base.
                      EXPECT_RC 1 EXPECT_OUTPUT "/nonexistent/base.json")
 vkloco_prof_cli_test(ProfCompareBadThreshold ARGS compare a.json b.json --threshold ten EXPECT_RC 1
                      EXPECT_OUTPUT "--threshold must be a percentage")
+vkloco_prof_cli_test(ProfSweepLevelsShowsEveryLevelsStages
+                     ARGS run --scenario bobbin-handheld --frames 1 --warmup 0 --timing timestamps --sweep levels
+                     EXPECT_RC 0 EXPECT_OUTPUT "median ms per frame, levels +1 +2 +3 +4.*icp <object> L3")
+vkloco_prof_cli_test(ProfSweepUnknownParameter ARGS run --scenario bobbin-handheld --sweep workgroups EXPECT_RC 1
+                     EXPECT_OUTPUT "--sweep must be levels, iterations, objects or resolution, got 'workgroups'")

@@ -25,9 +25,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 ProfiledInput scenario_input(const gpu::Context& context, const std::string& name, const std::string& models_dir,
-                             const std::string& calibration_path, int frames) {
+                             const camera::Calibration& calibration, int frames) {
   const sensor::Scenario scenario = sensor::make_scenario(name, models_dir);
-  ProfiledInput in{.calibration = camera::read_calibration(calibration_path)};
+  ProfiledInput in{.calibration = calibration};
   sensor::SyntheticKinect kinect = sensor::SyntheticKinect::create(context, in.calibration, {.color = false});
   std::vector<std::uint32_t> ids;
   for (const sensor::ScenarioModel& m : scenario.models) ids.push_back(kinect.add_model(m.model, m.original));
@@ -79,6 +79,17 @@ ProfiledInput sequence_input(const std::string& folder, const std::vector<std::s
   }
   for (int f = 0; f < frames; ++f) in.depth.push_back(io::read_depth(sequence, std::size_t(f)));
   return in;
+}
+
+ProfiledInput with_object_copies(const ProfiledInput& input, int copies) {
+  ProfiledInput out{.calibration = input.calibration, .depth = input.depth, .objects = {}};
+  for (int c = 0; c < copies; ++c) {
+    for (TrackedObject object : input.objects) {
+      if (c > 0) object.name += "#" + std::to_string(c + 1);
+      out.objects.push_back(std::move(object));
+    }
+  }
+  return out;
 }
 
 }  // namespace vkloco::prof

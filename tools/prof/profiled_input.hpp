@@ -26,14 +26,18 @@ struct ProfiledInput {
 };
 
 // `frames` frames of a scenario of the synthetic Kinect (depth only, GPU render, 30 Hz)
-// through `calibration_path`; its objects with ground truth are tracked. vkloco::Error for
-// an unknown scenario or one without such an object.
+// through `calibration`; its objects with ground truth are tracked. vkloco::Error for an
+// unknown scenario or one without such an object.
 ProfiledInput scenario_input(const gpu::Context& context, const std::string& scenario,
-                             const std::string& models_dir, const std::string& calibration_path, int frames);
+                             const std::string& models_dir, const camera::Calibration& calibration, int frames);
 
 // The first `frames` depth frames of a sequence folder, and the models (files named by
 // their objects.txt names) from their poses at its first frame. vkloco::Error for too few
 // frames or a model without such a pose.
 ProfiledInput sequence_input(const std::string& folder, const std::vector<std::string>& models, int frames);
+
+// `input` with each object tracked `copies` times (the copies named "<name>#2", ...): how
+// the cost grows with the number of objects.
+ProfiledInput with_object_copies(const ProfiledInput& input, int copies);
 
 }  // namespace vkloco::prof

@@ -36,12 +36,13 @@ ProfiledPipeline::~ProfiledPipeline() = default;
 ProfiledPipeline::ProfiledPipeline(ProfiledPipeline&&) noexcept = default;
 ProfiledPipeline& ProfiledPipeline::operator=(ProfiledPipeline&&) noexcept = default;
 
-ProfiledPipeline ProfiledPipeline::create(const gpu::Context& context, const ProfiledInput& input, int mask_margin_px,
+ProfiledPipeline ProfiledPipeline::create(const gpu::Context& context, const ProfiledInput& input,
+                                          const track::TrackerOptions& options, int mask_margin_px,
                                           std::vector<std::string>& notes) {
   const camera::Calibration& c = input.calibration;
   auto state = std::unique_ptr<State>(new State{
       .input = input, .mask_margin_px = mask_margin_px,
-      .tracker = track::Tracker::create(context, c.depth),
+      .tracker = track::Tracker::create(context, c.depth, options),
       .mask = mask::GpuObjectMask::create(context, c.depth.width, c.depth.height),
       .rays = std::nullopt, .rectifier = std::nullopt, .depth_m = {}});
   for (const TrackedObject& object : input.objects) {

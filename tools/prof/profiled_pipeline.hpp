@@ -11,6 +11,7 @@
 
 #include "profiled_input.hpp"
 #include "vkloco/gpu/context.hpp"
+#include "vkloco/track/tracker.hpp"
 
 namespace vkloco::prof {
 
@@ -19,7 +20,8 @@ class ProfiledPipeline {
   // Sets up every stage. A stage recorded once (the ICP steps at the first frame, the
   // rectification here) keeps the regions of the profiling in force then. `notes` gets
   // a line for each stage left out.
-  static ProfiledPipeline create(const gpu::Context& context, const ProfiledInput& input, int mask_margin_px,
+  static ProfiledPipeline create(const gpu::Context& context, const ProfiledInput& input,
+                                 const track::TrackerOptions& options, int mask_margin_px,
                                  std::vector<std::string>& notes);
   ~ProfiledPipeline();
   ProfiledPipeline(ProfiledPipeline&&) noexcept;

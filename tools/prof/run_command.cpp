@@ -2,8 +2,10 @@
 // sequence or of a scenario of the synthetic Kinect, with the context profiling every
 // submission. The regions are those the engine's stages name (CommandStream::
 // begin_region): a new kernel shows up here without a change to this file.
+#include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "../vkloco/assets.hpp"
@@ -11,10 +13,13 @@
 #include "prof_commands.hpp"
 #include "profiled_input.hpp"
 #include "profiled_pipeline.hpp"
+#include "sweep_points.hpp"
+#include "vkloco/camera/intrinsics.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/files/files.hpp"
 #include "vkloco/gpu/context.hpp"
 #include "vkloco/prof/report.hpp"
+#include "vkloco/prof/sweep_summary.hpp"
 #include "vkloco/prof/trace.hpp"
 
 namespace vkloco::prof {
@@ -35,6 +40,7 @@ struct RunOptions {
   std::string json, csv, trace;
   std::string timing = "auto";
   bool overhead = false;
+  std::string sweep;
   std::string calibration = cli::default_calibration();
   std::string models_dir = (cli::assets_dir() / "models").string();
   int mask_margin_px = 8;
@@ -74,21 +80,18 @@ ProfiledInput read_input(const gpu::Context& context, const RunOptions& o) {
   if (o.frames < 1 || o.warmup < 0) throw Error("--frames must be >= 1 and --warmup >= 0");
   const int total = o.warmup + o.frames;
   return o.scenario.empty() ? sequence_input(o.sequence, o.models, total)
-                            : scenario_input(context, o.scenario, o.models_dir, o.calibration, total);
+                            : scenario_input(context, o.scenario, o.models_dir, camera::read_calibration(o.calibration),
+                                             total);
 }
 
-int run_profile(const gpu::Context& context, const RunOptions& o) {
-  const gpu::ProfileTiming wanted = parse_timing(o.timing, context.device());
-  const ProfiledInput in = read_input(context, o);
-  // Before the stages are made: some record their commands once.
-  const gpu::ProfileTiming timing = set_profiling(context, wanted);
-  // The clock of the submissions' begin_ms (from start_profiling()), for the frames' too.
-  const auto profile_start = Clock::now();
-  std::vector<std::string> notes = timing_notes(context.device(), timing);
-  ProfiledPipeline pipeline = ProfiledPipeline::create(context, in, o.mask_margin_px, notes);
+// Runs --warmup and --frames frames through `pipeline`, profiled from `profile_start` on;
+// the profiled ones' records.
+std::vector<FrameRecord> profile_frames(const gpu::Context& context, ProfiledPipeline& pipeline, const RunOptions& o,
+                                        gpu::ProfileTiming timing, Clock::time_point profile_start,
+                                        const std::string& label) {
   std::vector<FrameRecord> frames;
   const int total = o.warmup + o.frames;
-  const cli::Progress progress("profile", total);
+  const cli::Progress progress(label, total);
   for (int f = 0; f < total; ++f) {
     if (f == o.warmup) context.take_profile();
     const auto frame_start = Clock::now();
@@ -102,11 +105,67 @@ int run_profile(const gpu::Context& context, const RunOptions& o) {
     progress.frame_done(f + 1, ms_between(profile_start, Clock::now()) * 1e-3);
   }
   context.stop_profiling();
+  return frames;
+}
+
+int run_profile(const gpu::Context& context, const RunOptions& o) {
+  const gpu::ProfileTiming wanted = parse_timing(o.timing, context.device());
+  const ProfiledInput in = read_input(context, o);
+  // Before the stages are made: some record their commands once.
+  const gpu::ProfileTiming timing = set_profiling(context, wanted);
+  // The clock of the submissions' begin_ms (from start_profiling()), for the frames' too.
+  const auto profile_start = Clock::now();
+  std::vector<std::string> notes = timing_notes(context.device(), timing);
+  ProfiledPipeline pipeline = ProfiledPipeline::create(context, in, {}, o.mask_margin_px, notes);
+  const std::vector<FrameRecord> frames = profile_frames(context, pipeline, o, timing, profile_start, "profile");
   const Report report = summarize(context.device().name, notes, o.warmup, frames);
   if (!o.json.empty()) files::write_file_atomically(o.json, to_json(report).dump(1) + "\n");
   if (!o.csv.empty()) files::write_file_atomically(o.csv, to_csv(report));
   if (!o.trace.empty()) files::write_file_atomically(o.trace, chrome_trace(report.device, frames).dump() + "\n");
   std::fputs(to_table(report).c_str(), stdout);
+  return 0;
+}
+
+// The input of one sweep point: the run's own frames, its objects copied, or frames
+// rendered again at another resolution.
+ProfiledInput sweep_input(const gpu::Context& context, const RunOptions& o, const ProfiledInput& base,
+                          const SweepPoint& point) {
+  ProfiledInput in;
+  if (point.width_px > 0) {
+    camera::Calibration calibration = base.calibration;
+    const int height = int(std::lround(double(point.width_px) * calibration.depth.height / calibration.depth.width));
+    calibration.depth = camera::resized(calibration.depth, point.width_px, height);
+    in = scenario_input(context, o.scenario, o.models_dir, calibration, o.warmup + o.frames);
+  }
+  return with_object_copies(point.width_px > 0 ? in : base, point.object_copies);
+}
+
+int run_sweep(const gpu::Context& context, const RunOptions& o) {
+  const std::vector<SweepPoint> points = sweep_points(o.sweep);
+  const gpu::ProfileTiming wanted = parse_timing(o.timing, context.device());
+  const bool renders = std::any_of(points.begin(), points.end(), [](const SweepPoint& p) { return p.width_px > 0; });
+  if (renders && o.scenario.empty()) throw Error("--sweep " + o.sweep + " renders its frames: it needs --scenario");
+  const ProfiledInput base = read_input(context, o);
+  std::vector<SweepRun> runs;
+  std::vector<std::string> notes;
+  for (const SweepPoint& point : points) {
+    const ProfiledInput in = sweep_input(context, o, base, point);
+    const gpu::ProfileTiming timing = set_profiling(context, wanted);
+    const auto profile_start = Clock::now();
+    notes = timing_notes(context.device(), timing);
+    ProfiledPipeline pipeline = ProfiledPipeline::create(context, in, point.options, o.mask_margin_px, notes);
+    char label[64];
+    std::snprintf(label, sizeof label, "%s %g", o.sweep.c_str(), point.value);
+    const std::vector<FrameRecord> frames = profile_frames(context, pipeline, o, timing, profile_start, label);
+    SweepRun run{.value = point.value, .report = summarize(context.device().name, notes, o.warmup, frames)};
+    for (const TrackedObject& object : in.objects) run.object_names.push_back(object.name);
+    runs.push_back(std::move(run));
+  }
+  const SweepSummary summary = summarize_sweep(o.sweep, runs);
+  std::printf("device: %s\n", context.device().name.c_str());
+  for (const std::string& note : notes) std::printf("note: %s\n", note.c_str());
+  std::fputs(to_table(summary).c_str(), stdout);
+  if (!o.json.empty()) files::write_file_atomically(o.json, to_json(summary, runs).dump(1) + "\n");
   return 0;
 }
 
@@ -121,7 +180,7 @@ int run_overhead(const gpu::Context& context, const RunOptions& o) {
   std::vector<ProfiledPipeline> pipelines;
   for (gpu::ProfileTiming timing : kTimings) {
     set_profiling(context, timing);
-    pipelines.push_back(ProfiledPipeline::create(context, in, o.mask_margin_px, notes));
+    pipelines.push_back(ProfiledPipeline::create(context, in, {}, o.mask_margin_px, notes));
   }
   std::array<std::vector<double>, kTimings.size()> wall_ms;
   const int total = o.warmup + o.frames;
@@ -165,11 +224,13 @@ int run_overhead(const gpu::Context& context, const RunOptions& o) {
 }
 
 int run_command(const cli::GlobalOptions& global, const RunOptions& o) {
-  if (o.overhead && (!o.csv.empty() || !o.trace.empty() || o.timing != "auto")) {
+  if (o.overhead && (!o.csv.empty() || !o.trace.empty() || o.timing != "auto" || !o.sweep.empty())) {
     throw Error("--overhead runs every timing itself and writes only --json");
   }
+  if (!o.sweep.empty() && (!o.csv.empty() || !o.trace.empty())) throw Error("--sweep writes only --json");
   const gpu::Context context = gpu::Context::create({.device_selector = global.device});
-  return o.overhead ? run_overhead(context, o) : run_profile(context, o);
+  if (o.overhead) return run_overhead(context, o);
+  return o.sweep.empty() ? run_profile(context, o) : run_sweep(context, o);
 }
 
 }  // namespace
@@ -192,6 +253,8 @@ void add_run_command(CLI::App& app, const cli::GlobalOptions& global, cli::Run& 
       ->capture_default_str();
   sub->add_flag("--overhead", o->overhead,
                "measure what profiling costs: pipelines under each timing take turns on every frame");
+  sub->add_option("--sweep", o->sweep,
+                  "levels, iterations, objects or resolution: each stage's median at each value (table, --json)");
   sub->add_option("--calibration", o->calibration, "--scenario: the camera to render through")->capture_default_str();
   sub->add_option("--models-dir", o->models_dir, "--scenario: the folder of the scenario's models")->capture_default_str();
   sub->add_option("--mask-margin", o->mask_margin_px, "dilation of the object mask, pixels")->capture_default_str();
