@@ -178,10 +178,10 @@ void CommandStream::Impl::log_submission(Clock::time_point submit_start, Clock::
                                          Clock::time_point done) {
   ProfileLog& log = context->profile;
   if (log.timing == ProfileTiming::off) return;
-  SubmissionSample sample{.begin_ms = ms_between(log.start, submit_start), .record_ms = record_ms,
-                          .submit_ms = ms_between(submit_start, wait_start), .wait_ms = ms_between(wait_start, done),
-                          .regions = region_samples};
+  SubmissionSample sample{.record_ms = record_ms, .submit_ms = ms_between(submit_start, wait_start),
+                          .wait_ms = ms_between(wait_start, done), .regions = region_samples};
   std::lock_guard lock(log.mutex);
+  sample.begin_ms = ms_between(log.start, submit_start);
   log.submissions.push_back(std::move(sample));
 }
 
