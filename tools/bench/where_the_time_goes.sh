@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
-# The README's "where the time goes" figures: `vkloco-prof run --overhead` (pipelines
+# The README's "where the time goes" figures, one prepared script for any machine (a GPU
+# one too: pass --device through VKLOCO_DEVICE): `vkloco-prof run --overhead` (pipelines
 # under profiling off, per submission and with timestamps take turns on every frame; the
 # cost of each is the median of its per-frame differences from off), then one profile
-# with timestamps and one per submission, ROUNDS times. Reports (JSON), tables and the
-# last traces go to OUT.
-# Usage: tools/bench/prof_overhead.sh BUILD_DIR [FRAMES] [ROUNDS] [SCENARIO] [OUT]
+# with timestamps and one per submission, ROUNDS times, and `vkloco bench track` where
+# the vkloco program is built. Reports (JSON), tables and the last traces go to OUT.
+# Usage: tools/bench/where_the_time_goes.sh BUILD_DIR [FRAMES] [ROUNDS] [SCENARIO] [OUT]
 set -euo pipefail
-build=${1:?usage: prof_overhead.sh BUILD_DIR [FRAMES] [ROUNDS] [SCENARIO] [OUT]}
+build=${1:?usage: where_the_time_goes.sh BUILD_DIR [FRAMES] [ROUNDS] [SCENARIO] [OUT]}
 frames=${2:-100}
 rounds=${3:-1}
 scenario=${4:-bobbin-handheld}
 out=${5:-$(mktemp -d)}
 prof="$build/tools/vkloco-prof"
-[ -x "$prof" ] || { echo "prof_overhead: no $prof; build first (cmake --build --preset release)" >&2; exit 1; }
+[ -x "$prof" ] || { echo "where_the_time_goes: no $prof; build first (cmake --build --preset release)" >&2; exit 1; }
 mkdir -p "$out"
 for round in $(seq 1 "$rounds"); do
   echo "== round $round: load average $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -24,4 +25,10 @@ for round in $(seq 1 "$rounds"); do
       2> /dev/null | tee "$out/$timing-$round.txt"
   done
 done
+vkloco="$build/tools/vkloco"
+if [ -x "$vkloco" ]; then
+  "$vkloco" --json bench track --frames 60 2> /dev/null | tee "$out/bench-track.json"
+else
+  echo "no $vkloco: vkloco bench track skipped"
+fi
 echo "reports in $out"
