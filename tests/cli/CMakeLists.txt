@@ -628,4 +628,4 @@ vkloco_prof_cli_test(ProfSweepLevelsShowsEveryLevelsStages
                      ARGS run --scenario bobbin-handheld --frames 1 --warmup 0 --timing timestamps --sweep levels
                      EXPECT_RC 0 EXPECT_OUTPUT "median ms per frame, levels +1 +2 +3 +4.*icp <object> L3")
 vkloco_prof_cli_test(ProfSweepUnknownParameter ARGS run --scenario bobbin-handheld --sweep workgroups EXPECT_RC 1
-                     EXPECT_OUTPUT "--sweep must be levels, iterations, objects or resolution, got 'workgroups'")
+                     EXPECT_OUTPUT "--sweep must be levels, iterations, objects, resolution or triangles, got 'workgroups'")

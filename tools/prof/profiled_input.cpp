@@ -45,8 +45,8 @@ ProfiledInput scenario_input(const gpu::Context& context, const std::string& nam
       for (const sensor::ObjectTruth& truth : frame.objects) {
         const auto model = std::find_if(scenario.models.begin(), scenario.models.end(),
                                         [&](const sensor::ScenarioModel& m) { return m.name == truth.name; });
-        in.objects.push_back({.name = truth.name, .mesh = track::tracked_mesh(model->original, in.calibration.depth),
-                              .c_T_o = truth.c_T_o});
+        in.objects.push_back({.name = truth.name, .model = model->original,
+                              .mesh = track::tracked_mesh(model->original, in.calibration.depth), .c_T_o = truth.c_T_o});
       }
     }
     in.depth.push_back(std::move(frame.depth));
@@ -74,8 +74,9 @@ ProfiledInput sequence_input(const std::string& folder, const std::vector<std::s
       throw Error((sequence.folder / "objects.txt").string() + ": no pose of '" + name +
                   "' at the first depth frame, needed to start tracking it");
     }
-    in.objects.push_back({.name = name, .mesh = track::tracked_mesh(mesh::load_model(path), in.calibration.depth),
-                          .c_T_o = pose->c_T_o});
+    mesh::Model model = mesh::load_model(path);
+    mesh::Mesh drawn = track::tracked_mesh(model, in.calibration.depth);
+    in.objects.push_back({.name = name, .model = std::move(model), .mesh = std::move(drawn), .c_T_o = pose->c_T_o});
   }
   for (int f = 0; f < frames; ++f) in.depth.push_back(io::read_depth(sequence, std::size_t(f)));
   return in;
@@ -89,6 +90,12 @@ ProfiledInput with_object_copies(const ProfiledInput& input, int copies) {
       out.objects.push_back(std::move(object));
     }
   }
+  return out;
+}
+
+ProfiledInput with_subdivision(const ProfiledInput& input, double nearest_m) {
+  ProfiledInput out{.calibration = input.calibration, .depth = input.depth, .objects = input.objects};
+  for (TrackedObject& object : out.objects) object.mesh = track::tracked_mesh(object.model, out.calibration.depth, nearest_m);
   return out;
 }
 

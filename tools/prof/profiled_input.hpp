@@ -15,6 +15,7 @@ namespace vkloco::prof {
 
 struct TrackedObject {
   std::string name;
+  mesh::Model model;        // as its file (or the scenario) gives it
   mesh::Mesh mesh;          // as the tracker draws it (track::tracked_mesh)
   Eigen::Isometry3d c_T_o;  // at the first frame
 };
@@ -39,5 +40,10 @@ ProfiledInput sequence_input(const std::string& folder, const std::vector<std::s
 // `input` with each object tracked `copies` times (the copies named "<name>#2", ...): how
 // the cost grows with the number of objects.
 ProfiledInput with_object_copies(const ProfiledInput& input, int copies);
+
+// `input` with every object's model subdivided for the lens from `nearest_m` on
+// (track::tracked_mesh; <= 0: its triangles as they are): how the cost grows with the
+// triangles drawn.
+ProfiledInput with_subdivision(const ProfiledInput& input, double nearest_m);
 
 }  // namespace vkloco::prof

@@ -137,7 +137,9 @@ ProfiledInput sweep_input(const gpu::Context& context, const RunOptions& o, cons
     calibration.depth = camera::resized(calibration.depth, point.width_px, height);
     in = scenario_input(context, o.scenario, o.models_dir, calibration, o.warmup + o.frames);
   }
-  return with_object_copies(point.width_px > 0 ? in : base, point.object_copies);
+  const ProfiledInput& source = point.width_px > 0 ? in : base;
+  if (point.subdivide_nearest_m) return with_subdivision(source, *point.subdivide_nearest_m);
+  return with_object_copies(source, point.object_copies);
 }
 
 int run_sweep(const gpu::Context& context, const RunOptions& o) {
@@ -155,9 +157,10 @@ int run_sweep(const gpu::Context& context, const RunOptions& o) {
     notes = timing_notes(context.device(), timing);
     ProfiledPipeline pipeline = ProfiledPipeline::create(context, in, point.options, o.mask_margin_px, notes);
     char label[64];
-    std::snprintf(label, sizeof label, "%s %g", o.sweep.c_str(), point.value);
+    std::snprintf(label, sizeof label, "%s %zu", o.sweep.c_str(), runs.size() + 1);
     const std::vector<FrameRecord> frames = profile_frames(context, pipeline, o, timing, profile_start, label);
-    SweepRun run{.value = point.value, .report = summarize(context.device().name, notes, o.warmup, frames)};
+    const double value = point.subdivide_nearest_m ? double(in.objects.front().mesh.indices.size() / 3) : point.value;
+    SweepRun run{.value = value, .report = summarize(context.device().name, notes, o.warmup, frames)};
     for (const TrackedObject& object : in.objects) run.object_names.push_back(object.name);
     runs.push_back(std::move(run));
   }
@@ -254,7 +257,8 @@ void add_run_command(CLI::App& app, const cli::GlobalOptions& global, cli::Run& 
   sub->add_flag("--overhead", o->overhead,
                "measure what profiling costs: pipelines under each timing take turns on every frame");
   sub->add_option("--sweep", o->sweep,
-                  "levels, iterations, objects or resolution: each stage's median at each value (table, --json)");
+                  "levels, iterations, objects, resolution or triangles: each stage's median at each value "
+                  "(table, --json)");
   sub->add_option("--calibration", o->calibration, "--scenario: the camera to render through")->capture_default_str();
   sub->add_option("--models-dir", o->models_dir, "--scenario: the folder of the scenario's models")->capture_default_str();
   sub->add_option("--mask-margin", o->mask_margin_px, "dilation of the object mask, pixels")->capture_default_str();

@@ -25,8 +25,10 @@ std::vector<SweepPoint> sweep_points(const std::string& parameter) {
     for (int copies = 1; copies <= 4; ++copies) points.push_back({.value = double(copies), .object_copies = copies});
   } else if (parameter == "resolution") {
     for (int width : {256, 384, 512, 640}) points.push_back({.value = double(width), .width_px = width});
+  } else if (parameter == "triangles") {
+    for (double nearest_m : {0.0, 2.0, 1.0, 0.5, 0.25}) points.push_back({.subdivide_nearest_m = nearest_m});
   } else {
-    throw Error("--sweep must be levels, iterations, objects or resolution, got '" + parameter + "'");
+    throw Error("--sweep must be levels, iterations, objects, resolution or triangles, got '" + parameter + "'");
   }
   return points;
 }
