@@ -610,6 +610,11 @@ add_test(NAME cli.ProfRunOutputsHoldEveryStage
          COMMAND ${CMAKE_COMMAND} -DPROF=$<TARGET_FILE:vkloco-prof> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/prof_run
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_prof_outputs.cmake)
 set_tests_properties(cli.ProfRunOutputsHoldEveryStage PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
+add_test(NAME cli.ProfRunOnASequence
+         COMMAND ${CMAKE_COMMAND} -DVKLOCO=$<TARGET_FILE:vkloco> -DPROF=$<TARGET_FILE:vkloco-prof>
+                 -DMODEL=${PROJECT_SOURCE_DIR}/assets/models/bobbin.glb -DOUT=${CMAKE_CURRENT_BINARY_DIR}/prof_sequence
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_prof_sequence.cmake)
+set_tests_properties(cli.ProfRunOnASequence PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
 function(vkloco_prof_cli_test name)
   cmake_parse_arguments(ARG "" "EXPECT_RC;EXPECT_OUTPUT" "ARGS" ${ARGN})
   add_test(NAME cli.${name}
