@@ -375,7 +375,7 @@ void CommandStream::end_rendering() {
   impl_->rendering = false;
 }
 
-void CommandStream::begin_region(const std::string& name) {
+void CommandStream::begin_region(std::string_view name) {
   require(impl_->recording && !impl_->rendering, "begin_region() outside a recording or inside rendering");
   Impl& r = *impl_;
   if (r.timing == ProfileTiming::off) {
@@ -385,7 +385,7 @@ void CommandStream::begin_region(const std::string& name) {
   require(r.region_names.size() < r.max_regions, "more named regions than max_regions");
   const auto index = static_cast<std::uint32_t>(r.region_names.size());
   const bool outermost = r.open_regions.empty();
-  r.region_names.push_back(name);
+  r.region_names.emplace_back(name);
   r.region_depths.push_back(int(r.open_regions.size()));
   r.open_regions.push_back(index);
   if (r.timing != ProfileTiming::timestamps) return;

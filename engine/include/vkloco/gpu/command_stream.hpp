@@ -11,6 +11,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vkloco/gpu/buffer.hpp"
@@ -117,8 +118,9 @@ class CommandStream {
   // Opens a named region: the commands until end_region() are timed together
   // (region_times(), and the context's profile) when the stream's RegionTiming and the
   // context's profiling say so. Regions nest; every stage of the engine names its own,
-  // so that profiling needs no list of them.
-  void begin_region(const std::string& name);
+  // so that profiling needs no list of them. The name is copied only when the region is
+  // timed: a frame that is not profiled does not allocate for it.
+  void begin_region(std::string_view name);
   // Closes the region begin_region() opened last.
   void end_region();
 
