@@ -6,6 +6,8 @@
 #include <memory>
 #include <string>
 
+#include <Eigen/Eigenvalues>
+#include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/pipelines/registration/GlobalOptimization.h>
@@ -45,6 +47,61 @@ class QuietOpen3d {
   open3d::utility::VerbosityLevel previous_;
 };
 
+// What a point-to-plane alignment of `source` onto `target` knows, in the pose graph's
+// order (rotation, then translation, in the target's frame): the sum over the
+// correspondences within max_distance_m of J^T J, with J = [p x n, n] for the target's
+// point p and normal n. A bare floor gives nothing along itself or about the vertical,
+// where the ICP slides freely; Open3D's GetInformationMatrixFromPointClouds counts point
+// to point and calls those directions certain.
+Eigen::Matrix6d point_to_plane_information(const open3d::geometry::PointCloud& source,
+                                           const open3d::geometry::PointCloud& target, double max_distance_m,
+                                           const Eigen::Matrix4d& target_T_source) {
+  const open3d::geometry::KDTreeFlann tree(target);
+  Eigen::Matrix6d information = Eigen::Matrix6d::Zero();
+  std::vector<int> index(1);
+  std::vector<double> distance2(1);
+  for (const Eigen::Vector3d& p : source.points_) {
+    const Eigen::Vector3d q = (target_T_source * p.homogeneous()).head<3>();
+    if (tree.SearchHybrid(q, max_distance_m, 1, index, distance2) == 0) continue;
+    const Eigen::Vector3d& t = target.points_[std::size_t(index[0])];
+    const Eigen::Vector3d& n = target.normals_[std::size_t(index[0])];
+    Eigen::Matrix<double, 6, 1> j;
+    j << t.cross(n), n;
+    information += j * j.transpose();
+  }
+  return information;
+}
+
+// The ICP's correction of `guess` (both target_T_source) kept only along the directions
+// its information holds: at least kHeldShare of the strongest (rotations counted at a
+// metre's lever). Along the others (a bare floor's slide and turn) the ICP moved by
+// whatever its noise said; there the edge keeps the guess, the SLAM's features' answer.
+// Measured on analytic scenes (tests/slam/dense_refinement_test.cpp): a room's corner
+// holds its weakest direction at 0.5-2.6 % of its strongest, a bare floor its three free
+// ones at 0.0002-0.004 % and the others at 2.4 % or more.
+constexpr double kHeldShare = 1e-3;
+
+Eigen::Matrix4d held_correction(const Eigen::Matrix4d& guess, const Eigen::Matrix4d& icp,
+                                const Eigen::Matrix6d& information) {
+  const Eigen::Isometry3d delta(icp * guess.inverse());  // a motion in the target's frame
+  Eigen::Matrix<double, 6, 1> xi;
+  const Eigen::AngleAxisd rotation(delta.linear());
+  xi << rotation.angle() * rotation.axis(), delta.translation();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix6d> eigen(information);
+  const double strongest = eigen.eigenvalues().maxCoeff();
+  Eigen::Matrix<double, 6, 1> held = Eigen::Matrix<double, 6, 1>::Zero();
+  for (int k = 0; k < 6; ++k) {
+    if (eigen.eigenvalues()(k) < kHeldShare * strongest) continue;
+    const Eigen::Matrix<double, 6, 1> v = eigen.eigenvectors().col(k);
+    held += v * v.dot(xi);
+  }
+  Eigen::Isometry3d kept = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d omega = held.head<3>();
+  if (omega.norm() > 0.0) kept.linear() = Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
+  kept.translation() = held.tail<3>();
+  return kept.matrix() * guess;
+}
+
 bool overlaps(const Keyframe& a, const Keyframe& b, const DenseRefinementOptions& o) {
   const double distance = (a.w_T_c.translation() - b.w_T_c.translation()).norm();
   const double cos_angle = a.w_T_c.linear().col(2).dot(b.w_T_c.linear().col(2));
@@ -76,10 +133,11 @@ DenseRefinementStats refine_keyframes(Map& map, const std::vector<std::vector<Ei
                              reg::TransformationEstimationPointToPlane(), reg::ICPConvergenceCriteria(1e-6, 1e-6, o.iterations));
     if (icp.fitness_ < o.min_fitness) return;
     const Eigen::Matrix6d information =
-        reg::GetInformationMatrixFromPointClouds(*clouds[i], *clouds[j], o.max_correspondence_m, icp.transformation_);
+        point_to_plane_information(*clouds[i], *clouds[j], o.max_correspondence_m, icp.transformation_);
+    const Eigen::Matrix4d j_T_i = held_correction(guess, icp.transformation_, information);
     // Constraints between keyframes far apart in time may be wrong (a repeated structure):
     // the optimization may prune them.
-    graph.edges_.emplace_back(int(i), int(j), icp.transformation_, information, !sequential);
+    graph.edges_.emplace_back(int(i), int(j), j_T_i, information, !sequential);
     ++stats.constraints;
   };
   for (std::size_t i = 0; i < n; ++i) {
