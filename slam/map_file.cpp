@@ -1325,6 +1325,9 @@ void require_folder(const fs::path& path) {
 void save_map(const Map& map, const std::filesystem::path& path) {
   check_map(map, path, "cannot save the map");
   require_folder(path);
+  // A map is large (15 MB for 200 keyframes with a cloud): the temporaries of killed saves
+  // would fill the disk over a robot's restarts (140 after 200 kills, tools/reliability).
+  files::remove_stale_temporaries_beside(path);
   TemporaryFile temporary(files::temporary_path_beside(path));
   {
     Connection db(temporary.path(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, path);

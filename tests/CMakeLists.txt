@@ -51,3 +51,9 @@ vkloco_test_suite(mission LIBS vkloco_mission vkloco_camera nlohmann_json::nlohm
 vkloco_test_suite(tools LIBS vkloco_slam_input vkloco_top_view vkloco_perception vkloco_sensor)
 add_subdirectory(cli)
 add_subdirectory(install)
+# Interrupted map saves (issue 12, item 5): a short run of tools/reliability's kill loop,
+# whose 200-save run is tools/reliability/map_save_kill.sh.
+add_test(NAME reliability.MapSaveKill
+         COMMAND vkloco-map-save-kill --saves 8 --keyframes 20 --features 300 --cloud-points 50000 --seed 3
+                 --folder ${CMAKE_CURRENT_BINARY_DIR}/map_save_kill)
+set_tests_properties(reliability.MapSaveKill PROPERTIES LABELS reliability TIMEOUT 60)

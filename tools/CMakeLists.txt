@@ -59,3 +59,4 @@ endif()
 
 add_subdirectory(make_assets)
 add_subdirectory(bench)
+add_subdirectory(reliability)

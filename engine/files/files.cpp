@@ -1,10 +1,14 @@
 #include "vkloco/files/files.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <charconv>
 #include <fstream>
 #include <iterator>
+#include <optional>
 
 #include "vkloco/error.hpp"
 
@@ -15,6 +19,38 @@ std::filesystem::path temporary_path_beside(const std::filesystem::path& path) {
   static std::atomic<unsigned> counter{0};
   return path.parent_path() / ("." + path.filename().string() + ".tmp" +
                                std::to_string(::getpid()) + "-" + std::to_string(counter++));
+}
+
+namespace {
+
+// The process id in a name temporary_path_beside() gave `path`, if it is one.
+std::optional<pid_t> writer_of_temporary(const std::string& name, const std::filesystem::path& path) {
+  const std::string prefix = "." + path.filename().string() + ".tmp";
+  if (name.rfind(prefix, 0) != 0) return std::nullopt;
+  const char* first = name.data() + prefix.size();
+  const char* last = name.data() + name.size();
+  pid_t pid = 0;
+  const auto [end, error] = std::from_chars(first, last, pid);
+  if (error != std::errc() || end == first || end == last || *end != '-' || pid <= 0) return std::nullopt;
+  return pid;
+}
+
+}  // namespace
+
+int remove_stale_temporaries_beside(const std::filesystem::path& path) {
+  const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
+  std::error_code error;
+  std::filesystem::directory_iterator entries(folder, error);
+  if (error) return 0;
+  int removed = 0;
+  for (const std::filesystem::directory_entry& entry : entries) {
+    const std::optional<pid_t> writer = writer_of_temporary(entry.path().filename().string(), path);
+    // kill(pid, 0) sends nothing: it only asks whether the process exists.
+    if (!writer || ::kill(*writer, 0) == 0 || errno != ESRCH) continue;
+    std::error_code ignored;
+    removed += std::filesystem::remove(entry.path(), ignored) ? 1 : 0;
+  }
+  return removed;
 }
 
 std::string read_file_bytes(const std::filesystem::path& path, std::string_view what) {

@@ -815,10 +815,29 @@ TEST_F(MapFile, AKilledSaveLeavesThePreviousMapWhole) {
       if (name == "map.vklm") continue;
       EXPECT_EQ(name.rfind(".map.vklm.tmp", 0), 0u) << name;
       interrupted_a_save = true;
-      fs::remove(file(name));
     }
   }
   EXPECT_TRUE(interrupted_a_save) << "no kill landed inside a save";
+  // The next save removes what the killed ones left.
+  save_map(maps[0], path);
+  EXPECT_EQ(names_in(folder_), std::vector<std::string>{"map.vklm"});
+}
+
+// A temporary whose writer has ended is removed by the next save; one of a running
+// process (this one) and other files stay.
+TEST_F(MapFile, ASaveRemovesOnlyTheTemporariesOfEndedWriters) {
+  const pid_t ended = ::fork();
+  ASSERT_GE(ended, 0);
+  if (ended == 0) ::_exit(0);
+  ::waitpid(ended, nullptr, 0);
+  const std::string stale = ".map.vklm.tmp" + std::to_string(ended) + "-0";
+  const std::string running = ".map.vklm.tmp" + std::to_string(::getpid()) + "-999";
+  for (const std::string& name : {stale, running, std::string(".other.vklm.tmp1-0"), std::string("notes.txt")}) {
+    write_bytes(file(name), "x");
+  }
+  save_map(small_map(), file("map.vklm"));
+  EXPECT_EQ(names_in(folder_), (std::vector<std::string>{".map.vklm.tmp" + std::to_string(::getpid()) + "-999",
+                                                         ".other.vklm.tmp1-0", "map.vklm", "notes.txt"}));
 }
 
 }  // namespace

@@ -21,4 +21,10 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view b
 // folder passes it by. Writers that build their file in place (the SQLite map) use it.
 std::filesystem::path temporary_path_beside(const std::filesystem::path& path);
 
+// Removes the temporaries beside `path` (temporary_path_beside's names) whose writer no
+// longer runs: what a writer killed before its rename left. Returns how many it removed.
+// A writer in another process id namespace sharing the folder would look dead: its save
+// would then fail at the rename, and the file at `path` would stay as it was.
+int remove_stale_temporaries_beside(const std::filesystem::path& path);
+
 }  // namespace vkloco::files

@@ -2,7 +2,8 @@
 // Maps in one SQLite file (DESIGN.md, "Data formats"): keyframes with poses, features and
 // descriptors, map points, links, metadata and the enrichment, with a format version. A
 // save is one transaction on a new file that then replaces the old one by a rename, so
-// that a save interrupted at any point leaves the previous map readable.
+// that a save interrupted at any point leaves the previous map readable; a save removes
+// the temporaries that killed saves left beside the map.
 //
 // The file, for tools that read it with SQLite: PRAGMA application_id 0x564B4C4D ("VKLM"),
 // PRAGMA user_version the format version, and these STRICT tables:
