@@ -603,3 +603,4 @@ vkloco_cli_test(MissionUnknownProfile ARGS mission --perception oracle --profile
 vkloco_cli_test(MissionMapWithoutGroundTruth
                 ARGS mission --map ${PROJECT_SOURCE_DIR}/tests/data/maps/version1.vklm --out ${mission_out}/never
                 EXPECT_RC 1 EXPECT_OUTPUT "version1.vklm: the map has no groundtruth_T_map")
+include(${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.cmake)

@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "printable_text.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/gpu/driver_memory.hpp"
 
@@ -69,10 +70,10 @@ int main(int argc, char** argv) {
   try {
     return run();
   } catch (const vkloco::Error& e) {
-    std::fprintf(stderr, "vkloco: error: %s\n", e.what());
+    std::fprintf(stderr, "vkloco: error: %s\n", vkloco::cli::printable_text(e.what()).c_str());
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vkloco: internal error: %s\n", e.what());
+    std::fprintf(stderr, "vkloco: internal error: %s\n", vkloco::cli::printable_text(e.what()).c_str());
     return 3;
   }
 }

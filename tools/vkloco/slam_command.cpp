@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "run_outputs.hpp"
 #include "slam_source.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/eval/trajectory_metrics.hpp"
@@ -100,10 +101,14 @@ int run_slam(const SlamCommandOptions& o, const GlobalOptions& global) {
   const slam::Map map = slam.map();
 
   const fs::path out(o.out);
+  RunOutputs outputs;
   io::write_tum_trajectory(out / "trajectory.txt", trajectory, "depth camera in the map");
+  outputs.add(out / "trajectory.txt");
   // Localization never changes the map: nothing to write. Map-localize writes the prior
   // with the temporary layer it added, to a new file; the --map file is only read.
   const bool writes_map = mode != slam::Mode::localization;
+  // The map is not among the outputs a failure removes: whole by itself (save_map is
+  // atomic), it is the run's costliest result.
   if (writes_map) slam::save_map(map, out / "map.db");
 
   nlohmann::json summary{{"sequence", o.source.sequence},
@@ -168,7 +173,9 @@ int run_slam(const SlamCommandOptions& o, const GlobalOptions& global) {
     ate_text = text;
   }
   io::write_color_png(out / "top_view.png", top_view::draw_top_view(scene));
+  outputs.add(out / "top_view.png");
   files::write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
+  outputs.keep();
 
   std::printf("slam %s: %zu frames of %s, %zu tracked, %zu lost, %zu keyframes, %zu loop closures, %zu "
               "relocalizations, %.2f ms median / %.2f ms p95 per frame, %s; wrote %s\n",

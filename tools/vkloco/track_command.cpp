@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "progress.hpp"
+#include "run_outputs.hpp"
 #include "vkloco/error.hpp"
 #include "vkloco/files/files.hpp"
 #include "vkloco/gpu/context.hpp"
@@ -207,6 +208,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
   std::string quality = quality_header(o.stage_times, with_truth);
   std::vector<double> frame_ms;
   int lost_frames = 0;
+  RunOutputs outputs;
   const Progress progress("track", int(sequence.depth.size()));
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t f = 0; f < sequence.depth.size(); ++f) {
@@ -255,6 +257,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
       char name[64];
       std::snprintf(name, sizeof name, "overlays/%06zu.png", f);
       io::write_color_png(std::filesystem::path(o.out) / name, overlay(depth, sequence.calibration.depth_scale, rendered));
+      outputs.add(std::filesystem::path(o.out) / name);
     }
     progress.frame_done(int(f + 1), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
@@ -270,6 +273,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
               percentile(frame_ms, 0.5), percentile(frame_ms, 0.95));
   for (const TrackedObject& object : objects) {
     io::write_tum_trajectory(out / (object.name + ".txt"), object.trajectory);
+    outputs.add(out / (object.name + ".txt"));
     nlohmann::json entry{{"lost_frames", object.lost_frames},
                          {"degraded_frames", object.degraded_frames},
                          {"trajectory", (out / (object.name + ".txt")).string()}};
@@ -289,7 +293,9 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
     summary["objects"][object.name] = entry;
   }
   files::write_file_atomically(out / "quality.csv", quality);
+  outputs.add(out / "quality.csv");
   files::write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
+  outputs.keep();
   if (global.json) std::printf("%s\n", summary.dump().c_str());
   return 0;
 }
