@@ -5,8 +5,8 @@
 # the file and what was expected, within the time limit, and leave its --out folder with no
 # file. The bad files are made from the view tests' 3-frame sequence by make_bad_inputs.sh;
 # the few it cannot make are in tests/data/bad_inputs. Included by tests/cli/CMakeLists.txt
-# after the view tests' fixture; all of them take about 18 s (0.5 s of each is the program's
-# start).
+# after the view tests' fixture; all of them take about 14 s (0.5 s of each is the program's
+# start); tools/reliability/bad_inputs.sh runs more cases outside CI.
 set(bad ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
 set(bad_out ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs_out)
 set(bad_data ${PROJECT_SOURCE_DIR}/tests/data/bad_inputs)
@@ -44,11 +44,8 @@ vkloco_bad_sequence_test(CalibrationNegativeFocalLength calibration_fy_negative
                          "calibration.json: depth.fy must be > 0, got -252.4")
 vkloco_bad_sequence_test(CalibrationHugeWidth calibration_huge_width
                          "calibration.json: depth.width must be a 32-bit integer, got 4000000000")
-vkloco_bad_sequence_test(TruncatedObjectPoses truncated_objects
-                         "objects.txt:1: expected 9 fields 'timestamp name tx ty tz qx qy qz qw', got 7")
 vkloco_bad_sequence_test(GroundTruthNan groundtruth_nan
                          "groundtruth.txt:2: field 2 must be a finite number, got 'nan'")
-vkloco_bad_sequence_test(TruncatedImu truncated_imu "imu.txt:1: expected 7 fields 'timestamp ax ay az gx gy gz', got 5")
 
 # A bad second frame: met after the first frame's overlay was written, which the failed
 # run removes again.
@@ -67,8 +64,6 @@ vkloco_bad_frame_test(DepthPngOfTheWrongSize depth_png_wrong_size
                       "depth/0.033333.png: the image is 8x8, the calibration's depth camera is 512x512")
 vkloco_bad_frame_test(DepthPngWithAHugeHeader depth_png_huge_header
                       "depth/0.033333.png: the header's 60000x60000 image cannot be held by a file of 68 bytes")
-vkloco_bad_frame_test(TruncatedRgbPng truncated_rgb_png
-                      "rgb/0.033333.png: the header's 1280x720 image cannot be held by a file of 300 bytes")
 
 # Models, maps, trajectories, missions and calibrations of the other commands.
 vkloco_bad_input_test(TruncatedGlb OUT ${bad_out}/TruncatedGlb
@@ -79,10 +74,6 @@ vkloco_bad_input_test(PlyWithAHugeVertexCount OUT ${bad_out}/HugePly
                       EXPECT_OUTPUT "huge_count.ply: the PLY data ends early, in element 'vertex' 4"
                       ARGS track --sequence ${view_seq} --model ${bad_data}/huge_count.ply --init-from-groundtruth
                            --out ${bad_out}/HugePly)
-vkloco_bad_input_test(GltfWithAHugeAccessorCount OUT ${bad_out}/HugeGltf
-                      EXPECT_OUTPUT "huge_count.gltf: .*POSITION: accessor 0 reads past the end of buffer view 0"
-                      ARGS track --sequence ${view_seq} --model ${bad_data}/huge_count.gltf --init-from-groundtruth
-                           --out ${bad_out}/HugeGltf)
 vkloco_bad_input_test(TruncatedMap OUT ""
                       EXPECT_OUTPUT "truncated_map.vklm: the map is damaged"
                       ARGS map show ${bad}/truncated_map.vklm)

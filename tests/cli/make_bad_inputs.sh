@@ -1,6 +1,7 @@
 #!/bin/sh
 # make_bad_inputs.sh GOOD_SEQUENCE SOURCE_DIR OUT
-# Derives the bad sequences of the CLI's bad-input tests (issue 12, item 3) from a good
+# Derives the bad sequences of the CLI's bad-input tests (issue 12, item 3; the ctest cases
+# and tools/reliability/bad_inputs.sh, which runs more of them) from a good
 # synthetic one (3 frames, depth and colour): each folder OUT/<case> is the good sequence,
 # hard-linked, with one file replaced (never edited in place, which would change the good
 # one too). The damage is in the second frame where it is a frame's, so that a reader that
@@ -37,6 +38,7 @@ s=$(variant truncated_depth_png); replace "$s/$depth2" head -c 300 "$good/$depth
 s=$(variant depth_png_8bit_colour); replace "$s/$depth2" cat "$good/$first_rgb"
 s=$(variant depth_png_wrong_size); replace "$s/$depth2" cat "$data/depth_8x8.png"
 s=$(variant depth_png_huge_header); replace "$s/$depth2" cat "$data/depth_huge_header.png"
+s=$(variant depth_png_is_text); replace "$s/$depth2" cat "$good/depth.txt"
 s=$(variant truncated_rgb_png); replace "$s/$rgb2" head -c 300 "$good/$rgb2"
 s=$(variant truncated_calibration); replace "$s/calibration.json" head -c 120 "$good/calibration.json"
 s=$(variant calibration_is_a_png); replace "$s/calibration.json" cat "$good/$first_rgb"
@@ -45,6 +47,7 @@ s=$(variant calibration_fx_nan); replace "$s/calibration.json" sed '0,/"fx": [-0
 s=$(variant calibration_fx_overflow); replace "$s/calibration.json" sed '0,/"fx": [-0-9.e]*/s//"fx": 1e999/' "$good/calibration.json"
 s=$(variant calibration_fy_negative); replace "$s/calibration.json" sed '0,/"fy": [-0-9.e]*/s//"fy": -252.4/' "$good/calibration.json"
 s=$(variant calibration_huge_width); replace "$s/calibration.json" sed '0,/"width": [0-9]*/s//"width": 4000000000/' "$good/calibration.json"
+s=$(variant depth_list_is_a_png); replace "$s/depth.txt" cat "$good/$first_rgb"
 s=$(variant truncated_objects); replace "$s/objects.txt" sh -c "grep -v '^#' '$good/objects.txt' | head -c 60"
 s=$(variant groundtruth_nan); replace "$s/groundtruth.txt" sh -c "grep -v '^#' '$good/groundtruth.txt' | sed '2s/^\([^ ]*\) [^ ]*/\1 nan/'"
 s=$(variant truncated_imu); replace "$s/imu.txt" sh -c "grep -v '^#' '$good/imu.txt' | head -c 50"
