@@ -5,7 +5,7 @@
 # the file and what was expected, within the time limit, and leave its --out folder with no
 # file. The bad files are made from the view tests' 3-frame sequence by make_bad_inputs.sh;
 # the few it cannot make are in tests/data/bad_inputs. Included by tests/cli/CMakeLists.txt
-# after the view tests' fixture; all of them take about 14 s (0.5 s of each is the program's
+# after the view tests' fixture; all of them take about 16 s (0.5 s of each is the program's
 # start); tools/reliability/bad_inputs.sh runs more cases outside CI.
 set(bad ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
 set(bad_out ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs_out)
