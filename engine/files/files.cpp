@@ -39,16 +39,15 @@ std::optional<pid_t> writer_of_temporary(const std::string& name, const std::fil
 
 int remove_stale_temporaries_beside(const std::filesystem::path& path) {
   const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
+  // Best effort, so without exceptions: a folder that cannot be listed keeps its files.
   std::error_code error;
-  std::filesystem::directory_iterator entries(folder, error);
-  if (error) return 0;
   int removed = 0;
-  for (const std::filesystem::directory_entry& entry : entries) {
-    const std::optional<pid_t> writer = writer_of_temporary(entry.path().filename().string(), path);
+  for (std::filesystem::directory_iterator entry(folder, error), end; !error && entry != end; entry.increment(error)) {
+    const std::optional<pid_t> writer = writer_of_temporary(entry->path().filename().string(), path);
     // kill(pid, 0) sends nothing: it only asks whether the process exists.
     if (!writer || ::kill(*writer, 0) == 0 || errno != ESRCH) continue;
     std::error_code ignored;
-    removed += std::filesystem::remove(entry.path(), ignored) ? 1 : 0;
+    removed += std::filesystem::remove(entry->path(), ignored) ? 1 : 0;
   }
   return removed;
 }

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -200,7 +201,7 @@ int count_leftovers(const fs::path& path, std::vector<std::string>& strangers) {
   return leftovers;
 }
 
-int positive(const char* text, std::string_view option) {
+int count_option(const char* text, std::string_view option) {
   char* end = nullptr;
   const long value = std::strtol(text, &end, 10);
   if (end == text || *end != '\0' || value < 0 || value > 100000000) {
@@ -216,15 +217,15 @@ Options parse(int argc, char** argv) {
     if (i + 1 >= argc) throw Error(std::string(option) + " needs a value");
     const char* value = argv[++i];
     if (option == "--saves") {
-      o.saves = positive(value, option);
+      o.saves = count_option(value, option);
     } else if (option == "--keyframes") {
-      o.keyframes = positive(value, option);
+      o.keyframes = count_option(value, option);
     } else if (option == "--features") {
-      o.features_per_keyframe = positive(value, option);
+      o.features_per_keyframe = count_option(value, option);
     } else if (option == "--cloud-points") {
-      o.cloud_points = positive(value, option);
+      o.cloud_points = count_option(value, option);
     } else if (option == "--seed") {
-      o.seed = static_cast<unsigned>(positive(value, option));
+      o.seed = static_cast<unsigned>(count_option(value, option));
     } else if (option == "--folder") {
       o.folder = value;
     } else {
