@@ -69,3 +69,4 @@ target_link_libraries(vkloco-prof PRIVATE vkloco_prof_report vkloco::engine CLI1
 
 add_subdirectory(make_assets)
 add_subdirectory(bench)
+add_subdirectory(reliability)
