@@ -1,5 +1,7 @@
 // The scenarios in which only the camera moves: mapping the lab (lab-walk; lab-map and
-// lab-map-partial for the enriched map), orbiting the unwinder, walking into the fuselage. Gait: a head bobs about 2 cm at the step frequency (1.8 Hz).
+// lab-map-partial for the enriched map; lab-mission-map for a mission's), orbiting the
+// unwinder, walking into the fuselage. Gait: a head bobs about 2 cm at the step frequency
+// (1.8 Hz).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -40,45 +42,75 @@ Scenario make_lab_walk(const std::filesystem::path& models_folder) {
 
 namespace {
 
-// Where a mapping walk wants to look: at the unwinder's middle when within about 2.6 m of
-// it (the WFOV depth reaches 2.88 m), out from the lab's centre towards the walls beyond
-// 4.2 m (a little ahead, swaying), blended between. A unit direction.
-// Out from the centre, not along the walk: in a tight turn the walk's heading spins faster
-// than a head would.
-Eigen::Vector3d mapping_walk_gaze(const LoopPath& path, double t) {
-  const Eigen::Vector2d p = path.position(t);
-  const Eigen::Vector3d eye(p.x(), p.y(), 1.5);
-  const Eigen::Vector3d machine_w = lab_T_unwinder() * Eigen::Vector3d(-0.25, 0.2, 0.7);
-  const Eigen::Vector2d out = p - Eigen::Vector2d(0.5, 0.0);
-  // The walks go clockwise seen from above: ahead is clockwise of out.
+// Where a mapping walk looks away from the machine: a point 2 m ahead of the eye and
+// `drop_m` below it, along `yaw_rad`.
+Eigen::Vector3d gaze_point(const Eigen::Vector3d& eye, double yaw_rad, double drop_m) {
+  return eye + Eigen::Vector3d(2.0 * std::cos(yaw_rad), 2.0 * std::sin(yaw_rad), -drop_m);
+}
+
+// Away from the machine, lab-map's walks look out from the lab's centre towards the walls,
+// a little ahead, swaying. Out from the centre, not along the walk: in a tight turn the
+// walk's heading spins faster than a head would. The walks go clockwise seen from above:
+// ahead is clockwise of out.
+Eigen::Vector3d towards_walls(const Eigen::Vector3d& eye, double t) {
+  const Eigen::Vector2d out = eye.head<2>() - Eigen::Vector2d(0.5, 0.0);
   const double yaw = std::atan2(out.y(), out.x()) - 0.35 + 0.15 * std::sin(2.0 * kPi * t / 7.0);
-  const Eigen::Vector3d ahead_w = eye + Eigen::Vector3d(2.0 * std::cos(yaw), 2.0 * std::sin(yaw), -0.7);
+  return gaze_point(eye, yaw, 0.7);
+}
+
+// Away from the machine, a mission's mapping walk looks as a robot that starts beside the
+// bobbin does: 30 deg down (the profiles' head pitch), towards the slot swaying +-97 deg
+// every 12.5 s (a robot behind or beside a bobbin that heads within 60 deg of the slot
+// faces up to 150 deg from it). The sway, after mapping_walk_camera's smoothing, turns the
+// head under 2 deg per frame where the walk turns with it.
+Eigen::Vector3d over_the_start_floor(const Eigen::Vector3d& eye, double t) {
+  const Eigen::Vector2d to_slot = lab_T_unwinder().translation().head<2>() - eye.head<2>();
+  const double yaw = std::atan2(to_slot.y(), to_slot.x()) + 1.7 * std::sin(2.0 * kPi * t / 12.5);
+  return gaze_point(eye, yaw, 2.0 * std::tan(30.0 * kPi / 180.0));
+}
+
+using AwayGaze = Eigen::Vector3d (*)(const Eigen::Vector3d& eye, double t);
+
+struct WalkLook {
+  double eye_height_m = 1.5;
+  AwayGaze away = towards_walls;
+};
+
+// Where a mapping walk wants to look: at the unwinder's middle when within about 2.6 m of
+// it (the WFOV depth reaches 2.88 m), away from it (look.away) beyond 4.2 m, blended
+// between. A unit direction.
+Eigen::Vector3d mapping_walk_gaze(const LoopPath& path, const WalkLook& look, double t) {
+  const Eigen::Vector2d p = path.position(t);
+  const Eigen::Vector3d eye(p.x(), p.y(), look.eye_height_m);
+  const Eigen::Vector3d machine_w = lab_T_unwinder() * Eigen::Vector3d(-0.25, 0.2, 0.7);
   const double u = std::clamp((4.2 - (machine_w.head<2>() - p).norm()) / 1.6, 0.0, 1.0);
   const double w = u * u * (3.0 - 2.0 * u);
-  return (w * machine_w + (1.0 - w) * ahead_w - eye).normalized();
+  return (w * machine_w + (1.0 - w) * look.away(eye, t) - eye).normalized();
 }
 
 // The head turns smoothly where the gaze's target switches (at a side of the machine, in
 // a tight turn): the gaze averaged over +-3 s with Gaussian weights (sigma 1 s), which
 // keeps the head under 2 deg per frame.
-Eigen::Isometry3d mapping_walk_camera(const LoopPath& path, double t) {
+Eigen::Isometry3d mapping_walk_camera(const LoopPath& path, const WalkLook& look, double t) {
   Eigen::Vector3d gaze = Eigen::Vector3d::Zero();
   for (int k = -30; k <= 30; ++k) {
     const double dt = 0.1 * k;
-    gaze += std::exp(-0.5 * dt * dt) * mapping_walk_gaze(path, t + dt);
+    gaze += std::exp(-0.5 * dt * dt) * mapping_walk_gaze(path, look, t + dt);
   }
   const Eigen::Vector2d p = path.position(t);
-  const Eigen::Vector3d eye(p.x(), p.y(), 1.5 + gait_bob_m(t));
+  const Eigen::Vector3d eye(p.x(), p.y(), look.eye_height_m + gait_bob_m(t));
   return look_at(eye, eye + gaze.normalized());
 }
 
-Scenario mapping_walk(const std::filesystem::path& models_folder, std::string name, std::vector<Eigen::Vector2d> points) {
+Scenario mapping_walk(const std::filesystem::path& models_folder, std::string name, std::vector<Eigen::Vector2d> points,
+                      WalkLook look = {}) {
   Scenario s{.name = std::move(name)};
   s.models.push_back(load_scene_model(models_folder, "lab", kSceneMaxEdgeM));
   s.models.push_back(load_scene_model(models_folder, "unwinder", kObjectMaxEdgeM, true));
   const LoopPath path(std::move(points), 0.55);
-  s.poses_at = [path](double t) {
-    return ScenarioPoses{.w_T_c = mapping_walk_camera(path, t), .w_T_o = {Eigen::Isometry3d::Identity(), lab_T_unwinder()}};
+  s.poses_at = [path, look](double t) {
+    return ScenarioPoses{.w_T_c = mapping_walk_camera(path, look, t),
+                         .w_T_o = {Eigen::Isometry3d::Identity(), lab_T_unwinder()}};
   };
   return s;
 }
@@ -110,19 +142,23 @@ Scenario make_lab_map_partial(const std::filesystem::path& models_folder) {
 
 Scenario make_lab_mission_map(const std::filesystem::path& models_folder) {
   // The walk a mission's enriched map is built from. The map must hold the machine from
-  // every side it can be seen from (to register it) and the ground in front of it where the
-  // robot starts and rolls the bobbin, seen as a robot facing the slot sees it (paper
-  // III-C1: the map covers "the surroundings of the robot start pose and of the object start
-  // and targeted poses"); lab-map's loop looks at that ground only from beside it. This
-  // walk (16.9 m, 31 s) follows lab-map along the unwinder's north side, then goes west down
-  // the slot's axis 1.2 m north of it to 0.3 m beyond the lab's centre, turns, comes back
-  // east 1.2 m south of it, its gaze on the machine from 4.2 m on, and ends along the
-  // unwinder's south side.
+  // every side it can be seen from (to register it) and the floor where the robot starts
+  // and rolls the bobbin, seen as the robot sees it (paper III-C1: the map covers "the
+  // surroundings of the robot start pose and of the object start and targeted poses").
+  // The starts are drawn (assets/missions/bobbin.json) 2-4 m from the slot at up to 90
+  // deg from its axis, the robot 1.3-1.8 m behind or beside the bobbin: 2.5-5.8 m from the
+  // slot, anywhere in front of the machine. This walk (31.8 m, 58 s), at the robots'
+  // head height, follows lab-map round the unwinder's north side, its open end and south
+  // side, then goes west along the south shelves, north along an arc 4.9 m from the slot,
+  // back south along one at 3.4 m, and north again 1.2 m in front of the machine to where
+  // it started; away from the machine it looks over the floor as a robot beside the
+  // bobbin does (over_the_start_floor).
   return mapping_walk(models_folder, "lab-mission-map",
-                      {{5.0, 3.5}, {5.3, 2.6}, {4.5, 2.1}, {3.5, 1.5}, {2.2, 1.3}, {0.6, 1.2}, {-0.3, 0.4},
-                       {-0.3, -0.4}, {0.6, -1.2}, {2.2, -1.3}, {3.5, -1.5}, {4.5, -2.1}, {5.3, -2.6}, {5.0, -3.5},
-                       {3.6, -3.7}, {1.5, -3.5}, {-0.5, -3.0}, {-1.8, -1.6}, {-2.2, 0.0}, {-1.8, 1.6},
-                       {-0.5, 3.0}, {1.5, 3.5}, {3.6, 3.7}});
+                      {{5.0, 3.5}, {5.3, 2.6}, {4.5, 2.1}, {3.5, 1.5}, {3.0, 0.0}, {3.5, -1.5}, {4.5, -2.1},
+                       {5.3, -2.6}, {5.0, -3.5}, {3.6, -3.7}, {1.5, -3.6}, {0.3, -2.5}, {-0.3, 0.0}, {0.3, 2.5},
+                       {1.5, 3.6}, {2.3, 2.2}, {1.2, 0.0}, {2.3, -2.2}, {3.5, -1.0}, {3.5, 1.0}, {3.9, 3.0},
+                       {4.4, 3.8}},
+                      {.eye_height_m = 1.65, .away = over_the_start_floor});
 }
 
 Scenario make_lab_turn(const std::filesystem::path& models_folder) {

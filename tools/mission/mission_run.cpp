@@ -251,6 +251,7 @@ class RealPerception {
     if (!placed_ && result.map_T_depth) {
       pipeline_.place_object(0, start_map_T_object_);
       placed_ = true;
+      next_try_s_ = time_s + kReacquireAfterS;
     }
     const control::Estimates e =
         estimates_from(result, time_s, 0, setup_.mission.object.rolling_axis_o, setup_.profile);
@@ -258,13 +259,16 @@ class RealPerception {
       last_good_map_T_object_ = e.map_T_object;
       search_.clear();
       next_try_s_ = time_s + kReacquireAfterS;
-    } else if (placed_ && last_good_map_T_object_ && time_s >= next_try_s_) {
-      // Re-acquired from around its last pose in the map, seen from the camera's current
-      // pose: one hypothesis after the other, nearest first, over again until one tracks.
+    } else if (placed_ && time_s >= next_try_s_) {
+      // Re-acquired from around its last pose in the map (where the mission placed it, if
+      // it has not been confirmed yet: a start pose a few centimetres off, or a first
+      // camera pose that was), seen from the camera's current pose: one hypothesis after
+      // the other, nearest first, over again until one tracks.
       if (search_.empty()) {
         const control::MissionObject& object = setup_.mission.object;
         const double rolling_m = object.kind == control::ObjectKind::bobbin ? object.rolling_radius_m : 0.0;
-        search_ = reacquisition_hypotheses(*last_good_map_T_object_, object.rolling_axis_o, rolling_m);
+        search_ = reacquisition_hypotheses(last_good_map_T_object_.value_or(start_map_T_object_),
+                                           object.rolling_axis_o, rolling_m);
         tried_ = 0;
       }
       pipeline_.place_object(0, search_[tried_++ % search_.size()]);

@@ -102,10 +102,11 @@ void print_summary(const mission::MissionResult& r, const std::string& out) {
 }
 
 // The enriched map the missions localize in, built once by the enriched-map tools from a
-// simulated hand-held walk of the lab (`vkloco synth --scenario lab-map`, `vkloco map build`,
-// `map register`, `map waypoints`: this program run as those commands) and kept in the cache
-// folder: $VKLOCO_CACHE_DIR, else $XDG_CACHE_HOME/vkloco, else ~/.cache/vkloco.
-constexpr int kLabMapFrames = 540;  // the walk's first 18 s: the unwinder from its three sides
+// simulated hand-held walk of the lab (`vkloco synth --scenario lab-mission-map`, `vkloco map
+// build`, `map register`, `map waypoints`: this program run as those commands) and kept in the
+// cache folder: $VKLOCO_CACHE_DIR, else $XDG_CACHE_HOME/vkloco, else ~/.cache/vkloco.
+// The whole walk (58 s): the unwinder from its three sides and the floor of the drawn starts.
+constexpr int kLabMapFrames = 1740;
 
 fs::path cache_folder() {
   if (const char* dir = std::getenv("VKLOCO_CACHE_DIR"); dir != nullptr && *dir != '\0') return dir;
@@ -127,7 +128,7 @@ void run_step(const std::string& what, const std::string& command) {
 
 fs::path cached_lab_map(const std::string& machine) {
   const fs::path folder = cache_folder();
-  const fs::path map = folder / ("lab-" + machine + "-" + std::to_string(kLabMapFrames) + "f.vklm");
+  const fs::path map = folder / ("lab-mission-" + machine + "-" + std::to_string(kLabMapFrames) + "f.vklm");
   std::error_code error;
   if (fs::exists(map, error)) return map;
   fs::create_directories(folder, error);
@@ -136,12 +137,12 @@ fs::path cached_lab_map(const std::string& machine) {
   if (error) throw Error("cannot find this program's path to build the lab's map: " + error.message());
   const fs::path work = folder / (".build-" + std::to_string(::getpid()));
   fs::remove_all(work, error);
-  std::fprintf(stderr, "mission: the lab's enriched map is built once (a few minutes) and cached in %s\n",
+  std::fprintf(stderr, "mission: the lab's enriched map is built once (about 15 min on 2 cores) and cached in %s\n",
                map.string().c_str());
   const std::string vkloco = quoted(self) + " ";
   const fs::path& assets = assets_dir();
-  run_step("a hand-held walk of the lab (vkloco synth --scenario lab-map)",
-           vkloco + "synth --scenario lab-map --frames " + std::to_string(kLabMapFrames) + " --out " +
+  run_step("a hand-held walk of the lab (vkloco synth --scenario lab-mission-map)",
+           vkloco + "synth --scenario lab-mission-map --frames " + std::to_string(kLabMapFrames) + " --out " +
                quoted(work / "walk") + " >/dev/null");
   run_step("the map (vkloco map build)",
            vkloco + "map build --sequence " + quoted(work / "walk") + " --out " + quoted(work / "map.vklm") + " >/dev/null");

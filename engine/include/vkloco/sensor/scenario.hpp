@@ -65,7 +65,9 @@ Eigen::Isometry3d lab_T_unwinder();
 // "lab-turn" (a head turning at up to 170 deg/s),
 // "blocks-approach", "bobbin-insertion" (the bobbin rolled into the unwinder, both tracked),
 // "lab-map" (a loop through the lab that sees the unwinder from the front and both sides,
-// for the enriched map), "lab-map-partial" (a loop that only glimpses it from one side).
+// for the enriched map), "lab-map-partial" (a loop that only glimpses it from one side),
+// "lab-mission-map" (lab-map's pass round the unwinder, then over the floor where a
+// mission's robot starts, looking as the robot does: the missions' enriched map).
 const std::vector<std::string>& scenario_names();
 
 // Loads the scenario's models from `models_folder` (assets/models: lab.glb, unwinder.glb,
