@@ -502,7 +502,7 @@ set_tests_properties(cli.SynthLabMapWalk PROPERTIES FIXTURES_SETUP map_walk ENVI
 set_tests_properties(cli.SynthLabMapPartialWalk PROPERTIES FIXTURES_SETUP map_partial_walk
                      ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
 add_test(NAME cli.MapBuildsTheLabOnItsFloor
-         COMMAND sh -c "$<TARGET_FILE:vkloco> map build --sequence ${map_out}/walk --deterministic --out ${map_out}/lab.db --overwrite | grep -E '540 frames of .*, 540 tracked, .*ATE 0[.]0[01][0-9]* m; cloud [0-9]+ points .*up from the IMU [(]0[.][0-4][0-9]* deg from the floor' && test -s ${map_out}/lab.ply && $<TARGET_FILE:vkloco> --json map show ${map_out}/lab.db | grep -E '\"ground\":[{]\"gravity_angle_rad\":[0-9.e-]+,\"inliers\":[0-9]+,\"normal\":[[](-?[0-9.]+e-1[0-9]|-?0[.]0+),(-?[0-9.]+e-1[0-9]|-?0[.]0+),(1[.]0|0[.]9999)[0-9]*[]]'")
+         COMMAND sh -c "$<TARGET_FILE:vkloco> map build --sequence ${map_out}/walk --deterministic --out ${map_out}/lab.db --overwrite | grep -E '540 frames of .*, 540 tracked, .*ATE 0[.]0[01][0-9]* m; cloud [0-9]+ points .*up from the IMU [(]0[.][0-4][0-9]* deg from the floor' && test -s ${map_out}/lab.ply && $<TARGET_FILE:vkloco> --json map show ${map_out}/lab.db | grep -E '\"ground\":[{]\"gravity_angle_rad\":[0-9.e-]+,\"inliers\":[0-9]+,\"normal\":[[](-?[0-9.]+e-[1-9][0-9]|-?0[.]0+),(-?[0-9.]+e-[1-9][0-9]|-?0[.]0+),(1[.]0|0[.]9999)[0-9]*[]]'")
 set_tests_properties(cli.MapBuildsTheLabOnItsFloor PROPERTIES FIXTURES_REQUIRED map_walk FIXTURES_SETUP map_lab)
 # Measured 2026-12-16 on 540 frames: 5.4 mm and 0.15 deg against the ground truth (16.7 mm
 # and 0.75 deg without map build's dense refinement), which include the map's own error.
