@@ -1,8 +1,12 @@
-# The vkloco program as a user runs it: exit status and messages, good input and bad.
+# The vkloco programs as a user runs them: exit status and messages, good input and bad.
+# PROGRAM names the program's target (default vkloco).
 function(vkloco_cli_test name)
-  cmake_parse_arguments(ARG "" "EXPECT_RC;EXPECT_OUTPUT" "ARGS;ENV" ${ARGN})
+  cmake_parse_arguments(ARG "" "EXPECT_RC;EXPECT_OUTPUT;PROGRAM" "ARGS;ENV" ${ARGN})
+  if(NOT ARG_PROGRAM)
+    set(ARG_PROGRAM vkloco)
+  endif()
   add_test(NAME cli.${name}
-           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:vkloco>;${ARG_ARGS}"
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:${ARG_PROGRAM}>;${ARG_ARGS}"
                    -DEXPECT_RC=${ARG_EXPECT_RC} "-DEXPECT_OUTPUT=${ARG_EXPECT_OUTPUT}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   set_tests_properties(cli.${name} PROPERTIES
@@ -615,24 +619,16 @@ add_test(NAME cli.ProfRunOnASequence
                  -DMODEL=${PROJECT_SOURCE_DIR}/assets/models/bobbin.glb -DOUT=${CMAKE_CURRENT_BINARY_DIR}/prof_sequence
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_prof_sequence.cmake)
 set_tests_properties(cli.ProfRunOnASequence PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
-function(vkloco_prof_cli_test name)
-  cmake_parse_arguments(ARG "" "EXPECT_RC;EXPECT_OUTPUT" "ARGS" ${ARGN})
-  add_test(NAME cli.${name}
-           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:vkloco-prof>;${ARG_ARGS}"
-                   -DEXPECT_RC=${ARG_EXPECT_RC} "-DEXPECT_OUTPUT=${ARG_EXPECT_OUTPUT}"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
-  set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2")
-endfunction()
-vkloco_prof_cli_test(ProfRunNeedsAnInput ARGS run EXPECT_RC 1
-                     EXPECT_OUTPUT "error: give one of --sequence DIR or --scenario NAME")
-vkloco_prof_cli_test(ProfCompareOfAMissingReport ARGS compare /nonexistent/base.json /nonexistent/new.json
-                     EXPECT_RC 1 EXPECT_OUTPUT "/nonexistent/base.json")
-vkloco_prof_cli_test(ProfCompareBadThreshold ARGS compare a.json b.json --threshold ten EXPECT_RC 1
-                     EXPECT_OUTPUT "--threshold must be a percentage")
-vkloco_prof_cli_test(ProfSweepLevelsShowsEveryLevelsStages
-                     ARGS run --scenario bobbin-handheld --frames 1 --warmup 0 --timing timestamps --sweep levels
-                     EXPECT_RC 0 EXPECT_OUTPUT "median ms per frame, levels +1 +2 +3 +4.*icp <object> L3")
-vkloco_prof_cli_test(ProfSweepUnknownParameter ARGS run --scenario bobbin-handheld --sweep workgroups EXPECT_RC 1
-                     EXPECT_OUTPUT "--sweep must be levels, iterations, objects, resolution or triangles, got 'workgroups'")
+vkloco_cli_test(ProfRunNeedsAnInput PROGRAM vkloco-prof ARGS run EXPECT_RC 1
+                EXPECT_OUTPUT "error: give one of --sequence DIR or --scenario NAME")
+vkloco_cli_test(ProfCompareOfAMissingReport PROGRAM vkloco-prof ARGS compare /nonexistent/base.json /nonexistent/new.json
+                EXPECT_RC 1 EXPECT_OUTPUT "/nonexistent/base.json")
+vkloco_cli_test(ProfCompareBadThreshold PROGRAM vkloco-prof ARGS compare a.json b.json --threshold ten EXPECT_RC 1
+                EXPECT_OUTPUT "--threshold must be a percentage")
+vkloco_cli_test(ProfSweepLevelsShowsEveryLevelsStages PROGRAM vkloco-prof
+                ARGS run --scenario bobbin-handheld --frames 1 --warmup 0 --timing timestamps --sweep levels
+                EXPECT_RC 0 EXPECT_OUTPUT "median ms per frame, levels +1 +2 +3 +4.*icp <object> L3")
+vkloco_cli_test(ProfSweepUnknownParameter PROGRAM vkloco-prof ARGS run --scenario bobbin-handheld --sweep workgroups EXPECT_RC 1
+                EXPECT_OUTPUT "--sweep must be levels, iterations, objects, resolution or triangles, got 'workgroups'")
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.cmake)
