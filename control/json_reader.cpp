@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -23,6 +24,20 @@ std::pair<std::size_t, std::string> line_at(const std::string& text, std::size_t
   std::string line = text.substr(start, stop - start);
   line.erase(0, line.find_first_not_of(" \t"));
   return {number, line};
+}
+
+// What the parser found wrong, without its "[json.exception.parse_error.101] parse error
+// at line L, column C: " prefix (the message names the line itself), and the hint that
+// JSON has no NaN or Infinity where the line holds one.
+std::string parse_problem(const json::parse_error& error, const std::string& line) {
+  std::string problem = error.what();
+  if (const std::size_t colon = problem.find(": "); colon != std::string::npos) problem.erase(0, colon + 2);
+  std::string lower = line;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos) {
+    problem += "; numbers must be finite: JSON has no NaN or Infinity";
+  }
+  return problem;
 }
 
 }  // namespace
@@ -74,8 +89,8 @@ json read_document(const std::filesystem::path& file, std::string_view what) {
     document = json::parse(text, track_keys);
   } catch (const json::parse_error& error) {
     const auto [number, line] = line_at(text, error.byte == 0 ? 0 : error.byte - 1);
-    throw Error(file.string() + ":" + std::to_string(number) + ": not valid JSON at `" + line +
-                "` (numbers must be finite: JSON has no NaN or Infinity)");
+    throw Error(file.string() + ":" + std::to_string(number) + ": not valid JSON at `" + line + "` (" +
+                parse_problem(error, line) + ")");
   } catch (const json::exception& error) {
     // A number beyond double's range (1e400): nlohmann names the number, not its place.
     throw Error(file.string() + ": not valid JSON: " + error.what());
