@@ -2,6 +2,8 @@
 // Whether a verified loop is one the map can have drifted into: what a repeating texture
 // (a floor pattern every 2 m, a row of identical shelves) cannot pass.
 
+#include <numbers>
+
 namespace vkloco::slam {
 
 // The drift a loop may undo: a floor, plus a share of the path walked between the two
@@ -11,8 +13,8 @@ namespace vkloco::slam {
 struct LoopGate {
   double shift_m = 0.25;
   double shift_per_path = 0.03;
-  double turn_rad = 5.0 * 3.14159265358979323846 / 180.0;
-  double turn_rad_per_path_m = 0.2 * 3.14159265358979323846 / 180.0;
+  double turn_rad = 5.0 * std::numbers::pi / 180.0;
+  double turn_rad_per_path_m = 0.2 * std::numbers::pi / 180.0;
 };
 
 // True when a loop that moves the newer keyframe by `shift_m` and turns it by `turn_rad`,

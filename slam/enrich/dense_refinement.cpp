@@ -54,9 +54,9 @@ class QuietOpen3d {
 // where the ICP slides freely; Open3D's GetInformationMatrixFromPointClouds counts point
 // to point and calls those directions certain.
 Eigen::Matrix6d point_to_plane_information(const open3d::geometry::PointCloud& source,
-                                           const open3d::geometry::PointCloud& target, double max_distance_m,
+                                           const open3d::geometry::PointCloud& target,
+                                           const open3d::geometry::KDTreeFlann& tree, double max_distance_m,
                                            const Eigen::Matrix4d& target_T_source) {
-  const open3d::geometry::KDTreeFlann tree(target);
   Eigen::Matrix6d information = Eigen::Matrix6d::Zero();
   std::vector<int> index(1);
   std::vector<double> distance2(1);
@@ -121,6 +121,9 @@ DenseRefinementStats refine_keyframes(Map& map, const std::vector<std::vector<Ei
   const std::size_t n = map.keyframes.size();
   std::vector<std::shared_ptr<open3d::geometry::PointCloud>> clouds;
   for (const auto& p : points_c) clouds.push_back(keyframe_cloud(p, o.voxel_m));
+  // Each cloud is the target of several constraints: its search tree is built once.
+  std::vector<std::unique_ptr<open3d::geometry::KDTreeFlann>> trees;
+  for (const auto& cloud : clouds) trees.push_back(std::make_unique<open3d::geometry::KDTreeFlann>(*cloud));
   reg::PoseGraph graph;
   for (const Keyframe& k : map.keyframes) graph.nodes_.emplace_back(k.w_T_c.matrix());
   DenseRefinementStats stats;
@@ -133,7 +136,7 @@ DenseRefinementStats refine_keyframes(Map& map, const std::vector<std::vector<Ei
                              reg::TransformationEstimationPointToPlane(), reg::ICPConvergenceCriteria(1e-6, 1e-6, o.iterations));
     if (icp.fitness_ < o.min_fitness) return;
     const Eigen::Matrix6d information =
-        point_to_plane_information(*clouds[i], *clouds[j], o.max_correspondence_m, icp.transformation_);
+        point_to_plane_information(*clouds[i], *clouds[j], *trees[j], o.max_correspondence_m, icp.transformation_);
     const Eigen::Matrix4d j_T_i = held_correction(guess, icp.transformation_, information);
     // Constraints between keyframes far apart in time may be wrong (a repeated structure):
     // the optimization may prune them.
