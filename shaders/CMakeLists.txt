@@ -26,6 +26,8 @@ vkloco_add_shaders(vkloco_shaders SOURCES
   track/icp_scale.comp
   track/icp_associate.comp
   track/icp_reduce.comp
+  track/icp_solve_f64.comp
+  track/icp_solve_f32.comp
   track/compact_model_points.comp
   track/select_object_depth.comp
   mask/object_mask_rows.comp

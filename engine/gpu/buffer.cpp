@@ -14,9 +14,9 @@ vk::BufferUsageFlags usage_of(BufferKind kind) {
   switch (kind) {
     case BufferKind::device:
       return U::eStorageBuffer | U::eUniformBuffer | U::eVertexBuffer | U::eIndexBuffer |
-             U::eTransferSrc | U::eTransferDst;
+             U::eIndirectBuffer | U::eTransferSrc | U::eTransferDst;
     case BufferKind::upload:
-      return U::eTransferSrc | U::eUniformBuffer | U::eStorageBuffer;
+      return U::eTransferSrc | U::eUniformBuffer | U::eStorageBuffer | U::eIndirectBuffer;
     case BufferKind::readback:
       return U::eTransferDst | U::eStorageBuffer;
   }

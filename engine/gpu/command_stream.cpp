@@ -42,6 +42,8 @@ struct CommandStream::Impl {
   std::vector<RegionSample> region_samples;       // of the last submission, for the profile
 
   void create_query_pools(bool with_statistics);
+  // Binds a compute pipeline, its set and its push constants, checked, for a dispatch.
+  void bind_compute(const Pipeline& pipeline, const DescriptorSet& set, std::span<const std::byte> push_constants);
   ProfileTiming timing_of_next_recording() const;
   void read_timestamps();
   void log_submission(Clock::time_point submit_start, Clock::time_point wait_start, Clock::time_point done);
@@ -94,6 +96,10 @@ Scope scope_of(Stage stage) {
                    A::eDepthStencilAttachmentRead;
     scope.writes |= A::eShaderStorageWrite | A::eColorAttachmentWrite |
                     A::eDepthStencilAttachmentWrite;
+  }
+  if (has(stage, Stage::indirect)) {
+    scope.stages |= S::eDrawIndirect;
+    scope.reads |= A::eIndirectCommandRead;
   }
   if (has(stage, Stage::host)) {
     scope.stages |= S::eHost;
@@ -276,21 +282,35 @@ void CommandStream::fill(const Buffer& dst, std::uint32_t value) {
   impl_->commands.fillBuffer(*dst.impl()->buffer, 0, VK_WHOLE_SIZE, value);
 }
 
-void CommandStream::dispatch(const Pipeline& pipeline, const DescriptorSet& set,
-                             std::span<const std::byte> push_constants, std::uint32_t groups_x,
-                             std::uint32_t groups_y, std::uint32_t groups_z) {
-  require(impl_->recording && !impl_->rendering, "dispatch() outside a recording or inside rendering");
+void CommandStream::Impl::bind_compute(const Pipeline& pipeline, const DescriptorSet& set,
+                                        std::span<const std::byte> push_constants) {
+  require(recording && !rendering, "dispatch() outside a recording or inside rendering");
   const Pipeline::Impl& p = *pipeline.impl();
   require(p.bind_point == vk::PipelineBindPoint::eCompute, "dispatch() of a graphics pipeline");
   require(push_constants.size() == p.push_constant_bytes, "push constant size differs from the pipeline's");
   require(set.impl()->pipeline.get() == &p, "descriptor set made for another pipeline");
-  const auto& cmd = impl_->commands;
-  cmd.bindPipeline(vk::PipelineBindPoint::eCompute, *p.pipeline);
-  cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *p.layout, 0, *set.impl()->set, nullptr);
+  commands.bindPipeline(vk::PipelineBindPoint::eCompute, *p.pipeline);
+  commands.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *p.layout, 0, *set.impl()->set, nullptr);
   if (!push_constants.empty()) {
-    cmd.pushConstants<std::byte>(*p.layout, p.stages, 0, push_constants);
+    commands.pushConstants<std::byte>(*p.layout, p.stages, 0, push_constants);
   }
-  cmd.dispatch(groups_x, groups_y, groups_z);
+}
+
+void CommandStream::dispatch(const Pipeline& pipeline, const DescriptorSet& set,
+                             std::span<const std::byte> push_constants, std::uint32_t groups_x,
+                             std::uint32_t groups_y, std::uint32_t groups_z) {
+  impl_->bind_compute(pipeline, set, push_constants);
+  impl_->commands.dispatch(groups_x, groups_y, groups_z);
+}
+
+void CommandStream::dispatch_indirect(const Pipeline& pipeline, const DescriptorSet& set,
+                                      std::span<const std::byte> push_constants, const Buffer& args,
+                                      std::size_t offset_bytes) {
+  require(args.kind() != BufferKind::readback, "indirect arguments in a readback buffer");
+  require(offset_bytes % 4 == 0 && offset_bytes + 3 * sizeof(std::uint32_t) <= args.size_bytes(),
+          "indirect arguments outside their buffer or not 4-byte aligned");
+  impl_->bind_compute(pipeline, set, push_constants);
+  impl_->commands.dispatchIndirect(*args.impl()->buffer, offset_bytes);
 }
 
 void CommandStream::begin_rendering(const RenderTarget& target) {

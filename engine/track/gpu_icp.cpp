@@ -30,10 +30,11 @@ float robust_code(RobustKernel kernel) {
 
 IcpKernels IcpKernels::create(const gpu::Context& context) {
   using gpu::BindingType;
-  // Bindings 0-5 of the step's first and third kernels (icp_association.glsl).
-  const std::vector<BindingType> association = {BindingType::uniform_buffer, BindingType::storage_buffer,
+  // Bindings 0-6 of the step's first and third kernels (icp_association.glsl).
+  const std::vector<BindingType> association = {BindingType::storage_buffer, BindingType::storage_buffer,
                                                 BindingType::storage_buffer, BindingType::storage_buffer,
-                                                BindingType::storage_buffer, BindingType::storage_buffer};
+                                                BindingType::storage_buffer, BindingType::storage_buffer,
+                                                BindingType::storage_buffer};
   std::vector<BindingType> residuals = association, associate = association;
   residuals.push_back(BindingType::storage_buffer);
   associate.insert(associate.end(), {BindingType::storage_buffer, BindingType::storage_buffer});
@@ -51,7 +52,8 @@ IcpKernels IcpKernels::create(const gpu::Context& context) {
       gpu::Pipeline::create_compute(context, {.shader = "track/icp_residuals.comp", .bindings = residuals}),
       gpu::Pipeline::create_compute(
           context, {.shader = "track/icp_scale.comp",
-                    .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer, BindingType::storage_buffer}}),
+                    .bindings = {BindingType::storage_buffer, BindingType::storage_buffer, BindingType::storage_buffer,
+                                 BindingType::storage_buffer}}),
       gpu::Pipeline::create_compute(context, {.shader = "track/icp_associate.comp", .bindings = associate}),
       gpu::Pipeline::create_compute(
           context, {.shader = "track/icp_reduce.comp",
@@ -68,7 +70,8 @@ GpuIcp GpuIcp::create(const gpu::Context& context, const IcpKernels& kernels,
   }
   StepBuffers step_buffers{
       .histogram = gpu::Buffer::create(context, ICP_HISTOGRAM_BINS * sizeof(std::uint32_t), gpu::BufferKind::device),
-      .scale = gpu::Buffer::create(context, sizeof(layout::vec4), gpu::BufferKind::device)};
+      .scale = gpu::Buffer::create(context, sizeof(layout::vec4), gpu::BufferKind::device),
+      .state = gpu::Buffer::create(context, sizeof(layout::IcpState), gpu::BufferKind::upload)};
   // The scale kernel clears the histogram after each step; the first step needs it clear.
   const std::vector<std::uint32_t> zeros(ICP_HISTOGRAM_BINS, 0u);
   step_buffers.histogram.upload_span(std::span<const std::uint32_t>(zeros));
@@ -105,11 +108,13 @@ GpuIcp GpuIcp::create(const gpu::Context& context, const IcpKernels& kernels,
           .bind(2, level.point_counts)
           .bind(3, captured.depth(l))
           .bind(4, cameras.gpu_rays(l))
-          .bind(5, captured.normals(l));
+          .bind(5, captured.normals(l))
+          .bind(6, step_buffers.state);
     }
-    level.residuals_set.bind(6, step_buffers.histogram);
-    level.scale_set.bind(0, level.params).bind(1, step_buffers.histogram).bind(2, step_buffers.scale);
-    level.associate_set.bind(6, level.partials).bind(7, step_buffers.scale);
+    level.residuals_set.bind(7, step_buffers.histogram);
+    level.scale_set.bind(0, level.params).bind(1, step_buffers.histogram).bind(2, step_buffers.scale)
+        .bind(3, step_buffers.state);
+    level.associate_set.bind(7, level.partials).bind(8, step_buffers.scale);
     level.reduce_set.bind(0, level.partials).bind(1, results).bind(2, step_buffers.scale);
     levels.push_back(std::move(level));
   }
@@ -141,32 +146,47 @@ void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, con
                       const IcpOptions& options, bool active) {
   Level& l = levels_.at(std::size_t(level));
   const layout::IcpParams params{
-      .model_to_captured = render::to_gpu_mat4(model_to_captured),
       .camera = camera::to_gpu_params(l.camera),
       .gates = {float(options.delta_d_m), float(std::cos(options.delta_theta_rad)),
                 float(options.robust_scale_m.value_or(0.0)), robust_code(options.robust)},
-      .robust = {float(robust_kernel_factor(options.robust)), float(options.robust_min_scale_m),
-                 options.robust_scale_m ? 0.0f : 1.0f, float(options.robust_min_kept)},
+      .robust = {float(robust_kernel_factor(options.robust)), options.robust_scale_m ? 0.0f : 1.0f,
+                 float(options.robust_min_kept), 0.0f},
       .noise = {float(noise_floor_factor(options)), float(options.depth_sigma_exponent),
                 float(options.depth_sigma_at_1m_m / std::sqrt(2.0)), 0.0f},
       .captured_rect = {captured_rect.x0, captured_rect.y0, captured_rect.x1, captured_rect.y1},
-      .size_active = {std::uint32_t(l.camera.width), std::uint32_t(l.camera.height),
-                      active ? 1u : 0u, 0u}};
+      .size = {std::uint32_t(l.camera.width), std::uint32_t(l.camera.height), 0u, 0u}};
   l.params.upload(std::as_bytes(std::span(&params, 1)));
+  const layout::IcpState state{.model_to_captured = render::to_gpu_mat4(model_to_captured),
+                               .step = {float(options.robust_min_scale_m), active ? 1.0f : 0.0f, 0.0f, 0.0f},
+                               .solves = {0u, 0u, 0u, 0u}};
+  step_buffers_.state.upload(std::as_bytes(std::span(&state, 1)));
 }
 
-void GpuIcp::record(gpu::CommandStream& stream, int level) const {
+void GpuIcp::record(gpu::CommandStream& stream, int level, const gpu::Buffer* args, std::size_t args_offset_bytes) const {
   const Level& l = levels_.at(std::size_t(level));
   const std::span<const std::byte> no_push;
-  stream.dispatch(kernels_.residuals(), l.residuals_set, no_push, l.groups);
-  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
-  stream.dispatch(kernels_.scale(), l.scale_set, no_push, 1);
-  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
-  stream.dispatch(kernels_.associate(), l.associate_set, no_push, l.groups);
-  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
   const layout::ReducePush push{.groups_offset = {l.groups, result_offset_, 0, 0}};
-  stream.dispatch(kernels_.reduce(), l.reduce_set, push, 1);
+  const auto push_bytes = std::as_bytes(std::span(&push, 1));
+  // The wide kernels' arguments, then the single-workgroup kernels' (icp_solve.glsl).
+  const std::size_t wide_args = args_offset_bytes, single_args = args_offset_bytes + 3 * sizeof(std::uint32_t);
+  const auto run = [&](const gpu::Pipeline& kernel, const gpu::DescriptorSet& set, std::span<const std::byte> bytes,
+                       std::uint32_t groups, std::size_t args_offset) {
+    if (args) {
+      stream.dispatch_indirect(kernel, set, bytes, *args, args_offset);
+    } else {
+      stream.dispatch(kernel, set, bytes, groups);
+    }
+  };
+  run(kernels_.residuals(), l.residuals_set, no_push, l.groups, wide_args);
+  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  run(kernels_.scale(), l.scale_set, no_push, 1, single_args);
+  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  run(kernels_.associate(), l.associate_set, no_push, l.groups, wide_args);
+  stream.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  run(kernels_.reduce(), l.reduce_set, push_bytes, 1, single_args);
 }
+
+std::uint32_t GpuIcp::groups(int level) const { return levels_.at(std::size_t(level)).groups; }
 
 int GpuIcp::model_pixels() const {
   float count = 0.0f;

@@ -1,6 +1,7 @@
 #pragma once
 // The GPU side of one object's ICP: per pyramid level the list of the model's pixels
-// (gathered once per frame), a parameter block the host rewrites before each step, and
+// (gathered once per frame) and a parameter block the host writes, the step's state (the
+// current guess, written by the host before each step or by the GPU's solve), and
 // per step the histogram of the residuals and the robust scale taken from it, the
 // association + first reduction pass, and the final pass that writes the object's 29 sums
 // and the step's scale into a results buffer shared by all objects.
@@ -57,13 +58,26 @@ class GpuIcp {
 
   // Sets what the next step at `level` computes: the gathered model pixels, matched to
   // captured pixels in `captured_rect` (at that level); an inactive object's step adds
-  // nothing.
+  // nothing. The guess, the robust scale's lower bound and `active` are the state of
+  // every level's next step; `captured_rect` and the other options are this level's.
   void set_step(int level, const Eigen::Isometry3d& model_to_captured, const PixelRect& captured_rect,
                 const IcpOptions& options, bool active);
 
   // Records the step at `level`: the residuals' histogram and the robust scale, the
-  // association and the final reduction into the results.
-  void record(gpu::CommandStream& stream, int level) const;
+  // association and the final reduction into the results. With `args`, the dispatches
+  // take their workgroups from it at `args_offset_bytes`, as the GPU's solve sets them
+  // (GpuIcpSolve::args).
+  void record(gpu::CommandStream& stream, int level, const gpu::Buffer* args = nullptr,
+              std::size_t args_offset_bytes = 0) const;
+
+  // The workgroups of a step's wide kernels at `level`.
+  std::uint32_t groups(int level) const;
+  int levels() const { return int(levels_.size()); }
+  // The step's state (IcpState, upload), which the GPU's solve updates.
+  const gpu::Buffer& state() const { return step_buffers_.state; }
+  // The results buffer and this object's offset in it, in floats.
+  const gpu::Buffer& results() const { return results_; }
+  std::uint32_t result_offset() const { return result_offset_; }
 
   // This object's sums and robust scale after the submission of a recorded step has
   // finished.
@@ -78,7 +92,7 @@ class GpuIcp {
     gpu::Buffer points;          // the model pixels' (vertex, normal) pairs, one column per invocation
     gpu::Buffer point_counts;    // entries per column
     gpu::Buffer count_partials;  // per-workgroup entries
-    gpu::Buffer params;          // upload: IcpParams, written by the host per step
+    gpu::Buffer params;          // upload: IcpParams, written by the host (set_step)
     gpu::Buffer partials;        // per-workgroup sums
     gpu::DescriptorSet compact_set;
     gpu::DescriptorSet residuals_set;
@@ -91,6 +105,7 @@ class GpuIcp {
   struct StepBuffers {
     gpu::Buffer histogram;  // the residuals' counts, cleared by the scale kernel
     gpu::Buffer scale;      // the step's robust scale (icp_scale.comp)
+    gpu::Buffer state;      // upload: IcpState
   };
   GpuIcp(IcpKernels kernels, StepBuffers step_buffers, std::vector<Level> levels, gpu::Buffer results,
          std::uint32_t offset, gpu::Buffer model_pixels, gpu::DescriptorSet count_set)

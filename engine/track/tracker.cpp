@@ -13,6 +13,7 @@
 #include "vkloco/render/depth_renderer.hpp"
 #include "camera_levels.hpp"
 #include "gpu_icp.hpp"
+#include "gpu_icp_solve.hpp"
 
 namespace vkloco::track {
 namespace {
@@ -145,6 +146,12 @@ Eigen::Isometry3d with_horizontal_axis(const Eigen::Isometry3d& c_T_o, const Eig
   return out;
 }
 
+std::optional<FrameSubmission> frame_submission_from(std::string_view name) {
+  if (name == "per-step") return FrameSubmission::per_step;
+  if (name == "one") return FrameSubmission::one;
+  return std::nullopt;
+}
+
 std::string_view to_string(TrackingState state) {
   switch (state) {
     case TrackingState::uninitialized: return "uninitialized";
@@ -171,6 +178,7 @@ struct Tracker::State {
   gpu::Buffer rendered_normals;
   gpu::Pipeline select_object;
   IcpKernels icp_kernels;
+  std::optional<IcpSolveKernel> solve_kernel;  // FrameSubmission::one only
   GpuPyramid captured;
   gpu::Buffer captured_upload;  // float metres, written by the host each frame
   gpu::CommandStream prepare_stream;
@@ -199,6 +207,7 @@ struct Tracker::State {
     GpuPyramid model;
     gpu::Buffer results;
     GpuIcp icp;
+    std::optional<GpuIcpSolve> solve;  // FrameSubmission::one only
     ObjectEstimate estimate;
     // The last frame's motion in the camera, c_T_o(t-1) * c_T_o(t-2)^-1, when both poses
     // came from consecutive frames that were not lost (an initial pose is no frame's).
@@ -223,6 +232,19 @@ struct Tracker::State {
   std::vector<Object> objects;
 
   int levels() const { return int(options.iterations_coarse_to_fine.size()); }
+  bool one_submission() const { return options.submission == FrameSubmission::one; }
+  // The levels of the frame's ICP steps at full length, coarsest first.
+  std::vector<int> step_levels() const {
+    std::vector<int> out;
+    for (int l = levels() - 1; l >= 0; --l) out.insert(out.end(), options.iterations_coarse_to_fine[std::size_t(levels() - 1 - l)], l);
+    return out;
+  }
+  // Timestamp regions of the stream that records the frame's preparation (upload, captured
+  // pyramid, render, one per object), and with one submission its every step too.
+  std::uint32_t frame_regions() const {
+    const auto n = std::uint32_t(objects.size());
+    return 3 + n + (one_submission() ? n * std::uint32_t(step_levels().size() + 1) : 0u);
+  }
   // The ICP options of an object's next step: the data-driven scale's lower bound grows
   // with the last step's motion (kScalePerStepMotion).
   IcpOptions step_options(const Object& o) const {
@@ -239,10 +261,13 @@ struct Tracker::State {
   }
   void record_prepare();
   void record_level_streams();
-  void read_prepare_times();
+  void read_frame_times();
   void submit_level(int level);
   void run_level(int level, int iterations);
-  void evaluate_and_decide();
+  void run_steps_per_submission();
+  void record_steps_on_gpu();
+  void run_frame_in_one_submission();
+  void decide();
 };
 
 PixelRect Tracker::State::model_rect(const Object& o) const {
@@ -311,12 +336,19 @@ void Tracker::State::record_prepare() {
   }
 }
 
-void Tracker::State::read_prepare_times() {
+// The frame stream's region times: each object's pyramid and, with one submission, its
+// steps ("icp <name> L<level>") go to its own figures, the others to the frame's.
+void Tracker::State::read_frame_times() {
   for (const gpu::RegionTime& r : prepare_stream.region_times()) {
-    timings.gpu_regions_ms.emplace_back(r.name, r.ms);
+    bool own = false;
     for (Object& o : objects) {
       if (r.name == o.pyramid_region) o.estimate.gpu_times.model_pyramid_ms = r.ms;
+      if (r.name.starts_with(o.icp_region + " L")) {
+        o.estimate.gpu_times.icp_ms += r.ms;
+        own = true;
+      }
     }
+    if (!own) timings.gpu_regions_ms.emplace_back(r.name, r.ms);
   }
 }
 
@@ -382,11 +414,71 @@ void Tracker::State::run_level(int level, int iterations) {
   }
 }
 
-void Tracker::State::evaluate_and_decide() {
+// After the preparing submission: each step a submission, solved on the host.
+void Tracker::State::run_steps_per_submission() {
+  for (int level = levels() - 1; level >= 0; --level) {
+    run_level(level, options.iterations_coarse_to_fine[std::size_t(levels() - 1 - level)]);
+  }
+  // The final evaluation at level 0.
   for (Object& o : objects) {
     o.icp.set_step(0, o.T, captured_rect, step_options(o), o.active && !o.failed);
   }
   submit_level(0);
+}
+
+// Every step at full length, after the frame's preparation in the same recording: each
+// object's step, its solve on the GPU, and a barrier to the next step, whose arguments
+// the solve empties once the object has stopped at this level or failed; the final
+// evaluation at level 0 last.
+void Tracker::State::record_steps_on_gpu() {
+  for (Object& o : objects) {
+    for (int l = 0; l < levels(); ++l) {
+      const camera::Intrinsics& at = cameras.intrinsics(l);
+      o.icp.set_step(l, Eigen::Isometry3d::Identity(), level_rect(captured_rect, l, at.width, at.height),
+                     step_options(o), o.active);
+    }
+    o.solve->begin_frame({.centre_c = o.rendered_c_T_o * o.centre_o,
+                          .radius_m = o.radius_m,
+                          .stop_translation_m = options.stop_translation_m,
+                          .stop_rotation_rad = options.stop_rotation_rad,
+                          .robust_min_scale_m = options.icp.robust_min_scale_m,
+                          .scale_per_step_motion = kScalePerStepMotion,
+                          .active = o.active});
+  }
+  const std::vector<int> steps = step_levels();
+  gpu::CommandStream& s = prepare_stream;
+  s.barrier(gpu::Stage::compute, gpu::Stage::compute);
+  for (std::size_t k = 0; k <= steps.size(); ++k) {
+    const bool evaluation = k == steps.size();
+    const int level = evaluation ? 0 : steps[k];
+    for (const Object& o : objects) {
+      if (!o.active) continue;
+      s.begin_region(o.icp_region + " L" + std::to_string(level));
+      const GpuIcpSolve& solve = *o.solve;
+      o.icp.record(s, level, &solve.args(), evaluation ? solve.evaluation_args_offset() : solve.args_offset(level));
+      if (!evaluation) {
+        s.barrier(gpu::Stage::compute, gpu::Stage::compute);
+        solve.record(s, level);
+      }
+      s.end_region();
+    }
+    if (!evaluation) s.barrier(gpu::Stage::compute, gpu::Stage::compute | gpu::Stage::indirect);
+  }
+}
+
+void Tracker::State::run_frame_in_one_submission() {
+  prepare_stream.submit_and_wait();
+  ++timings.submissions;
+  read_frame_times();
+  for (Object& o : objects) {
+    if (!o.active) continue;
+    o.T = o.solve->correction();
+    o.failed = o.solve->failed();
+    o.estimate.iterations = o.solve->solves();
+  }
+}
+
+void Tracker::State::decide() {
   for (Object& o : objects) {
     if (!o.active) continue;
     ObjectEstimate& e = o.estimate;
@@ -465,6 +557,7 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
       .rendered_normals = gpu::Buffer::create(context, pixels * sizeof(std::uint32_t), gpu::BufferKind::device),
       .select_object = std::move(select_object),
       .icp_kernels = IcpKernels::create(context),
+      .solve_kernel = {},
       .captured = std::move(captured),
       .captured_upload = gpu::Buffer::create(context, pixels * sizeof(float), gpu::BufferKind::upload),
       .prepare_stream = gpu::CommandStream::create(context),
@@ -473,6 +566,10 @@ Tracker Tracker::create(const gpu::Context& context, const camera::Intrinsics& d
       .captured_rect = {},
       .timings = {},
       .objects = {}});
+  if (options.submission == FrameSubmission::one) {
+    const bool in_double = context.device().shader_float64 && !options.gpu_solve_in_float;
+    state->solve_kernel = IcpSolveKernel::create(context, in_double ? SolvePrecision::float64 : SolvePrecision::float32);
+  }
   return Tracker(std::move(state));
 }
 
@@ -490,6 +587,8 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
                                           GpuPyramid::Level0Normals::given);
   gpu::Buffer results = gpu::Buffer::create(s.context, ICP_RESULT_FLOATS * sizeof(float), gpu::BufferKind::readback);
   GpuIcp icp = GpuIcp::create(s.context, s.icp_kernels, s.cameras, pyramid, s.captured, results, 0);
+  std::optional<GpuIcpSolve> solve;
+  if (s.solve_kernel) solve = GpuIcpSolve::create(s.context, *s.solve_kernel, icp);
   gpu::DescriptorSet select_set = gpu::DescriptorSet::create(s.context, s.select_object);
   select_set.bind(0, s.rendered_depth).bind(1, s.rendered_ids).bind(2, pyramid.depth(0))
       .bind(3, s.rendered_normals).bind(4, pyramid.normals(0));
@@ -503,10 +602,10 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
                                     .select_set = std::move(select_set),
                                     .model = std::move(pyramid),
                                     .results = std::move(results),
-                                    .icp = std::move(icp)});
+                                    .icp = std::move(icp),
+                                    .solve = std::move(solve)});
   s.level_streams_recorded = false;
-  // Timestamp regions: upload, captured pyramid, render, and one per object.
-  s.prepare_stream = gpu::CommandStream::create(s.context, std::uint32_t(3 + s.objects.size()), s.region_timing());
+  s.prepare_stream = gpu::CommandStream::create(s.context, s.frame_regions(), s.region_timing());
   return ObjectId(s.objects.size() - 1);
 }
 
@@ -541,7 +640,7 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
   }
   for (std::size_t i = 0; i < depth.size(); ++i) s.depth_m[i] = float(double(depth[i]) * depth_scale);
   s.captured_upload.upload_span(std::span<const float>(s.depth_m));
-  if (!s.level_streams_recorded) s.record_level_streams();
+  if (!s.one_submission() && !s.level_streams_recorded) s.record_level_streams();
   for (State::Object& o : s.objects) {
     o.active = o.estimate.state != TrackingState::uninitialized;
     o.failed = false;
@@ -560,16 +659,23 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
   }
   s.captured_rect = level_rect(s.captured_rect, 0, s.intrinsics.width, s.intrinsics.height);
   s.record_prepare();
-  s.prepare_stream.submit_and_wait();
-  ++timings.submissions;
-  timings.prepare_ms = ms_since(start);
-  s.read_prepare_times();
-  const auto icp_start = Clock::now();
-  for (int level = s.levels() - 1; level >= 0; --level) {
-    s.run_level(level, s.options.iterations_coarse_to_fine[std::size_t(s.levels() - 1 - level)]);
+  if (s.one_submission()) {
+    s.record_steps_on_gpu();
+    timings.prepare_ms = ms_since(start);
+    const auto icp_start = Clock::now();
+    s.run_frame_in_one_submission();
+    s.decide();
+    timings.icp_ms = ms_since(icp_start);
+  } else {
+    s.prepare_stream.submit_and_wait();
+    ++timings.submissions;
+    timings.prepare_ms = ms_since(start);
+    s.read_frame_times();
+    const auto icp_start = Clock::now();
+    s.run_steps_per_submission();
+    s.decide();
+    timings.icp_ms = ms_since(icp_start);
   }
-  s.evaluate_and_decide();
-  timings.icp_ms = ms_since(icp_start);
   timings.total_ms = ms_since(start);
   return timings;
 }

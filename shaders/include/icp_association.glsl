@@ -1,7 +1,7 @@
 // The projective association of one ICP step (DESIGN.md, tracker step 5; paper eq. 3-4),
 // shared by the kernel that histograms a step's residuals (track/icp_residuals.comp) and
 // the one that sums its rows (track/icp_associate.comp), so that both see exactly the
-// same correspondences. Declares both kernels' workgroup size and bindings 0-5.
+// same correspondences. Declares both kernels' workgroup size and bindings 0-6.
 //
 // Every model pixel of the frame's point list (track/compact_model_points.comp) is moved
 // by the current guess, projected with the distorted captured camera, and kept if the
@@ -21,12 +21,13 @@
 // before the declaration.
 layout(local_size_x = 256) in;
 
-layout(std140, set = 0, binding = 0) uniform Params { IcpParams p; };
+layout(std430, set = 0, binding = 0) readonly buffer Params { IcpParams p; };
 layout(std430, set = 0, binding = 1) readonly buffer ModelPoints { vec4 model_points[]; };
 layout(std430, set = 0, binding = 2) readonly buffer ModelCounts { uint model_counts[]; };
 layout(std430, set = 0, binding = 3) readonly buffer CapturedDepth { float captured_depth_m[]; };
 layout(std430, set = 0, binding = 4) readonly buffer Rays { vec2 rays[]; };
 layout(std430, set = 0, binding = 5) readonly buffer CapturedNormals { uint captured_normals[]; };  // normal_code.glsl
+layout(std430, set = 0, binding = 6) readonly buffer State { IcpState state; };
 
 struct Correspondence {
   vec3 point;   // the model point moved into the captured camera
@@ -50,13 +51,13 @@ float angle_gate_cos(float depth, float noise_growth) {
 bool associate(uint e, out Correspondence c) {
   vec4 vm = model_points[2u * e];
   vec4 nm = model_points[2u * e + 1u];
-  c.point = (p.model_to_captured * vec4(vm.xyz, 1.0)).xyz;
+  c.point = (state.model_to_captured * vec4(vm.xyz, 1.0)).xyz;
   vec2 uv;
   if (!camera_project(p.camera, c.point, uv)) return false;
   ivec2 q = ivec2(floor(uv + 0.5));
   // Only the captured pixels computed this frame (and so inside the image).
   if (any(lessThan(q, p.captured_rect.xy)) || any(greaterThanEqual(q, p.captured_rect.zw))) return false;
-  uint j = uint(q.y) * p.size_active.x + uint(q.x);
+  uint j = uint(q.y) * p.size.x + uint(q.x);
   // A captured normal is valid only where the pixel has a vertex: depth times its ray.
   uint code = captured_normals[j];
   if (code == 0u) return false;
@@ -64,7 +65,7 @@ bool associate(uint e, out Correspondence c) {
   float depth = captured_depth_m[j];
   vec3 d = c.point - vec3(rays[j] * depth, depth);
   if (dot(d, d) > p.gates.x * p.gates.x) return false;
-  vec3 n_moved = mat3(p.model_to_captured) * nm.xyz;
+  vec3 n_moved = mat3(state.model_to_captured) * nm.xyz;
   // One pow per correspondence, for the gate here and the weight's noise floor.
   c.noise_growth = pow(depth, p.noise.y);
   if (dot(n_moved, c.normal) < angle_gate_cos(depth, c.noise_growth)) return false;
@@ -80,7 +81,7 @@ bool associate(uint e, out Correspondence c) {
 // Invocation k's entries of the point list (written by the same invocation index of the
 // gathering kernel, dispatched with as many invocations): e = j * stride + k, j < count.
 uint point_list_stride() { return gl_NumWorkGroups.x * gl_WorkGroupSize.x; }
-uint point_list_count() { return p.size_active.z != 0u ? model_counts[gl_GlobalInvocationID.x] : 0u; }
+uint point_list_count() { return state.step.y != 0.0 ? model_counts[gl_GlobalInvocationID.x] : 0u; }
 
 // The histogram bin of an absolute residual (track_layout.h, ICP_HISTOGRAM_*).
 uint residual_bin(float abs_r) {

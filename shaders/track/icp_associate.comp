@@ -11,8 +11,8 @@
 #define REDUCTION_WIDTH ICP_SUMS
 #include "reduction.glsl"
 
-layout(std430, set = 0, binding = 6) writeonly buffer Partials { float partials[]; };
-layout(std430, set = 0, binding = 7) readonly buffer Scale { vec4 scale; };  // x: metres
+layout(std430, set = 0, binding = 7) writeonly buffer Partials { float partials[]; };
+layout(std430, set = 0, binding = 8) readonly buffer Scale { vec4 scale; };  // x: metres
 
 float robust_weight(float r, float scale_m) {
   int kernel = int(p.gates.w);

@@ -6,7 +6,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "icp_association.glsl"
 
-layout(std430, set = 0, binding = 6) buffer Histogram { uint histogram[]; };
+layout(std430, set = 0, binding = 7) buffer Histogram { uint histogram[]; };
 
 shared uint bins[ICP_HISTOGRAM_BINS];
 

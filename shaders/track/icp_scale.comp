@@ -11,10 +11,11 @@
 
 layout(local_size_x = 64) in;
 
-layout(std140, set = 0, binding = 0) uniform Params { IcpParams p; };
+layout(std430, set = 0, binding = 0) readonly buffer Params { IcpParams p; };
 layout(std430, set = 0, binding = 1) buffer Histogram { uint histogram[]; };
 // x: the scale the step uses (m), y: the median absolute residual (m), z: residuals counted.
 layout(std430, set = 0, binding = 2) writeonly buffer Scale { vec4 scale; };
+layout(std430, set = 0, binding = 3) readonly buffer State { IcpState state; };
 
 shared uint counts[ICP_HISTOGRAM_BINS];
 
@@ -46,7 +47,7 @@ void main() {
   for (uint b = 0u; b < ICP_HISTOGRAM_BINS; ++b) total += float(counts[b]);
   // Without residuals no weight is computed: the step adds nothing.
   float median_m = total > 0.0 ? residual_at_rank(0.5 * total) : 0.0;
-  float kept_m = total > 0.0 ? residual_at_rank(p.robust.w * total) : 0.0;
-  float data_scale_m = max(max(p.robust.x * float(ICP_MAD_TO_SIGMA) * median_m, kept_m), p.robust.y);
-  scale = vec4(p.robust.z != 0.0 ? data_scale_m : p.gates.z, median_m, total, 0.0);
+  float kept_m = total > 0.0 ? residual_at_rank(p.robust.z * total) : 0.0;
+  float data_scale_m = max(max(p.robust.x * float(ICP_MAD_TO_SIGMA) * median_m, kept_m), state.step.x);
+  scale = vec4(p.robust.y != 0.0 ? data_scale_m : p.gates.z, median_m, total, 0.0);
 }

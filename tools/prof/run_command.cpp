@@ -44,7 +44,14 @@ struct RunOptions {
   std::string calibration = cli::default_calibration();
   std::string models_dir = (cli::assets_dir() / "models").string();
   int mask_margin_px = 8;
+  std::string submission = "per-step";
 };
+
+// The tracker as the options ask, on top of `base` (a sweep point's).
+track::TrackerOptions tracker_options(const RunOptions& o, track::TrackerOptions base = {}) {
+  base.submission = *track::frame_submission_from(o.submission);
+  return base;
+}
 
 gpu::ProfileTiming parse_timing(const std::string& name, const gpu::DeviceInfo& device) {
   if (name == "auto") return gpu::default_profile_timing(device);
@@ -116,7 +123,7 @@ int run_profile(const gpu::Context& context, const RunOptions& o) {
   // The clock of the submissions' begin_ms (from start_profiling()), for the frames' too.
   const auto profile_start = Clock::now();
   std::vector<std::string> notes = timing_notes(context.device(), timing);
-  ProfiledPipeline pipeline = ProfiledPipeline::create(context, in, {}, o.mask_margin_px, notes);
+  ProfiledPipeline pipeline = ProfiledPipeline::create(context, in, tracker_options(o), o.mask_margin_px, notes);
   const std::vector<FrameRecord> frames = profile_frames(context, pipeline, o, timing, profile_start, "profile");
   const Report report = summarize(context.device().name, notes, o.warmup, frames);
   if (!o.json.empty()) files::write_file_atomically(o.json, to_json(report).dump(1) + "\n");
@@ -155,7 +162,8 @@ int run_sweep(const gpu::Context& context, const RunOptions& o) {
     const gpu::ProfileTiming timing = set_profiling(context, wanted);
     const auto profile_start = Clock::now();
     notes = timing_notes(context.device(), timing);
-    ProfiledPipeline pipeline = ProfiledPipeline::create(context, in, point.options, o.mask_margin_px, notes);
+    ProfiledPipeline pipeline =
+        ProfiledPipeline::create(context, in, tracker_options(o, point.options), o.mask_margin_px, notes);
     char label[64];
     std::snprintf(label, sizeof label, "%s %zu", o.sweep.c_str(), runs.size() + 1);
     const std::vector<FrameRecord> frames = profile_frames(context, pipeline, o, timing, profile_start, label);
@@ -183,7 +191,7 @@ int run_overhead(const gpu::Context& context, const RunOptions& o) {
   std::vector<ProfiledPipeline> pipelines;
   for (gpu::ProfileTiming timing : kTimings) {
     set_profiling(context, timing);
-    pipelines.push_back(ProfiledPipeline::create(context, in, {}, o.mask_margin_px, notes));
+    pipelines.push_back(ProfiledPipeline::create(context, in, tracker_options(o), o.mask_margin_px, notes));
   }
   std::array<std::vector<double>, kTimings.size()> wall_ms;
   const int total = o.warmup + o.frames;
@@ -262,6 +270,11 @@ void add_run_command(CLI::App& app, const cli::GlobalOptions& global, cli::Run& 
   sub->add_option("--calibration", o->calibration, "--scenario: the camera to render through")->capture_default_str();
   sub->add_option("--models-dir", o->models_dir, "--scenario: the folder of the scenario's models")->capture_default_str();
   sub->add_option("--mask-margin", o->mask_margin_px, "dilation of the object mask, pixels")->capture_default_str();
+  sub->add_option("--submission", o->submission,
+                  "the tracker's frame: per-step (a submission per ICP step, solved on the host) or one (one "
+                  "submission, solved on the GPU)")
+      ->check(CLI::IsMember({"per-step", "one"}))
+      ->capture_default_str();
   sub->callback([&global, &run, o] { run = [&global, o] { return run_command(global, *o); }; });
 }
 

@@ -124,34 +124,47 @@ struct VklocoRun {
   std::vector<double> frame_ms, icp_ms, prepare_ms;
   std::vector<std::pair<std::string, std::vector<double>>> regions;
   double max_error_m = 0.0;
+  double submissions = 0.0;  // per timed frame, mean
 };
 
-VklocoRun run_tracker(const gpu::Context& context, const camera::Intrinsics& intrinsics,
-                      const Captures& captures, const std::vector<const mesh::Mesh*>& models, bool stage_times) {
-  track::Tracker tracker = track::Tracker::create(context, intrinsics, {.gpu_stage_times = stage_times});
-  for (std::size_t m = 0; m < models.size(); ++m) {
-    const track::ObjectId id = tracker.add_object(*models[m], m == 0 ? "bobbin" : "unwinder");
-    tracker.initialize(id, m == 0 ? bobbin_pose(0) : unwinder_pose());
+// Trackers with these options side by side on the same frames, each frame through all of
+// them in turn, so that a loaded machine's slow spells fall on every one alike.
+std::vector<VklocoRun> run_trackers(const gpu::Context& context, const camera::Intrinsics& intrinsics,
+                                    const Captures& captures, const std::vector<const mesh::Mesh*>& models,
+                                    const std::vector<track::TrackerOptions>& options) {
+  std::vector<track::Tracker> trackers;
+  for (const track::TrackerOptions& o : options) {
+    track::Tracker& tracker = trackers.emplace_back(track::Tracker::create(context, intrinsics, o));
+    for (std::size_t m = 0; m < models.size(); ++m) {
+      const track::ObjectId id = tracker.add_object(*models[m], m == 0 ? "bobbin" : "unwinder");
+      tracker.initialize(id, m == 0 ? bobbin_pose(0) : unwinder_pose());
+    }
   }
-  VklocoRun run;
+  std::vector<VklocoRun> runs(trackers.size());
   for (std::size_t f = 1; f < captures.depth_mm.size(); ++f) {
-    const track::FrameTimings& t = tracker.track(captures.depth_mm[f], 0.001);
-    run.max_error_m = std::max(run.max_error_m,
-                               (tracker.estimate(0).c_T_o.translation() - bobbin_pose(int(f)).translation()).norm());
-    if (f <= kWarmUpFrames) continue;
-    run.frame_ms.push_back(t.total_ms);
-    run.icp_ms.push_back(t.icp_ms);
-    run.prepare_ms.push_back(t.prepare_ms);
-    std::vector<std::pair<std::string, double>> regions = t.gpu_regions_ms;
-    for (track::ObjectId id = 0; id < tracker.object_count(); ++id) {
-      regions.emplace_back("icp " + tracker.name(id), tracker.estimate(id).gpu_times.icp_ms);
-    }
-    for (std::size_t r = 0; r < regions.size(); ++r) {
-      if (run.regions.size() <= r) run.regions.push_back({regions[r].first, {}});
-      run.regions[r].second.push_back(regions[r].second);
+    for (std::size_t k = 0; k < trackers.size(); ++k) {
+      track::Tracker& tracker = trackers[k];
+      VklocoRun& run = runs[k];
+      const track::FrameTimings& t = tracker.track(captures.depth_mm[f], 0.001);
+      run.max_error_m = std::max(run.max_error_m,
+                                 (tracker.estimate(0).c_T_o.translation() - bobbin_pose(int(f)).translation()).norm());
+      if (f <= kWarmUpFrames) continue;
+      run.frame_ms.push_back(t.total_ms);
+      run.icp_ms.push_back(t.icp_ms);
+      run.prepare_ms.push_back(t.prepare_ms);
+      run.submissions += t.submissions;
+      std::vector<std::pair<std::string, double>> regions = t.gpu_regions_ms;
+      for (track::ObjectId id = 0; id < tracker.object_count(); ++id) {
+        regions.emplace_back("icp " + tracker.name(id), tracker.estimate(id).gpu_times.icp_ms);
+      }
+      for (std::size_t r = 0; r < regions.size(); ++r) {
+        if (run.regions.size() <= r) run.regions.push_back({regions[r].first, {}});
+        run.regions[r].second.push_back(regions[r].second);
+      }
     }
   }
-  return run;
+  for (VklocoRun& run : runs) run.submissions /= double(std::max<std::size_t>(run.frame_ms.size(), 1));
+  return runs;
 }
 
 std::vector<double> run_opencv(const camera::Intrinsics& in, const Captures& captures, float points_part) {
@@ -278,6 +291,10 @@ struct WideAngleFigures {
   std::string device;
   int width = 0, height = 0;
   double frame_ms = 0.0, prepare_ms = 0.0, icp_ms = 0.0, stages_frame_ms = 0.0, two_objects_ms = 0.0;
+  // FrameSubmission::one, in the same runs
+  double one_submission_ms = 0.0, two_objects_one_submission_ms = 0.0;
+  double submissions = 0.0, one_submission_submissions = 0.0;  // per frame
+  double one_submission_max_error_m = 0.0;
   std::vector<std::pair<std::string, double>> stages_ms;
   double opencv_ms = 0.0, opencv_all_points_ms = 0.0;
   double max_error_m = 0.0;
@@ -311,21 +328,26 @@ WideAngleFigures measure_wide_angle(const gpu::Context& context, const BenchOpti
   const mesh::Mesh unwinder = track::tracked_mesh(mesh::load_model(o.assets + "/models/unwinder.glb"), intrinsics);
   std::fprintf(stderr, "bench track: rendering %d wide-angle frames on %s\n", o.frames, context.device().name.c_str());
   const Captures captures = render_captures(context, intrinsics, bobbin, unwinder, o.frames);
-  std::fprintf(stderr, "bench track: vkloco, one object\n");
-  const VklocoRun one = run_tracker(context, intrinsics, captures, {&bobbin}, false);
-  std::fprintf(stderr, "bench track: vkloco, two objects\n");
-  const VklocoRun two = run_tracker(context, intrinsics, captures, {&bobbin, &unwinder}, false);
+  // Today's path and the frame in one submission, side by side.
+  const std::vector<track::TrackerOptions> paths{{}, {.submission = track::FrameSubmission::one}};
+  std::fprintf(stderr, "bench track: vkloco, one object, a submission per ICP step and one per frame\n");
+  const std::vector<VklocoRun> one = run_trackers(context, intrinsics, captures, {&bobbin}, paths);
+  std::fprintf(stderr, "bench track: vkloco, two objects, both paths\n");
+  const std::vector<VklocoRun> two = run_trackers(context, intrinsics, captures, {&bobbin, &unwinder}, paths);
   // The stages apart, in a run of their own: timestamps cost time on CPU drivers.
   std::fprintf(stderr, "bench track: vkloco, one object, with GPU timestamps around each stage\n");
-  const VklocoRun stages = run_tracker(context, intrinsics, captures, {&bobbin}, true);
+  const VklocoRun stages = run_trackers(context, intrinsics, captures, {&bobbin}, {{.gpu_stage_times = true}}).front();
   std::fprintf(stderr, "bench track: OpenCV ICPOdometry (whole-frame odometry), default 7 %% of the points and all points\n");
   WideAngleFigures w{.device = context.device().name, .width = intrinsics.width, .height = intrinsics.height,
-                     .frame_ms = median(one.frame_ms), .prepare_ms = median(one.prepare_ms),
-                     .icp_ms = median(one.icp_ms), .stages_frame_ms = median(stages.frame_ms),
-                     .two_objects_ms = median(two.frame_ms),
+                     .frame_ms = median(one[0].frame_ms), .prepare_ms = median(one[0].prepare_ms),
+                     .icp_ms = median(one[0].icp_ms), .stages_frame_ms = median(stages.frame_ms),
+                     .two_objects_ms = median(two[0].frame_ms),
+                     .one_submission_ms = median(one[1].frame_ms), .two_objects_one_submission_ms = median(two[1].frame_ms),
+                     .submissions = one[0].submissions, .one_submission_submissions = one[1].submissions,
+                     .one_submission_max_error_m = one[1].max_error_m,
                      .opencv_ms = median(run_opencv(intrinsics, captures, cv::rgbd::Odometry::DEFAULT_MAX_POINTS_PART())),
                      .opencv_all_points_ms = median(run_opencv(intrinsics, captures, 1.0f)),
-                     .max_error_m = one.max_error_m, .timed_frames = one.frame_ms.size(),
+                     .max_error_m = one[0].max_error_m, .timed_frames = one[0].frame_ms.size(),
                      .triangles = bobbin.indices.size() / 3};
   for (const auto& [name, values] : stages.regions) w.stages_ms.emplace_back(name, median(values));
   return w;
@@ -372,6 +394,11 @@ void print_wide_angle(const WideAngleFigures& w) {
   std::printf("  stages, from GPU timestamps in a run of their own (frame %.2f ms there):\n", w.stages_frame_ms);
   for (const auto& [name, ms] : w.stages_ms) std::printf("    %-28s %8.2f ms\n", name.c_str(), ms);
   std::printf("  vkloco two objects (median)  %8.2f ms\n", w.two_objects_ms);
+  std::printf("  the frame in one submission (GPU solve), in the same runs: one object %.2f ms (%.2fx today's),\n"
+              "  two objects %.2f ms (%.2fx); %.1f submissions per frame against %.1f; largest bobbin error %.2f mm\n",
+              w.one_submission_ms, w.one_submission_ms / w.frame_ms, w.two_objects_one_submission_ms,
+              w.two_objects_one_submission_ms / w.two_objects_ms, w.one_submission_submissions, w.submissions,
+              1000.0 * w.one_submission_max_error_m);
   std::printf("  OpenCV ICPOdometry: whole-frame odometry between frame pairs (no model), given a pinhole K\n"
               "  on these distorted frames; a time reference only\n");
   std::printf("    7 %% of the points         %8.2f ms\n", w.opencv_ms);
@@ -424,6 +451,10 @@ nlohmann::json summary_json(const WideAngleFigures& w, const SameProblemFigures&
                    {"frame_ms_median", w.frame_ms},
                    {"icp_ms_median", w.icp_ms},
                    {"two_objects_ms_median", w.two_objects_ms},
+                   {"submissions_per_frame", w.submissions},
+                   {"one_submission_frame_ms_median", w.one_submission_ms},
+                   {"one_submission_two_objects_ms_median", w.two_objects_one_submission_ms},
+                   {"one_submission_submissions_per_frame", w.one_submission_submissions},
                    {"opencv_odometry", "cv::rgbd::ICPOdometry: whole-frame odometry, not model tracking; "
                                        "pinhole K on the distorted wide-angle frames"},
                    {"opencv_odometry_ms_median", w.opencv_ms},

@@ -42,6 +42,7 @@ struct TrackOptions {
   std::string robust_scale = "auto";
   double noise_at_1m_mm = 1.5;
   bool stage_times = false;
+  std::string submission = "per-step";
   bool no_prediction = false;
   std::vector<double> range_m{0.25, 2.88};
   double subdivide_nearest_m = 0.5;
@@ -186,6 +187,7 @@ int run_track(const TrackOptions& o, const GlobalOptions& global) {
   options.sensor_min_m = o.range_m[0];
   options.sensor_max_m = o.range_m[1];
   options.gpu_stage_times = o.stage_times;
+  options.submission = *track::frame_submission_from(o.submission);
   options.predict_motion = !o.no_prediction;
   track::Tracker tracker = track::Tracker::create(context, sequence.calibration.depth, options);
   std::vector<TrackedObject> objects;
@@ -328,6 +330,11 @@ void add_track_command(CLI::App& app, const GlobalOptions& global, Run& run) {
                 "render each object at its last pose, not at the one its last two frames predict");
   cmd->add_flag("--stage-times", o->stage_times,
                 "GPU timestamps around each object's stages, as gpu_*_ms columns of quality.csv (slower on CPU drivers)");
+  cmd->add_option("--submission", o->submission,
+                  "per-step: a GPU submission per ICP step, solved on the host; one: the whole frame in one "
+                  "submission, solved on the GPU")
+      ->check(CLI::IsMember({"per-step", "one"}))
+      ->capture_default_str();
   cmd->add_option("--subdivide-nearest", o->subdivide_nearest_m,
                   "nearest working distance (m) the models are subdivided for; 0: as in the file")
       ->capture_default_str();

@@ -27,6 +27,7 @@ enum class Stage : std::uint32_t {
   transfer = 1u << 1,
   graphics = 1u << 2,  // vertex input, shaders and attachments of a render pass
   host = 1u << 3,
+  indirect = 1u << 4,  // the reading of dispatch_indirect()'s arguments
 };
 // Both stages, for a barrier between several.
 constexpr Stage operator|(Stage a, Stage b) {
@@ -104,6 +105,18 @@ class CommandStream {
                 std::uint32_t groups_x, std::uint32_t groups_y = 1, std::uint32_t groups_z = 1) {
     dispatch(pipeline, set, std::as_bytes(std::span(&push_constants, 1)), groups_x, groups_y,
              groups_z);
+  }
+
+  // dispatch() with the workgroup counts read by the GPU from `args` at `offset_bytes` (three
+  // uint32, as VkDispatchIndirectCommand), so that earlier GPU work can set them: zero
+  // workgroups skip the dispatch. Work that writes them needs a barrier to Stage::indirect.
+  void dispatch_indirect(const Pipeline& pipeline, const DescriptorSet& set,
+                         std::span<const std::byte> push_constants, const Buffer& args,
+                         std::size_t offset_bytes = 0);
+  template <class T>
+  void dispatch_indirect(const Pipeline& pipeline, const DescriptorSet& set, const T& push_constants,
+                         const Buffer& args, std::size_t offset_bytes = 0) {
+    dispatch_indirect(pipeline, set, std::as_bytes(std::span(&push_constants, 1)), args, offset_bytes);
   }
 
   // Starts drawing into `target` (dynamic rendering), clearing it.

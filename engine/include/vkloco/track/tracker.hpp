@@ -13,6 +13,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vkloco/camera/intrinsics.hpp"
@@ -21,6 +22,24 @@
 #include "vkloco/track/options.hpp"
 
 namespace vkloco::track {
+
+// How a frame's work reaches the GPU.
+enum class FrameSubmission {
+  // The render and the pyramids in one submission, then one per ICP step of all objects,
+  // each step's 6x6 system solved on the host: 6 submissions and waits per frame on
+  // average, up to 20, each a host-device round trip.
+  per_step,
+  // The whole frame in one submission: the coarse-to-fine loop is recorded at its full
+  // length, each step's system is solved on the GPU (shaders/include/icp_solve.glsl) in
+  // double where the device has shaderFloat64 and in float otherwise, an object that has
+  // stopped or failed turns its later steps into dispatches of no workgroups, and only the
+  // final poses and figures are read back. The poses are per_step's within 1e-5 m and
+  // 1e-5 rad (tests/track/one_submission_test.cpp).
+  one,
+};
+
+// "per-step" or "one", as the command-line tools take it; nullopt for anything else.
+std::optional<FrameSubmission> frame_submission_from(std::string_view name);
 
 // The tracker's iterations, ICP and pyramid options, early stop, motion prediction,
 // tracking-state thresholds and sensor range, shared by every object.
@@ -68,6 +87,10 @@ struct TrackerOptions {
   // A profiling context (gpu::Context::start_profiling) collects the same regions
   // whatever this says, each ICP level's as "icp <name> L<level>".
   bool gpu_stage_times = false;
+  FrameSubmission submission = FrameSubmission::per_step;
+  // With FrameSubmission::one, solve in float even where the device has doubles: the path
+  // of devices without them, to test it anywhere.
+  bool gpu_solve_in_float = false;
 };
 
 // uninitialized: no pose yet. initialized: a pose was given (Tracker::initialize) that no
@@ -111,8 +134,11 @@ struct ObjectEstimate {
 
 // Where the time of one track() call went.
 struct FrameTimings {
-  double prepare_ms = 0.0;  // upload, renders and all pyramids (one submission, wall clock)
-  double icp_ms = 0.0;      // every ICP step and the final evaluation (wall clock)
+  // Wall clock. Per-step frames: the upload, renders and pyramids (one submission), then
+  // every ICP step and the final evaluation. Frames of one submission: the host's part
+  // (conversion, parameters, recording), then the submission, its wait and the readback.
+  double prepare_ms = 0.0;
+  double icp_ms = 0.0;
   double total_ms = 0.0;
   int submissions = 0;
   // With TrackerOptions::gpu_stage_times, GPU timestamps of the preparing submission's
