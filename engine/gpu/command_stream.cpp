@@ -446,17 +446,20 @@ void CommandStream::submit_and_wait() {
   if (impl_->recording) end();
   Impl& r = *impl_;
   const Context::Impl& ctx = *r.context;
-  ctx.device.resetFences(*r.fence);
-  const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *r.commands};
   const auto submit_start = Clock::now();
-  ctx.queue.submit2(vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &command_info}, *r.fence);
-  const auto wait_start = Clock::now();
-  const auto timeout_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kSubmitTimeout).count();
-  if (ctx.device.waitForFences(*r.fence, VK_TRUE, static_cast<std::uint64_t>(timeout_ns)) !=
-      vk::Result::eSuccess) {
-    throw Error("the GPU did not finish its work within " + std::to_string(kSubmitTimeout.count()) +
-                " s (" + ctx.info.name + ")");
-  }
+  auto wait_start = submit_start;
+  ctx.guarded_submission([&] {
+    ctx.device.resetFences(*r.fence);
+    const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *r.commands};
+    ctx.queue.submit2(vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &command_info}, *r.fence);
+    wait_start = Clock::now();
+    const auto timeout_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kSubmitTimeout).count();
+    if (ctx.device.waitForFences(*r.fence, VK_TRUE, static_cast<std::uint64_t>(timeout_ns)) !=
+        vk::Result::eSuccess) {
+      throw Error("the GPU did not finish its work within " + std::to_string(kSubmitTimeout.count()) + " s (" +
+                  ctx.info.name + ")");
+    }
+  });
   const auto done = Clock::now();
   r.region_times.clear();
   r.region_samples.clear();

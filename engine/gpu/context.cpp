@@ -299,16 +299,16 @@ std::uint32_t Context::Impl::find_memory_type(std::uint32_t type_bits,
 }
 
 void Context::Impl::submit_and_wait(const vk::raii::CommandBuffer& commands) const {
-  const vk::raii::Fence fence(device, vk::FenceCreateInfo{});
-  const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *commands};
-  queue.submit2(vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &command_info},
-                *fence);
-  const auto timeout_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kSubmitTimeout).count();
-  if (device.waitForFences(*fence, VK_TRUE, static_cast<std::uint64_t>(timeout_ns)) !=
-      vk::Result::eSuccess) {
-    throw Error("the GPU did not finish its work within " +
-                std::to_string(kSubmitTimeout.count()) + " s (" + info.name + ")");
-  }
+  guarded_submission([&] {
+    const vk::raii::Fence fence(device, vk::FenceCreateInfo{});
+    const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *commands};
+    queue.submit2(vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &command_info}, *fence);
+    const auto timeout_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kSubmitTimeout).count();
+    if (device.waitForFences(*fence, VK_TRUE, static_cast<std::uint64_t>(timeout_ns)) != vk::Result::eSuccess) {
+      throw Error("the GPU did not finish its work within " + std::to_string(kSubmitTimeout.count()) + " s (" +
+                  info.name + ")");
+    }
+  });
 }
 
 Context Context::create(const ContextOptions& options) {
@@ -351,6 +351,16 @@ std::vector<ValidationMessage> Context::validation_messages() const {
 }
 
 void Context::wait_idle() const { impl_->device.waitIdle(); }
+
+void Context::inject_fault(InjectedFault fault, int successful_submissions) const {
+  if (successful_submissions < 0) {
+    throw Error("inject_fault: successful_submissions must be >= 0, got " + std::to_string(successful_submissions));
+  }
+  impl_->faults.armed = fault;
+  impl_->faults.submissions_before = successful_submissions;
+}
+
+bool Context::device_lost() const { return impl_->faults.lost; }
 
 ProfileTiming Context::start_profiling(ProfileTiming timing) const {
   if (timing == ProfileTiming::timestamps && impl_->timestamp_valid_bits == 0) timing = ProfileTiming::submissions;

@@ -55,8 +55,21 @@ struct Context::Impl {
   Impl(VulkanLibrary lib, PFN_vkGetInstanceProcAddr get_proc)
       : library(std::move(lib)), context(get_proc) {}
 
+  // A test's injected fault (Context::inject_fault), and whether the device was lost.
+  struct Faults {
+    std::optional<InjectedFault> armed;
+    int submissions_before = 0;
+    bool lost = false;
+  };
+  mutable Faults faults;
+
   std::uint32_t find_memory_type(std::uint32_t type_bits, vk::MemoryPropertyFlags required,
                                  vk::MemoryPropertyFlags preferred) const;
+  // Runs `submit` (a queue submission and its wait) unless the device was lost or an
+  // injected fault is due; throws DeviceLost or SubmissionFailed for those, and for the
+  // device's own VK_ERROR_DEVICE_LOST and other submission errors.
+  template <class Submit>
+  void guarded_submission(Submit&& submit) const;
   // Records with `record`, submits and waits; for set-up work only.
   template <class Record>
   void run_one_off(Record&& record) const;
@@ -118,6 +131,29 @@ void record_copy_from_image(const vk::raii::CommandBuffer& commands, const Image
 void record_submission_start(const vk::raii::CommandBuffer& commands);
 // Makes the recording's transfer and shader writes visible to host reads after the wait.
 void record_host_readback_barrier(const vk::raii::CommandBuffer& commands);
+
+template <class Submit>
+void Context::Impl::guarded_submission(Submit&& submit) const {
+  const std::string device_name = "the GPU '" + info.name + "'";
+  if (faults.lost) throw DeviceLost(device_name + " was lost earlier: make a new context and its objects");
+  if (faults.armed && faults.submissions_before-- == 0) {
+    const InjectedFault fault = *faults.armed;
+    faults.armed.reset();
+    if (fault == InjectedFault::device_lost) {
+      faults.lost = true;
+      throw DeviceLost(device_name + " was lost (an injected fault): make a new context and its objects");
+    }
+    throw SubmissionFailed("a submission to " + device_name + " failed (an injected fault)");
+  }
+  try {
+    submit();
+  } catch (const vk::DeviceLostError& e) {
+    faults.lost = true;
+    throw DeviceLost(device_name + " was lost (" + e.what() + "): make a new context and its objects");
+  } catch (const vk::SystemError& e) {
+    throw SubmissionFailed("a submission to " + device_name + " failed: " + e.what());
+  }
+}
 
 template <class Record>
 void Context::Impl::run_one_off(Record&& record) const {

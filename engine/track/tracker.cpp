@@ -198,6 +198,7 @@ struct Tracker::State {
 
   struct Object {
     std::string name;
+    mesh::Mesh mesh;  // kept for recreate()
     std::string pyramid_region, icp_region;  // timestamp region names
     ObjectOptions options;
     std::vector<Eigen::Vector3d> box_samples;
@@ -593,6 +594,7 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
   select_set.bind(0, s.rendered_depth).bind(1, s.rendered_ids).bind(2, pyramid.depth(0))
       .bind(3, s.rendered_normals).bind(4, pyramid.normals(0));
   s.objects.push_back(State::Object{.name = name,
+                                    .mesh = model,
                                     .pyramid_region = "model pyramid " + name,
                                     .icp_region = "icp " + name,
                                     .options = options,
@@ -607,6 +609,23 @@ ObjectId Tracker::add_object(const mesh::Mesh& model, const std::string& name, c
   s.level_streams_recorded = false;
   s.prepare_stream = gpu::CommandStream::create(s.context, s.frame_regions(), s.region_timing());
   return ObjectId(s.objects.size() - 1);
+}
+
+void Tracker::recreate(const gpu::Context& context) {
+  const State& old = *state_;
+  Tracker fresh = create(context, old.intrinsics, old.options);
+  for (const State::Object& o : old.objects) fresh.add_object(o.mesh, o.name, o.options);
+  State& s = *fresh.state_;
+  s.gravity_c = old.gravity_c;
+  for (std::size_t i = 0; i < old.objects.size(); ++i) {
+    State::Object& o = s.objects[i];
+    const State::Object& was = old.objects[i];
+    o.estimate = was.estimate;
+    o.motion = was.motion;
+    o.pose_from_last_frame = was.pose_from_last_frame;
+    o.last_correction_m = was.last_correction_m;
+  }
+  *this = std::move(fresh);
 }
 
 void Tracker::set_gravity(const Eigen::Vector3d& gravity_c) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "vkloco/error.hpp"
 #include "vkloco/gpu/device_selection.hpp"
 #include "vkloco/gpu/profile.hpp"
 
@@ -23,6 +24,29 @@ struct ContextOptions {
   // A test seam: the device behaves as one whose queue has no timestamps
   // (timestampValidBits 0, in device().limits too), as some do.
   bool without_timestamps = false;
+};
+
+// The device was lost (VK_ERROR_DEVICE_LOST: a GPU reset, a driver crash, work the
+// driver killed): every object made from its Context is unusable from then on, and each
+// later submission throws this again at once. Make a new Context and the GPU objects
+// anew (track::Tracker::recreate keeps the tracker's objects and last good poses).
+class DeviceLost : public Error {
+ public:
+  using Error::Error;
+};
+
+// A submission the device refused (out of memory, a driver error) with the device still
+// usable: the work of that submission was not done.
+class SubmissionFailed : public Error {
+ public:
+  using Error::Error;
+};
+
+// Faults a test can make a context's submissions give (Context::inject_fault), as real
+// devices give them rarely.
+enum class InjectedFault {
+  submission_fails,  // one submission throws SubmissionFailed; the device stays usable
+  device_lost,       // the device is lost: DeviceLost, then and at every later submission
 };
 
 // A message the validation layer reported at warning or error severity.
@@ -50,6 +74,12 @@ class Context {
   std::vector<ValidationMessage> validation_messages() const;
   // Blocks until the device is idle.
   void wait_idle() const;
+
+  // A test seam: after `successful_submissions` more submissions (command streams' and
+  // set-up copies'), the next one fails as `fault` says, without reaching the device.
+  void inject_fault(InjectedFault fault, int successful_submissions = 0) const;
+  // Whether the device was lost (really or by inject_fault): the context is unusable.
+  bool device_lost() const;
 
   // How many 256-wide workgroups a grid-stride kernel over `items` should use: on a GPU
   // enough to fill it; on a CPU driver a few (4), because lavapipe pays a large fixed

@@ -202,8 +202,15 @@ class Tracker {
   // Tracks every initialized object in one captured depth frame (row-major, the camera's
   // size, `depth_scale` metres per unit, 0 = no measurement). An object whose final pose
   // is not supported by the data is reported lost and keeps its last good pose, from
-  // which the next frames try again.
+  // which the next frames try again. A GPU fault throws gpu::DeviceLost or
+  // gpu::SubmissionFailed (gpu/context.hpp) and leaves every estimate as the last frame
+  // left it: after SubmissionFailed the next frame may go on, after DeviceLost recreate().
   const FrameTimings& track(std::span<const std::uint16_t> depth, double depth_scale);
+
+  // The tracker made again on `context` (after gpu::DeviceLost, a new one): the same
+  // camera, options and objects, each with its last estimate and motion, so that the
+  // next frame goes on from the last good poses.
+  void recreate(const gpu::Context& context);
 
   // How many objects were added.
   std::size_t object_count() const;
