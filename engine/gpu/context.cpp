@@ -321,6 +321,7 @@ Context Context::create(const ContextOptions& options) {
   VulkanLibrary library = VulkanLibrary::open();
   const auto get_proc = library.get_instance_proc_addr();
   auto impl = std::make_shared<Impl>(std::move(library), get_proc);
+  impl->options = options;
   try {
     create_instance(*impl, validation);
     vk::raii::PhysicalDevices devices(impl->instance);
@@ -361,6 +362,8 @@ void Context::inject_fault(InjectedFault fault, int successful_submissions) cons
 }
 
 bool Context::device_lost() const { return impl_->faults.lost; }
+
+Context Context::recreated() const { return create(impl_->options); }
 
 ProfileTiming Context::start_profiling(ProfileTiming timing) const {
   if (timing == ProfileTiming::timestamps && impl_->timestamp_valid_bits == 0) timing = ProfileTiming::submissions;

@@ -42,6 +42,7 @@ struct Context::Impl {
   vk::raii::DebugUtilsMessengerEXT messenger = nullptr;
   vk::raii::PhysicalDevice physical_device = nullptr;
   DeviceInfo info;
+  ContextOptions options;  // as created, for Context::recreated()
   vk::PhysicalDeviceLimits limits;
   vk::PhysicalDeviceMemoryProperties memory;
   std::uint32_t queue_family = 0;

@@ -187,6 +187,53 @@ TEST_F(PerceptionPipeline, TheRobotsPartsAreMaskedOutOfTheSlamsFrameWhereItsKine
   EXPECT_THROW(pipeline.process(frame), Error);
 }
 
+// A wall 2 m away and a grey image, as the camera gives them.
+Frame wall_frame(const camera::Calibration& kinect, int index) {
+  const auto wall_units = static_cast<std::uint16_t>(std::lround(2.0 / kinect.depth_scale));
+  return {.depth_time_s = index / kFrameRateHz,
+          .depth = {.width = kinect.depth.width,
+                    .height = kinect.depth.height,
+                    .pixels = std::vector<std::uint16_t>(std::size_t(kinect.depth.width * kinect.depth.height), wall_units)},
+          .color_time_s = index / kFrameRateHz,
+          .color = {.width = kinect.color->width,
+                    .height = kinect.color->height,
+                    .channels = 3,
+                    .pixels = std::vector<std::uint8_t>(std::size_t(kinect.color->width * kinect.color->height * 3), 128)},
+          .robot_parts = {{.part = 0, .depth_T_part = Eigen::Isometry3d(Eigen::Translation3d(-0.15, 0.0, 0.5))}}};
+}
+
+TEST_F(PerceptionPipeline, AFrameTheGpuFailsReachesNeitherTheSlamNorTheControllerAndTheNextGoesOnOnANewDevice) {
+  const camera::Calibration kinect = calibration();
+  const std::vector<TrackedObjectSpec> bobbin{
+      {.name = "bobbin", .model = mesh::load_model(VKLOCO_ASSETS_DIR "/models/bobbin.glb"), .rolling_axis_o = {}}};
+  const sensor::ArmGeometry arms;
+  PipelineOptions mapping;
+  mapping.slam.mode = slam::Mode::mapping;
+  for (const gpu::InjectedFault fault : {gpu::InjectedFault::device_lost, gpu::InjectedFault::submission_fails}) {
+    SCOPED_TRACE(fault == gpu::InjectedFault::device_lost ? "lost device" : "failed submission");
+    const gpu::Context device = gpu::Context::create({.validation = true});
+    Pipeline pipeline = Pipeline::create(device, kinect, bobbin, slam::Map{}, mapping,
+                                         {{.name = "forearm", .model = sensor::arm_segment_model(arms.forearm_m, arms)}});
+    const FrameResult before = pipeline.process(wall_frame(kinect, 0));
+    EXPECT_FALSE(before.gpu_fault);
+    EXPECT_GT(before.mask.zeroed_pixels, 4000u);
+    device.inject_fault(fault);
+    const FrameResult failed = pipeline.process(wall_frame(kinect, 1));
+    ASSERT_TRUE(failed.gpu_fault);
+    EXPECT_NE(failed.gpu_fault->find(device.device().name), std::string::npos) << *failed.gpu_fault;
+    ASSERT_EQ(failed.objects.size(), 1u);
+    // Never placed, the bobbin has no pose to lose; nothing reports one as tracked.
+    EXPECT_EQ(failed.objects[0].estimate.state, track::TrackingState::uninitialized);
+    EXPECT_FALSE(failed.objects[0].map_T_o);
+    EXPECT_FALSE(failed.slam.w_T_c) << "a frame that could not be masked went to the SLAM";
+    const FrameResult after = pipeline.process(wall_frame(kinect, 2));
+    EXPECT_FALSE(after.gpu_fault);
+    EXPECT_GT(after.mask.zeroed_pixels, 4000u) << "the mask did not come back";
+    EXPECT_EQ(device.device_lost(), fault == gpu::InjectedFault::device_lost);
+    for (const gpu::ValidationMessage& m : device.validation_messages()) ADD_FAILURE() << m.text;
+  }
+}
+
 TEST_F(PerceptionPipeline, RefusesNoObjectAndANegativeMargin) {
   const camera::Calibration kinect_calibration = calibration();
   const auto message = [&](const std::vector<TrackedObjectSpec>& objects, const PipelineOptions& options) {

@@ -247,6 +247,8 @@ class RealPerception {
                            .color = *frame.rgb, .gravity_depth = gravity_depth, .odom_T_depth = odom_T_depth,
                            .robot_parts = robot_part_poses(scene.arms, truth.w_T_c)});
     if (result.refused_slam_pose) ++rejected_jumps_;
+    // The frame's objects come back lost: the controller stops the robot and looks again.
+    if (result.gpu_fault) std::cerr << "\nmission: " << time_s << " s: " << *result.gpu_fault << "; the robot stops\n";
     last_tracker_ = result.objects.at(0).estimate;
     if (!placed_ && result.map_T_depth) {
       pipeline_.place_object(0, start_map_T_object_);

@@ -30,10 +30,12 @@ struct TrackedObject {
 }  // namespace
 
 struct Pipeline::State {
+  gpu::Context context;  // a new one after a lost device
   camera::Calibration calibration;
   PipelineOptions options;
   track::Tracker tracker;
   render::DepthRenderer renderer;
+  std::vector<mesh::Mesh> renderer_meshes;  // in the renderer's order, to make it again
   mask::RenderReuse reuse;
   slam_input::SlamInput input;
   slam::Slam slam;
@@ -43,7 +45,30 @@ struct Pipeline::State {
   OdometryCheck odometry;
 
   void locate(const Frame& frame, FrameResult& result);
+  // The tracker and the mask's renderer made again on a new device.
+  void recover_from_lost_device();
+  // The result of a frame the GPU failed (FrameResult::gpu_fault).
+  FrameResult after_gpu_fault(const Frame& frame, const std::string& message);
 };
+
+void Pipeline::State::recover_from_lost_device() {
+  context = context.recreated();
+  tracker.recreate(context);
+  renderer = render::DepthRenderer::create(context, calibration.depth, camera::RayTable(calibration.depth));
+  for (const mesh::Mesh& mesh : renderer_meshes) renderer.add_mesh(mesh.positions, mesh.indices);
+}
+
+FrameResult Pipeline::State::after_gpu_fault(const Frame& frame, const std::string& message) {
+  FrameResult result;
+  result.gpu_fault = message;
+  locate(frame, result);
+  for (const TrackedObject& object : objects) {
+    ObjectResult out{.estimate = tracker.estimate(object.tracker_id), .map_T_o = std::nullopt};
+    if (out.estimate.state != track::TrackingState::uninitialized) out.estimate.state = track::TrackingState::lost;
+    result.objects.push_back(out);
+  }
+  return result;
+}
 
 void Pipeline::State::locate(const Frame& frame, FrameResult& result) {
   std::optional<Eigen::Isometry3d> slam_pose;
@@ -80,10 +105,12 @@ Pipeline Pipeline::create(const gpu::Context& context, const camera::Calibration
                                                .near_m = options.tracker.sensor_min_m,
                                                .far_m = options.tracker.sensor_max_m};
   auto state = std::make_unique<State>(State{
+      .context = context,
       .calibration = calibration,
       .options = options,
       .tracker = track::Tracker::create(context, depth_camera, options.tracker),
       .renderer = render::DepthRenderer::create(context, depth_camera, rays),
+      .renderer_meshes = {},
       .reuse = mask::RenderReuse::create(depth_camera, reuse_options),
       .input = std::move(input),
       .slam = std::move(slam),
@@ -97,6 +124,7 @@ Pipeline Pipeline::create(const gpu::Context& context, const camera::Calibration
     object.tracker_id = state->tracker.add_object(
         mesh, spec.name, {.rolling_axis_o = spec.rolling_axis_o, .round_about_axis = spec.round_about_axis});
     object.renderer_mesh = state->renderer.add_mesh(mesh.positions, mesh.indices);
+    state->renderer_meshes.push_back(mesh);
     object.reuse_model = state->reuse.add_model(mesh.positions, mesh.indices);
     state->objects.push_back(object);
   }
@@ -104,6 +132,7 @@ Pipeline Pipeline::create(const gpu::Context& context, const camera::Calibration
     const mesh::Mesh mesh = track::tracked_mesh(part.model, depth_camera, options.subdivide_nearest_m);
     if (mesh.indices.empty()) throw Error("perception: the robot part " + part.name + " has no triangles");
     state->robot_part_meshes.push_back(state->renderer.add_mesh(mesh.positions, mesh.indices));
+    state->renderer_meshes.push_back(mesh);
   }
   return Pipeline(std::move(state));
 }
@@ -195,19 +224,25 @@ FrameResult Pipeline::process(const Frame& frame) {
   if (frame.gravity_depth) s.tracker.set_gravity(*frame.gravity_depth);
 
   FrameResult result;
-  auto start = std::chrono::steady_clock::now();
-  s.tracker.track(frame.depth.pixels, s.calibration.depth_scale);
-  result.times_ms.track = milliseconds_since(start);
-
-  start = std::chrono::steady_clock::now();
   io::DepthImage masked = frame.depth;
-  result.mask = mask_objects(s.tracker, s.renderer, s.reuse, s.objects, masked);
-  result.mask.zeroed_pixels +=
-      mask_robot_parts(s.renderer, s.robot_part_meshes, frame.robot_parts, s.options.mask_margin_px, masked);
-  result.mask.robot_parts = frame.robot_parts.size();
-  result.times_ms.mask = milliseconds_since(start);
+  try {
+    auto start = std::chrono::steady_clock::now();
+    s.tracker.track(frame.depth.pixels, s.calibration.depth_scale);
+    result.times_ms.track = milliseconds_since(start);
+    start = std::chrono::steady_clock::now();
+    result.mask = mask_objects(s.tracker, s.renderer, s.reuse, s.objects, masked);
+    result.mask.zeroed_pixels +=
+        mask_robot_parts(s.renderer, s.robot_part_meshes, frame.robot_parts, s.options.mask_margin_px, masked);
+    result.mask.robot_parts = frame.robot_parts.size();
+    result.times_ms.mask = milliseconds_since(start);
+  } catch (const gpu::DeviceLost& e) {
+    s.recover_from_lost_device();
+    return s.after_gpu_fault(frame, e.what());
+  } catch (const gpu::SubmissionFailed& e) {
+    return s.after_gpu_fault(frame, e.what());
+  }
 
-  start = std::chrono::steady_clock::now();
+  auto start = std::chrono::steady_clock::now();
   slam::RgbdFrame slam_frame = s.input.make_frame(frame.depth_time_s, masked, frame.color_time_s, frame.color);
   if (frame.gravity_depth) slam_frame.gravity_c = s.input.c_T_depth().linear() * frame.gravity_depth->normalized();
   if (frame.odom_T_depth) slam_frame.odom_T_c = *frame.odom_T_depth * s.input.c_T_depth().inverse();

@@ -80,6 +80,9 @@ class Context {
   void inject_fault(InjectedFault fault, int successful_submissions = 0) const;
   // Whether the device was lost (really or by inject_fault): the context is unusable.
   bool device_lost() const;
+  // A new context made with this one's options (the same device, if it is back), for
+  // after DeviceLost. Throws vkloco::Error as create() does.
+  Context recreated() const;
 
   // How many 256-wide workgroups a grid-stride kernel over `items` should use: on a GPU
   // enough to fill it; on a CPU driver a few (4), because lavapipe pays a large fixed

@@ -110,6 +110,12 @@ struct FrameResult {
   std::vector<ObjectResult> objects;             // in the order of the specs
   MaskReport mask;
   FrameTimesMs times_ms;
+  // Set when the GPU failed this frame (a lost device, a refused submission): the
+  // message. The frame was then neither tracked nor given to the SLAM (its depth could
+  // not be masked): every object with a pose is reported lost at its last good one, the camera is
+  // located by the odometry's prediction alone, and the next frame goes on, on a new
+  // device after a lost one, from the last good poses.
+  std::optional<std::string> gpu_fault;
 };
 
 class Pipeline {
