@@ -152,43 +152,9 @@ TEST_F(PerceptionPipeline, TracksMasksAndLocalizesWhileTheBobbinIsRolled) {
               first_localized, tracked_frames, frames, reused, worst_camera_m * 1e3, worst_object_m * 1e3, worst_object_deg);
 }
 
-TEST_F(PerceptionPipeline, TheRobotsPartsAreMaskedOutOfTheSlamsFrameWhereItsKinematicsPutThem) {
-  const camera::Calibration kinect = calibration();
-  // The bobbin is never placed: nothing but the robot's forearm can be masked.
-  const std::vector<TrackedObjectSpec> bobbin{
-      {.name = "bobbin", .model = mesh::load_model(VKLOCO_ASSETS_DIR "/models/bobbin.glb"), .rolling_axis_o = {}}};
-  const sensor::ArmGeometry arms;
-  PipelineOptions mapping;
-  mapping.slam.mode = slam::Mode::mapping;
-  Pipeline pipeline = Pipeline::create(context(), kinect, bobbin, slam::Map{}, mapping,
-                                       {{.name = "forearm", .model = sensor::arm_segment_model(arms.forearm_m, arms)}});
-  // A wall 2 m away fills the depth image.
-  const auto wall_units = static_cast<std::uint16_t>(std::lround(2.0 / kinect.depth_scale));
-  Frame frame{.depth = {.width = kinect.depth.width,
-                        .height = kinect.depth.height,
-                        .pixels = std::vector<std::uint16_t>(std::size_t(kinect.depth.width * kinect.depth.height), wall_units)},
-              .color = {.width = kinect.color->width,
-                        .height = kinect.color->height,
-                        .channels = 3,
-                        .pixels = std::vector<std::uint8_t>(std::size_t(kinect.color->width * kinect.color->height * 3), 128)}};
-  const FrameResult without = pipeline.process(frame);
-  EXPECT_EQ(without.mask.robot_parts, 0u);
-  EXPECT_EQ(without.mask.zeroed_pixels, 0u);
-  // The forearm across the view half a metre ahead: its 0.30 x 0.09 m cover about
-  // 0.30 x 0.09 / 0.5^2 of a 250 px focal length squared, some 6700 pixels, and the margin.
-  frame.depth_time_s = frame.color_time_s = 1.0 / kFrameRateHz;
-  frame.robot_parts = {{.part = 0, .depth_T_part = Eigen::Isometry3d(Eigen::Translation3d(-0.15, 0.0, 0.5))}};
-  const FrameResult with = pipeline.process(frame);
-  EXPECT_EQ(with.mask.robot_parts, 1u);
-  EXPECT_GT(with.mask.zeroed_pixels, 4000u);
-  EXPECT_LT(with.mask.zeroed_pixels, 20000u);
-  frame.depth_time_s = frame.color_time_s = 2.0 / kFrameRateHz;
-  frame.robot_parts = {{.part = 1, .depth_T_part = Eigen::Isometry3d::Identity()}};
-  EXPECT_THROW(pipeline.process(frame), Error);
-}
-
-// A wall 2 m away and a grey image, as the camera gives them.
-Frame wall_frame(const camera::Calibration& kinect, int index) {
+// A wall 2 m away and a grey image, as the camera gives them, with the robot's parts at
+// `parts`.
+Frame wall_frame(const camera::Calibration& kinect, int index, std::vector<RobotPartPose> parts) {
   const auto wall_units = static_cast<std::uint16_t>(std::lround(2.0 / kinect.depth_scale));
   return {.depth_time_s = index / kFrameRateHz,
           .depth = {.width = kinect.depth.width,
@@ -199,26 +165,50 @@ Frame wall_frame(const camera::Calibration& kinect, int index) {
                     .height = kinect.color->height,
                     .channels = 3,
                     .pixels = std::vector<std::uint8_t>(std::size_t(kinect.color->width * kinect.color->height * 3), 128)},
-          .robot_parts = {{.part = 0, .depth_T_part = Eigen::Isometry3d(Eigen::Translation3d(-0.15, 0.0, 0.5))}}};
+          .robot_parts = std::move(parts)};
 }
 
-TEST_F(PerceptionPipeline, AFrameTheGpuFailsReachesNeitherTheSlamNorTheControllerAndTheNextGoesOnOnANewDevice) {
-  const camera::Calibration kinect = calibration();
+// The forearm across the view half a metre ahead: its 0.30 x 0.09 m cover about
+// 0.30 x 0.09 / 0.5^2 of a 250 px focal length squared, some 6700 pixels, and the margin.
+const RobotPartPose kForearmAhead{.part = 0, .depth_T_part = Eigen::Isometry3d(Eigen::Translation3d(-0.15, 0.0, 0.5))};
+
+// The bobbin, never placed, and the robot's forearm, mapping: nothing but the forearm
+// can be masked.
+Pipeline forearm_pipeline(const gpu::Context& device, const camera::Calibration& kinect) {
   const std::vector<TrackedObjectSpec> bobbin{
       {.name = "bobbin", .model = mesh::load_model(VKLOCO_ASSETS_DIR "/models/bobbin.glb"), .rolling_axis_o = {}}};
   const sensor::ArmGeometry arms;
   PipelineOptions mapping;
   mapping.slam.mode = slam::Mode::mapping;
+  return Pipeline::create(device, kinect, bobbin, slam::Map{}, mapping,
+                          {{.name = "forearm", .model = sensor::arm_segment_model(arms.forearm_m, arms)}});
+}
+
+TEST_F(PerceptionPipeline, TheRobotsPartsAreMaskedOutOfTheSlamsFrameWhereItsKinematicsPutThem) {
+  const camera::Calibration kinect = calibration();
+  Pipeline pipeline = forearm_pipeline(context(), kinect);
+  const FrameResult without = pipeline.process(wall_frame(kinect, 0, {}));
+  EXPECT_EQ(without.mask.robot_parts, 0u);
+  EXPECT_EQ(without.mask.zeroed_pixels, 0u);
+  const FrameResult with = pipeline.process(wall_frame(kinect, 1, {kForearmAhead}));
+  EXPECT_EQ(with.mask.robot_parts, 1u);
+  EXPECT_GT(with.mask.zeroed_pixels, 4000u);
+  EXPECT_LT(with.mask.zeroed_pixels, 20000u);
+  EXPECT_THROW(pipeline.process(wall_frame(kinect, 2, {{.part = 1, .depth_T_part = Eigen::Isometry3d::Identity()}})),
+               Error);
+}
+
+TEST_F(PerceptionPipeline, AFrameTheGpuFailsReachesNeitherTheSlamNorTheControllerAndTheNextGoesOnOnANewDevice) {
+  const camera::Calibration kinect = calibration();
   for (const gpu::InjectedFault fault : {gpu::InjectedFault::device_lost, gpu::InjectedFault::submission_fails}) {
     SCOPED_TRACE(fault == gpu::InjectedFault::device_lost ? "lost device" : "failed submission");
     const gpu::Context device = gpu::Context::create({.validation = true});
-    Pipeline pipeline = Pipeline::create(device, kinect, bobbin, slam::Map{}, mapping,
-                                         {{.name = "forearm", .model = sensor::arm_segment_model(arms.forearm_m, arms)}});
-    const FrameResult before = pipeline.process(wall_frame(kinect, 0));
+    Pipeline pipeline = forearm_pipeline(device, kinect);
+    const FrameResult before = pipeline.process(wall_frame(kinect, 0, {kForearmAhead}));
     EXPECT_FALSE(before.gpu_fault);
     EXPECT_GT(before.mask.zeroed_pixels, 4000u);
     device.inject_fault(fault);
-    const FrameResult failed = pipeline.process(wall_frame(kinect, 1));
+    const FrameResult failed = pipeline.process(wall_frame(kinect, 1, {kForearmAhead}));
     ASSERT_TRUE(failed.gpu_fault);
     EXPECT_NE(failed.gpu_fault->find(device.device().name), std::string::npos) << *failed.gpu_fault;
     ASSERT_EQ(failed.objects.size(), 1u);
@@ -226,7 +216,7 @@ TEST_F(PerceptionPipeline, AFrameTheGpuFailsReachesNeitherTheSlamNorTheControlle
     EXPECT_EQ(failed.objects[0].estimate.state, track::TrackingState::uninitialized);
     EXPECT_FALSE(failed.objects[0].map_T_o);
     EXPECT_FALSE(failed.slam.w_T_c) << "a frame that could not be masked went to the SLAM";
-    const FrameResult after = pipeline.process(wall_frame(kinect, 2));
+    const FrameResult after = pipeline.process(wall_frame(kinect, 2, {kForearmAhead}));
     EXPECT_FALSE(after.gpu_fault);
     EXPECT_GT(after.mask.zeroed_pixels, 4000u) << "the mask did not come back";
     EXPECT_EQ(device.device_lost(), fault == gpu::InjectedFault::device_lost);
