@@ -51,7 +51,6 @@ struct CommandStream::Impl {
 
 namespace {
 
-constexpr auto kSubmitTimeout = std::chrono::seconds(60);
 
 double ms_between(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double, std::milli>(to - from).count();
@@ -447,19 +446,7 @@ void CommandStream::submit_and_wait() {
   Impl& r = *impl_;
   const Context::Impl& ctx = *r.context;
   const auto submit_start = Clock::now();
-  auto wait_start = submit_start;
-  ctx.guarded_submission([&] {
-    ctx.device.resetFences(*r.fence);
-    const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *r.commands};
-    ctx.queue.submit2(vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &command_info}, *r.fence);
-    wait_start = Clock::now();
-    const auto timeout_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kSubmitTimeout).count();
-    if (ctx.device.waitForFences(*r.fence, VK_TRUE, static_cast<std::uint64_t>(timeout_ns)) !=
-        vk::Result::eSuccess) {
-      throw Error("the GPU did not finish its work within " + std::to_string(kSubmitTimeout.count()) + " s (" +
-                  ctx.info.name + ")");
-    }
-  });
+  const auto wait_start = ctx.submit_and_wait(r.commands, r.fence);
   const auto done = Clock::now();
   r.region_times.clear();
   r.region_samples.clear();

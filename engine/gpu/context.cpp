@@ -298,17 +298,21 @@ std::uint32_t Context::Impl::find_memory_type(std::uint32_t type_bits,
   return *fallback;
 }
 
-void Context::Impl::submit_and_wait(const vk::raii::CommandBuffer& commands) const {
+std::chrono::steady_clock::time_point Context::Impl::submit_and_wait(const vk::raii::CommandBuffer& commands,
+                                                                     const vk::raii::Fence& fence) const {
+  auto wait_start = std::chrono::steady_clock::now();
   guarded_submission([&] {
-    const vk::raii::Fence fence(device, vk::FenceCreateInfo{});
+    device.resetFences(*fence);
     const vk::CommandBufferSubmitInfo command_info{.commandBuffer = *commands};
     queue.submit2(vk::SubmitInfo2{.commandBufferInfoCount = 1, .pCommandBufferInfos = &command_info}, *fence);
+    wait_start = std::chrono::steady_clock::now();
     const auto timeout_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kSubmitTimeout).count();
     if (device.waitForFences(*fence, VK_TRUE, static_cast<std::uint64_t>(timeout_ns)) != vk::Result::eSuccess) {
       throw Error("the GPU did not finish its work within " + std::to_string(kSubmitTimeout.count()) + " s (" +
                   info.name + ")");
     }
   });
+  return wait_start;
 }
 
 Context Context::create(const ContextOptions& options) {

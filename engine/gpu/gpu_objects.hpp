@@ -74,7 +74,11 @@ struct Context::Impl {
   // Records with `record`, submits and waits; for set-up work only.
   template <class Record>
   void run_one_off(Record&& record) const;
-  void submit_and_wait(const vk::raii::CommandBuffer& commands) const;
+  // Submits `commands` and waits for `fence` (reset first) at most a minute, through
+  // guarded_submission(): a device that does not finish is an error, not a hang. Returns
+  // when the wait began.
+  std::chrono::steady_clock::time_point submit_and_wait(const vk::raii::CommandBuffer& commands,
+                                                        const vk::raii::Fence& fence) const;
 };
 
 struct Buffer::Impl {
@@ -169,7 +173,8 @@ void Context::Impl::run_one_off(Record&& record) const {
   record(commands);
   record_host_readback_barrier(commands);
   commands.end();
-  submit_and_wait(commands);
+  const vk::raii::Fence fence(device, vk::FenceCreateInfo{});
+  submit_and_wait(commands, fence);
 }
 
 }  // namespace vkloco::gpu

@@ -3,8 +3,10 @@
 # one too: pass --device through VKLOCO_DEVICE): `vkloco-prof run --overhead` (pipelines
 # under profiling off, per submission and with timestamps take turns on every frame; the
 # cost of each is the median of its per-frame differences from off), then one profile
-# with timestamps and one per submission, ROUNDS times, and `vkloco bench track` where
-# the vkloco program is built. Reports (JSON), tables and the last traces go to OUT.
+# with timestamps and one per submission, each with the tracker's frame as a submission
+# per ICP step and as one submission (--submission), ROUNDS times, and `vkloco bench
+# track` (both frame paths side by side) where the vkloco program is built. Reports
+# (JSON), tables and the last traces go to OUT.
 # Usage: tools/bench/where_the_time_goes.sh BUILD_DIR [FRAMES] [ROUNDS] [SCENARIO] [OUT]
 set -euo pipefail
 build=${1:?usage: where_the_time_goes.sh BUILD_DIR [FRAMES] [ROUNDS] [SCENARIO] [OUT]}
@@ -20,9 +22,12 @@ for round in $(seq 1 "$rounds"); do
   "$prof" run --scenario "$scenario" --frames "$frames" --warmup 5 --overhead --json "$out/overhead-$round.json" \
     2> /dev/null | tee "$out/overhead-$round.txt"
   for timing in timestamps submissions; do
-    "$prof" run --scenario "$scenario" --frames "$frames" --warmup 5 --timing "$timing" \
-      --json "$out/$timing-$round.json" --csv "$out/$timing-$round.csv" --trace "$out/trace-$timing.json" \
-      2> /dev/null | tee "$out/$timing-$round.txt"
+    for submission in per-step one; do
+      name="$timing-$submission-$round"
+      "$prof" run --scenario "$scenario" --frames "$frames" --warmup 5 --timing "$timing" --submission "$submission" \
+        --json "$out/$name.json" --csv "$out/$name.csv" --trace "$out/trace-$timing-$submission.json" \
+        2> /dev/null | tee "$out/$name.txt"
+    done
   done
 done
 vkloco="$build/tools/vkloco"
