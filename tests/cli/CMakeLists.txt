@@ -191,6 +191,15 @@ vkloco_cli_test(TrackFromGroundTruthWritesTrajectoryAndSummary
                      --out ${track_out}/gt --overwrite --overlays --json
                 EXPECT_RC 0
                 EXPECT_OUTPUT "tracked 12 frames.*0 with an object lost.*bobbin +lost 0, degraded 0 frames; vs ground truth: RMSE [0-2]\\.[0-9]+ mm.*\"degraded_frames\":0,\"lost_frames\":0")
+vkloco_cli_test(TrackInOneSubmission
+                ARGS track --sequence ${track_seq} --model ${bobbin} --init-from-groundtruth
+                     --out ${track_out}/one --overwrite --submission one
+                EXPECT_RC 0
+                EXPECT_OUTPUT "tracked 12 frames.*0 with an object lost.*bobbin +lost 0, degraded 0 frames; vs ground truth: RMSE [0-2]\\.[0-9]+ mm")
+vkloco_cli_test(TrackUnknownSubmission
+                ARGS track --sequence ${track_seq} --model ${bobbin} --init-from-groundtruth
+                     --out ${track_out}/all --overwrite --submission all
+                EXPECT_RC nonzero EXPECT_OUTPUT "--submission: all not in")
 vkloco_cli_test(TrackNeedsAnInitialPose ARGS track --sequence ${track_seq} --model ${bobbin} --out ${track_out}/none
                 EXPECT_RC 1 EXPECT_OUTPUT "give either --init POSEFILE \\(one per --model\\) or --init-from-groundtruth")
 vkloco_cli_test(TrackInitCountMustMatchModels
@@ -232,7 +241,8 @@ add_test(NAME cli.TrackFixedRobustScaleIsReported
 set_tests_properties(cli.TrackRobustScaleMustBeAutoOrPositive cli.TrackRobustScaleNotANumber
                      cli.TrackUnknownRobustKernel cli.TrackFixedRobustScaleIsReported cli.TrackNegativeSensorNoise
                      PROPERTIES FIXTURES_REQUIRED track_sequence)
-set_tests_properties(cli.TrackFromGroundTruthWritesTrajectoryAndSummary cli.TrackNeedsAnInitialPose
+set_tests_properties(cli.TrackFromGroundTruthWritesTrajectoryAndSummary cli.TrackInOneSubmission
+                     cli.TrackUnknownSubmission cli.TrackNeedsAnInitialPose
                      cli.TrackInitCountMustMatchModels cli.TrackModelNotInGroundTruth cli.TrackBadPoseFile
                      cli.TrackMissingModel
                      PROPERTIES FIXTURES_REQUIRED track_sequence)
