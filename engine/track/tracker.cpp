@@ -237,7 +237,9 @@ struct Tracker::State {
   // The levels of the frame's ICP steps at full length, coarsest first.
   std::vector<int> step_levels() const {
     std::vector<int> out;
-    for (int l = levels() - 1; l >= 0; --l) out.insert(out.end(), options.iterations_coarse_to_fine[std::size_t(levels() - 1 - l)], l);
+    for (int l = levels() - 1; l >= 0; --l) {
+      out.insert(out.end(), options.iterations_coarse_to_fine[std::size_t(levels() - 1 - l)], l);
+    }
     return out;
   }
   // Timestamp regions of the stream that records the frame's preparation (upload, captured
