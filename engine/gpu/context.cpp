@@ -369,6 +369,8 @@ bool Context::device_lost() const { return impl_->faults.lost; }
 
 Context Context::recreated() const { return create(impl_->options); }
 
+const ContextOptions& Context::options() const { return impl_->options; }
+
 ProfileTiming Context::start_profiling(ProfileTiming timing) const {
   if (timing == ProfileTiming::timestamps && impl_->timestamp_valid_bits == 0) timing = ProfileTiming::submissions;
   ProfileLog& log = impl_->profile;
@@ -393,6 +395,7 @@ Profile Context::take_profile() const {
 
 std::uint32_t Context::grid_stride_groups(std::uint32_t items) const {
   const std::uint32_t needed = std::max<std::uint32_t>(1, (items + 255) / 256);
+  if (impl_->options.grid_workgroups > 0) return std::min(needed, impl_->options.grid_workgroups);
   if (impl_->info.type == DeviceType::cpu) return std::min(needed, kCpuDeviceWorkgroups);
   return std::min<std::uint32_t>(needed, std::clamp<std::uint32_t>(items / 2048, 8, 256));
 }

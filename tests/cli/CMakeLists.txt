@@ -638,7 +638,10 @@ vkloco_cli_test(ProfCompareBadThreshold PROGRAM vkloco-prof ARGS compare a.json 
 vkloco_cli_test(ProfSweepLevelsShowsEveryLevelsStages PROGRAM vkloco-prof
                 ARGS run --scenario bobbin-handheld --frames 1 --warmup 0 --timing timestamps --sweep levels
                 EXPECT_RC 0 EXPECT_OUTPUT "median ms per frame, levels +1 +2 +3 +4.*icp <object> L3")
+vkloco_cli_test(ProfSweepWorkgroupRunsEachCountOnAContextOfItsOwn PROGRAM vkloco-prof
+                ARGS run --scenario bobbin-handheld --frames 1 --warmup 0 --timing submissions --sweep workgroup
+                EXPECT_RC 0 EXPECT_OUTPUT "median ms per frame, workgroup +1 +2 +4 +8 +16 +32.*icp <object> L0")
 vkloco_cli_test(ProfSweepUnknownParameter PROGRAM vkloco-prof ARGS run --scenario bobbin-handheld --sweep workgroups EXPECT_RC 1
-                EXPECT_OUTPUT "--sweep must be levels, iterations, objects, resolution or triangles, got 'workgroups'")
+                EXPECT_OUTPUT "--sweep must be levels, iterations, objects, resolution, triangles or workgroup, got 'workgroups'")
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.cmake)

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "../vkloco/assets.hpp"
 #include "../vkloco/progress.hpp"
@@ -159,14 +160,22 @@ int run_sweep(const gpu::Context& context, const RunOptions& o) {
   std::vector<std::string> notes;
   for (const SweepPoint& point : points) {
     const ProfiledInput in = sweep_input(context, o, base, point);
-    const gpu::ProfileTiming timing = set_profiling(context, wanted);
+    // A workgroup count is the context's: a context of its own.
+    std::optional<gpu::Context> own_context;
+    if (point.grid_workgroups > 0) {
+      gpu::ContextOptions options = context.options();
+      options.grid_workgroups = point.grid_workgroups;
+      own_context = gpu::Context::create(options);
+    }
+    const gpu::Context& point_context = own_context ? *own_context : context;
+    const gpu::ProfileTiming timing = set_profiling(point_context, wanted);
     const auto profile_start = Clock::now();
-    notes = timing_notes(context.device(), timing);
+    notes = timing_notes(point_context.device(), timing);
     ProfiledPipeline pipeline =
-        ProfiledPipeline::create(context, in, tracker_options(o, point.options), o.mask_margin_px, notes);
+        ProfiledPipeline::create(point_context, in, tracker_options(o, point.options), o.mask_margin_px, notes);
     char label[64];
     std::snprintf(label, sizeof label, "%s %zu", o.sweep.c_str(), runs.size() + 1);
-    const std::vector<FrameRecord> frames = profile_frames(context, pipeline, o, timing, profile_start, label);
+    const std::vector<FrameRecord> frames = profile_frames(point_context, pipeline, o, timing, profile_start, label);
     const double value = point.subdivide_nearest_m ? double(in.objects.front().mesh.indices.size() / 3) : point.value;
     SweepRun run{.value = value, .report = summarize(context.device().name, notes, o.warmup, frames)};
     for (const TrackedObject& object : in.objects) run.object_names.push_back(object.name);
@@ -265,7 +274,7 @@ void add_run_command(CLI::App& app, const cli::GlobalOptions& global, cli::Run& 
   sub->add_flag("--overhead", o->overhead,
                "measure what profiling costs: pipelines under each timing take turns on every frame");
   sub->add_option("--sweep", o->sweep,
-                  "levels, iterations, objects, resolution or triangles: each stage's median at each value "
+                  "levels, iterations, objects, resolution, triangles or workgroup: each stage's median at each value "
                   "(table, --json)");
   sub->add_option("--calibration", o->calibration, "--scenario: the camera to render through")->capture_default_str();
   sub->add_option("--models-dir", o->models_dir, "--scenario: the folder of the scenario's models")->capture_default_str();

@@ -27,8 +27,13 @@ std::vector<SweepPoint> sweep_points(const std::string& parameter) {
     for (int width : {256, 384, 512, 640}) points.push_back({.value = double(width), .width_px = width});
   } else if (parameter == "triangles") {
     for (double nearest_m : {0.0, 2.0, 1.0, 0.5, 0.25}) points.push_back({.subdivide_nearest_m = nearest_m});
+  } else if (parameter == "workgroup") {
+    for (std::uint32_t groups : {1u, 2u, 4u, 8u, 16u, 32u}) {
+      points.push_back({.value = double(groups), .grid_workgroups = groups});
+    }
   } else {
-    throw Error("--sweep must be levels, iterations, objects, resolution or triangles, got '" + parameter + "'");
+    throw Error("--sweep must be levels, iterations, objects, resolution, triangles or workgroup, got '" + parameter +
+                "'");
   }
   return points;
 }

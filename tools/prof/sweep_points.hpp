@@ -14,6 +14,9 @@ struct SweepPoint {
   track::TrackerOptions options;
   int object_copies = 1;  // each tracked object this many times
   int width_px = 0;       // the depth camera resized to this width (aspect kept); 0: as it is
+  // Grid-stride kernels on at most this many workgroups (gpu::ContextOptions); 0: as the
+  // device chooses.
+  std::uint32_t grid_workgroups = 0;
   // The models subdivided for the lens from this distance on (<= 0: not subdivided);
   // unset: as the tracker's default (0.5 m).
   std::optional<double> subdivide_nearest_m;

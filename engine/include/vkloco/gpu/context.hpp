@@ -24,6 +24,9 @@ struct ContextOptions {
   // A test seam: the device behaves as one whose queue has no timestamps
   // (timestampValidBits 0, in device().limits too), as some do.
   bool without_timestamps = false;
+  // A profiling seam: grid-stride kernels run at most this many 256-wide workgroups
+  // (grid_stride_groups()); 0, the device's choice. Reductions' bits follow the count.
+  std::uint32_t grid_workgroups = 0;
 };
 
 // The device was lost (VK_ERROR_DEVICE_LOST: a GPU reset, a driver crash, work the
@@ -70,6 +73,8 @@ class Context {
   const DeviceInfo& device() const;
   // Whether the Khronos validation layer is on.
   bool validation_enabled() const;
+  // The options it was made with.
+  const ContextOptions& options() const;
   // Warnings and errors reported by the validation layer so far.
   std::vector<ValidationMessage> validation_messages() const;
   // Blocks until the device is idle.
@@ -89,7 +94,8 @@ class Context {
   // cost per workgroup of a kernel with shared memory and a barrier (measured: an ICP
   // step at 512 x 512 took 3 ms with 2 groups, 10 ms with 128, 34 ms with 512). A
   // function of the device and the count only, never of the environment (LP_NUM_THREADS,
-  // cores), so that fixed-order reductions give the same bits everywhere.
+  // cores), so that fixed-order reductions give the same bits everywhere. At most
+  // ContextOptions::grid_workgroups where that is set.
   std::uint32_t grid_stride_groups(std::uint32_t items) const;
 
   // Starts collecting every submission of every command stream of this context, with its
