@@ -20,13 +20,18 @@ target_include_directories(vkloco_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(vkloco_perception
   PUBLIC vkloco_track vkloco_slam vkloco_camera vkloco_gpu vkloco_io vkloco_mesh opencv_core Eigen3::Eigen
   PRIVATE vkloco_slam_input vkloco_mask vkloco_render vkloco_warnings)
+# Line plots as standalone SVG: the mission report's and vkloco-prof's sweeps.
+add_library(vkloco_plot STATIC plot/svg_plot.cpp)
+target_include_directories(vkloco_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plot/include)
+target_link_libraries(vkloco_plot PRIVATE vkloco_error vkloco_warnings)
+
 # The bobbin mission (issue 10): the simulated world seen through the head camera, the loop
 # that runs perception and the controller on it, and its report.
 file(GLOB vkloco_mission_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mission/*.cpp)
 add_library(vkloco_mission STATIC ${vkloco_mission_sources})
 target_include_directories(vkloco_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mission/include)
 target_link_libraries(vkloco_mission
-  PUBLIC vkloco_sensor vkloco_camera vkloco_gpu vkloco_control vkloco_perception vkloco_io vkloco_slam
+  PUBLIC vkloco_sensor vkloco_camera vkloco_gpu vkloco_control vkloco_perception vkloco_io vkloco_slam vkloco_plot
          nlohmann_json::nlohmann_json Eigen3::Eigen
   PRIVATE vkloco_sim vkloco_top_view vkloco_mesh vkloco_files vkloco_error vkloco_warnings)
 # The map seen from above, drawn with OpenCV: `vkloco slam` and, later, the enriched-map and
@@ -61,7 +66,8 @@ endif()
 # traces and comparisons are a library of their own, pure logic tested in tests/prof.
 add_library(vkloco_prof_report STATIC prof/report.cpp prof/trace.cpp prof/compare.cpp prof/sweep_summary.cpp)
 target_include_directories(vkloco_prof_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/prof/include)
-target_link_libraries(vkloco_prof_report PUBLIC vkloco_gpu nlohmann_json::nlohmann_json PRIVATE vkloco_error vkloco_warnings)
+target_link_libraries(vkloco_prof_report PUBLIC vkloco_gpu vkloco_plot nlohmann_json::nlohmann_json
+                                          PRIVATE vkloco_error vkloco_warnings)
 add_executable(vkloco-prof prof/main.cpp prof/run_command.cpp prof/compare_command.cpp prof/profiled_input.cpp
                            prof/profiled_pipeline.cpp prof/sweep_points.cpp vkloco/assets.cpp)
 target_link_libraries(vkloco-prof PRIVATE vkloco_prof_report vkloco::engine CLI11::CLI11 spdlog::spdlog

@@ -1,4 +1,4 @@
-#include "vkloco/mission/svg_plot.hpp"
+#include "vkloco/plot/svg_plot.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include "vkloco/error.hpp"
 
-namespace vkloco::mission {
+namespace vkloco::plot {
 namespace {
 
 std::size_t count_of(const std::string& text, const std::string& what) {
@@ -18,22 +18,22 @@ std::size_t count_of(const std::string& text, const std::string& what) {
   return n;
 }
 
-TimePlot distance_plot() {
-  TimePlot plot;
+LinePlot distance_plot() {
+  LinePlot plot;
   plot.title = "distance to the waypoint <approach>";
   plot.y_label = "distance (m)";
-  plot.series.push_back({.label = "estimate", .color = "#1f77b4", .t_s = {0.0, 5.0, 10.0}, .value = {2.0, 1.0, 0.0}});
-  plot.series.push_back({.label = "truth", .color = "#d62728", .t_s = {0.0, 5.0, 10.0},
+  plot.series.push_back({.label = "estimate", .color = "#1f77b4", .x = {0.0, 5.0, 10.0}, .value = {2.0, 1.0, 0.0}});
+  plot.series.push_back({.label = "truth", .color = "#d62728", .x = {0.0, 5.0, 10.0},
                          .value = {2.0, std::numeric_limits<double>::quiet_NaN(), 0.1}});
-  plot.bands = {{.start_s = 1.0, .end_s = 3.0, .label = "StraightObject", .color = "red"},
-                {.start_s = 4.0, .end_s = 6.0, .label = "TurnObjectFacing", .color = "blue"},
-                {.start_s = 7.0, .end_s = 9.0, .label = "StraightObject", .color = "red"}};
+  plot.bands = {{.x0 = 1.0, .x1 = 3.0, .label = "StraightObject", .color = "red"},
+                {.x0 = 4.0, .x1 = 6.0, .label = "TurnObjectFacing", .color = "blue"},
+                {.x0 = 7.0, .x1 = 9.0, .label = "StraightObject", .color = "red"}};
   plot.levels = {{.value = 0.12, .label = "0.12 m"}, {.value = 0.08, .label = "0.08 m"}};
   return plot;
 }
 
 TEST(SvgPlot, DrawsEverySeriesBandAndLevelOnce) {
-  const std::string svg = svg_time_plot(distance_plot());
+  const std::string svg = svg_line_plot(distance_plot());
   EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
   EXPECT_EQ(count_of(svg, "<path "), 2u);
@@ -49,33 +49,33 @@ TEST(SvgPlot, DrawsEverySeriesBandAndLevelOnce) {
 TEST(SvgPlot, PlacesTheFirstSampleAtTheAxesCorner) {
   // Time from 0 to 10 s, values from 0 to 2 (ticks of 0.5): the first sample of the first
   // series (0 s, 2.0) is the plot area's top-left corner.
-  const std::string svg = svg_time_plot(distance_plot());
+  const std::string svg = svg_line_plot(distance_plot());
   EXPECT_NE(svg.find("<path d=\"M70.0 30.0 L"), std::string::npos) << svg;
   const std::regex tick(">1\\.5</text>");
   EXPECT_TRUE(std::regex_search(svg, tick));
 }
 
 TEST(SvgPlot, RefusesMismatchedSeriesAndTinySizes) {
-  TimePlot plot = distance_plot();
+  LinePlot plot = distance_plot();
   plot.series[0].value.pop_back();
   try {
-    svg_time_plot(plot);
+    svg_line_plot(plot);
     FAIL();
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "plot \"distance to the waypoint <approach>\": series \"estimate\" has 3 times but 2 values");
   }
   plot = distance_plot();
   plot.width_px = 100;
-  EXPECT_THROW(svg_time_plot(plot), Error);
+  EXPECT_THROW(svg_line_plot(plot), Error);
 }
 
 TEST(SvgPlot, AnEmptyPlotStillHasAxes) {
-  TimePlot plot;
+  LinePlot plot;
   plot.title = "nothing yet";
-  const std::string svg = svg_time_plot(plot);
+  const std::string svg = svg_line_plot(plot);
   EXPECT_NE(svg.find("time (s)"), std::string::npos);
   EXPECT_EQ(count_of(svg, "<path "), 0u);
 }
 
 }  // namespace
-}  // namespace vkloco::mission
+}  // namespace vkloco::plot

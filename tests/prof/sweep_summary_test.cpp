@@ -55,5 +55,22 @@ TEST(ProfSweep, AStageAbsentAtAValueIsNullInTheJson) {
   EXPECT_NE(to_table(s).find("icp <object> L1"), std::string::npos);
 }
 
+TEST(ProfSweep, ThePlotHasTheFrameAndEveryStageAgainstTheSweptValueWithAGapWhereAStageDidNotRun) {
+  const std::vector<SweepRun> runs{run(1, {"bobbin"}, {region("render", {2, 3, 4})}),
+                                   run(4, {"bobbin"}, {region("render", {4, 4, 4}), region("mask", {1, 1, 1})})};
+  const plot::LinePlot p = to_plot(summarize_sweep("workgroup", runs), "llvmpipe");
+  EXPECT_EQ(p.x_label, "workgroups of a grid-stride kernel");
+  ASSERT_EQ(p.series.size(), 3u);
+  EXPECT_EQ(p.series[0].label, "frame (wall)");
+  EXPECT_EQ(p.series[0].x, (std::vector<double>{1, 4}));
+  EXPECT_EQ(p.series[0].value, (std::vector<double>{10, 40}));
+  EXPECT_EQ(p.series[2].label, "mask");
+  EXPECT_TRUE(std::isnan(p.series[2].value[0]));
+  EXPECT_EQ(p.series[2].value[1], 1.0);
+  const std::string svg = plot::svg_line_plot(p);
+  EXPECT_NE(svg.find("workgroups of a grid-stride kernel"), std::string::npos);
+  EXPECT_NE(svg.find("vkloco-prof --sweep workgroup on llvmpipe"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace vkloco::prof

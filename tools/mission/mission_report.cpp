@@ -7,11 +7,17 @@
 #include "vkloco/files/files.hpp"
 #include "vkloco/mesh/load_model.hpp"
 #include "vkloco/mission/report_page.hpp"
-#include "vkloco/mission/svg_plot.hpp"
+#include "vkloco/plot/svg_plot.hpp"
 #include "vkloco/top_view/top_view.hpp"
 
 namespace vkloco::mission {
 namespace {
+
+using plot::LinePlot;
+using plot::PlotBand;
+using plot::PlotLevel;
+using plot::PlotSeries;
+using plot::svg_line_plot;
 
 std::string perception_name(PerceptionMode mode) { return mode == PerceptionMode::real ? "real" : "oracle"; }
 
@@ -23,23 +29,23 @@ std::vector<PlotBand> motion_bands(const std::vector<TickSample>& history) {
     const bool forward = history[i].moving == "StraightObject";
     const std::string label = forward ? "forward" : "turn";
     if (!bands.empty() && bands.back().label == label && i > 0 && history[i - 1].moving == history[i].moving) {
-      bands.back().end_s = history[i].time_s;
+      bands.back().x1 = history[i].time_s;
       continue;
     }
-    bands.push_back({.start_s = history[i].time_s, .end_s = history[i].time_s, .label = label,
+    bands.push_back({.x0 = history[i].time_s, .x1 = history[i].time_s, .label = label,
                      .color = forward ? "#d62728" : "#1f77b4"});
   }
   return bands;
 }
 
-TimePlot error_plot(const MissionResult& r, const std::string& title, const std::string& y_label,
+LinePlot error_plot(const MissionResult& r, const std::string& title, const std::string& y_label,
                     double TickSample::*estimated, double TickSample::*truth, std::vector<PlotLevel> levels) {
-  TimePlot plot{.title = title, .y_label = y_label, .series = {}, .bands = motion_bands(r.history), .levels = levels};
-  PlotSeries e{.label = "estimated", .color = "#000000", .t_s = {}, .value = {}};
-  PlotSeries t{.label = "true", .color = "#2ca02c", .t_s = {}, .value = {}};
+  LinePlot plot{.title = title, .y_label = y_label, .series = {}, .bands = motion_bands(r.history), .levels = levels};
+  PlotSeries e{.label = "estimated", .color = "#000000", .x = {}, .value = {}};
+  PlotSeries t{.label = "true", .color = "#2ca02c", .x = {}, .value = {}};
   for (const TickSample& s : r.history) {
-    e.t_s.push_back(s.time_s), e.value.push_back(s.*estimated);
-    t.t_s.push_back(s.time_s), t.value.push_back(s.*truth);
+    e.x.push_back(s.time_s), e.value.push_back(s.*estimated);
+    t.x.push_back(s.time_s), t.value.push_back(s.*truth);
   }
   plot.series = {e, t};
   return plot;
@@ -123,7 +129,7 @@ void write_mission_report(const std::filesystem::path& folder, const MissionResu
   std::filesystem::create_directories(folder);
   files::write_file_atomically(folder / "summary.json", summary_json(r, setup).dump(2) + "\n");
   log.write_csv(folder / "ticks.csv");
-  const std::vector<TimePlot> plots{
+  const std::vector<LinePlot> plots{
       error_plot(r, "Distance of the object to its waypoint; forward: StraightObject, turn: TurnObject*", "distance (m)",
                  &TickSample::distance_m, &TickSample::true_distance_m,
                  {{.value = 0.12, .label = "0.12 m"}, {.value = 0.08, .label = "0.08 m"}}),
@@ -139,7 +145,7 @@ void write_mission_report(const std::filesystem::path& folder, const MissionResu
   page.title = "vkloco mission " + setup.mission.name + " (seed " + std::to_string(setup.seed) + ", " +
                setup.profile.name + ", " + perception_name(setup.perception) + " perception)";
   for (std::size_t i = 0; i < plots.size(); ++i) {
-    const std::string svg = svg_time_plot(plots[i]);
+    const std::string svg = svg_line_plot(plots[i]);
     files::write_file_atomically(folder / plot_files[i], svg);
     page.plots_svg.push_back(svg);
   }

@@ -3,9 +3,11 @@
 #include <array>
 #include <sstream>
 
-#include "vkloco/mission/svg_plot.hpp"
+#include "vkloco/plot/svg_plot.hpp"
 
 namespace vkloco::mission {
+
+using plot::xml_escaped;
 
 std::string base64(std::string_view bytes) {
   static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

@@ -38,7 +38,7 @@ struct RunOptions {
   std::vector<std::string> models;  // --sequence: the tracked objects, named by file stem
   int frames = 30;
   int warmup = 3;
-  std::string json, csv, trace;
+  std::string json, csv, trace, svg;
   std::string timing = "auto";
   bool overhead = false;
   std::string sweep;
@@ -186,6 +186,7 @@ int run_sweep(const gpu::Context& context, const RunOptions& o) {
   for (const std::string& note : notes) std::printf("note: %s\n", note.c_str());
   std::fputs(to_table(summary).c_str(), stdout);
   if (!o.json.empty()) files::write_file_atomically(o.json, to_json(summary, runs).dump(1) + "\n");
+  if (!o.svg.empty()) files::write_file_atomically(o.svg, plot::svg_line_plot(to_plot(summary, context.device().name)));
   return 0;
 }
 
@@ -244,10 +245,11 @@ int run_overhead(const gpu::Context& context, const RunOptions& o) {
 }
 
 int run_command(const cli::GlobalOptions& global, const RunOptions& o) {
-  if (o.overhead && (!o.csv.empty() || !o.trace.empty() || o.timing != "auto" || !o.sweep.empty())) {
+  if (o.overhead && (!o.csv.empty() || !o.trace.empty() || !o.svg.empty() || o.timing != "auto" || !o.sweep.empty())) {
     throw Error("--overhead runs every timing itself and writes only --json");
   }
-  if (!o.sweep.empty() && (!o.csv.empty() || !o.trace.empty())) throw Error("--sweep writes only --json");
+  if (!o.sweep.empty() && (!o.csv.empty() || !o.trace.empty())) throw Error("--sweep writes only --json and --svg");
+  if (o.sweep.empty() && !o.svg.empty()) throw Error("--svg plots a sweep: give --sweep too");
   const gpu::Context context = gpu::Context::create({.device_selector = global.device});
   if (o.overhead) return run_overhead(context, o);
   return o.sweep.empty() ? run_profile(context, o) : run_sweep(context, o);
@@ -267,6 +269,7 @@ void add_run_command(CLI::App& app, const cli::GlobalOptions& global, cli::Run& 
   sub->add_option("--json", o->json, "write the report as JSON (kept per-frame samples: for compare)");
   sub->add_option("--csv", o->csv, "write the regions as CSV");
   sub->add_option("--trace", o->trace, "write a Chrome trace / Perfetto JSON of the profiled frames");
+  sub->add_option("--svg", o->svg, "--sweep: write the plot of each stage's median against the swept value (SVG)");
   sub->add_option("--timing", o->timing,
                   "auto (timestamps on a GPU, per submission on a CPU device or without timestamps), "
                   "timestamps, submissions or off (frame times only)")

@@ -107,4 +107,39 @@ std::string to_table(const SweepSummary& summary) {
   return out;
 }
 
+namespace {
+
+// What the sweep's values are, with their unit (sweep_points.cpp).
+std::string value_label(const std::string& parameter) {
+  if (parameter == "levels") return "pyramid levels";
+  if (parameter == "iterations") return "ICP iterations per level (early stop off)";
+  if (parameter == "objects") return "tracked objects";
+  if (parameter == "resolution") return "depth image width (px)";
+  if (parameter == "triangles") return "triangles of the tracked model";
+  if (parameter == "workgroup") return "workgroups of a grid-stride kernel";
+  return parameter;
+}
+
+}  // namespace
+
+plot::LinePlot to_plot(const SweepSummary& summary, const std::string& device) {
+  // Matplotlib's ten colours, which stay apart in print and for most colour blindness.
+  static const std::vector<std::string> kColors{"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                                "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  plot::LinePlot out{.title = "vkloco-prof --sweep " + summary.parameter + " on " + device,
+                     .x_label = value_label(summary.parameter),
+                     .y_label = "median per frame (ms)",
+                     .series = {},
+                     .bands = {},
+                     .levels = {}};
+  out.series.push_back({.label = "frame (wall)", .color = "#000000", .x = summary.values,
+                        .value = summary.frame_median_ms});
+  for (std::size_t i = 0; i < summary.stages.size(); ++i) {
+    const StageSeries& stage = summary.stages[i];
+    out.series.push_back({.label = stage.name, .color = kColors[i % kColors.size()], .x = summary.values,
+                          .value = stage.median_ms});
+  }
+  return out;
+}
+
 }  // namespace vkloco::prof

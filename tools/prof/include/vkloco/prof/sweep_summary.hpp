@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "vkloco/plot/svg_plot.hpp"
 #include "vkloco/prof/report.hpp"
 
 namespace vkloco::prof {
@@ -41,5 +42,9 @@ nlohmann::json to_json(const SweepSummary& summary, const std::vector<SweepRun>&
 
 // A row per stage, a column per value.
 std::string to_table(const SweepSummary& summary);
+
+// The frame's and each stage's median against the swept value (vkloco-prof --svg): the
+// x axis named for the parameter, a gap where a stage did not run.
+plot::LinePlot to_plot(const SweepSummary& summary, const std::string& device);
 
 }  // namespace vkloco::prof

@@ -1,4 +1,4 @@
-#include "vkloco/mission/svg_plot.hpp"
+#include "vkloco/plot/svg_plot.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -9,7 +9,7 @@
 
 #include "vkloco/error.hpp"
 
-namespace vkloco::mission {
+namespace vkloco::plot {
 namespace {
 
 constexpr double kLeftPx = 70.0;
@@ -70,23 +70,23 @@ std::string xml_escaped(const std::string& text) {
   return out;
 }
 
-std::string svg_time_plot(const TimePlot& plot) {
+std::string svg_line_plot(const LinePlot& plot) {
   if (plot.width_px < 200 || plot.height_px < 120) {
     throw Error("plot \"" + plot.title + "\": the size must be at least 200 x 120 pixels, got " +
                 std::to_string(plot.width_px) + " x " + std::to_string(plot.height_px));
   }
   Range t, y;
   for (const PlotSeries& s : plot.series) {
-    if (s.t_s.size() != s.value.size()) {
-      throw Error("plot \"" + plot.title + "\": series \"" + s.label + "\" has " + std::to_string(s.t_s.size()) +
+    if (s.x.size() != s.value.size()) {
+      throw Error("plot \"" + plot.title + "\": series \"" + s.label + "\" has " + std::to_string(s.x.size()) +
                   " times but " + std::to_string(s.value.size()) + " values");
     }
-    for (std::size_t i = 0; i < s.t_s.size(); ++i) {
-      t.add(s.t_s[i]);
-      if (std::isfinite(s.t_s[i])) y.add(s.value[i]);
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      t.add(s.x[i]);
+      if (std::isfinite(s.x[i])) y.add(s.value[i]);
     }
   }
-  for (const PlotBand& b : plot.bands) t.add(b.start_s), t.add(b.end_s);
+  for (const PlotBand& b : plot.bands) t.add(b.x0), t.add(b.x1);
   for (const PlotLevel& l : plot.levels) y.add(l.value);
   t.settle();
   y.settle();
@@ -107,7 +107,7 @@ std::string svg_time_plot(const TimePlot& plot) {
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg << "<text x=\"" << px(kLeftPx) << "\" y=\"18\" font-size=\"14\">" << xml_escaped(plot.title) << "</text>\n";
   for (const PlotBand& b : plot.bands) {
-    const double x0 = x_of(std::max(b.start_s, t.low)), x1 = x_of(std::min(b.end_s, t.high));
+    const double x0 = x_of(std::max(b.x0, t.low)), x1 = x_of(std::min(b.x1, t.high));
     if (x1 <= x0) continue;
     svg << "<rect x=\"" << px(x0) << "\" y=\"" << px(kTopPx) << "\" width=\"" << px(x1 - x0) << "\" height=\""
         << px(plot_h) << "\" fill=\"" << xml_escaped(b.color) << "\" fill-opacity=\"0.25\"/>\n";
@@ -125,7 +125,7 @@ std::string svg_time_plot(const TimePlot& plot) {
   svg << "<rect x=\"" << px(kLeftPx) << "\" y=\"" << px(kTopPx) << "\" width=\"" << px(plot_w) << "\" height=\""
       << px(plot_h) << "\" fill=\"none\" stroke=\"black\"/>\n";
   svg << "<text x=\"" << px(kLeftPx + plot_w / 2) << "\" y=\"" << px(plot.height_px - 8.0)
-      << "\" text-anchor=\"middle\">time (s)</text>\n";
+      << "\" text-anchor=\"middle\">" << xml_escaped(plot.x_label) << "</text>\n";
   svg << "<text transform=\"translate(16 " << px(kTopPx + plot_h / 2) << ") rotate(-90)\" text-anchor=\"middle\">"
       << xml_escaped(plot.y_label) << "</text>\n";
   for (const PlotLevel& l : plot.levels) {
@@ -137,12 +137,12 @@ std::string svg_time_plot(const TimePlot& plot) {
   for (const PlotSeries& s : plot.series) {
     std::string path;
     bool pen_down = false;
-    for (std::size_t i = 0; i < s.t_s.size(); ++i) {
-      if (!std::isfinite(s.t_s[i]) || !std::isfinite(s.value[i])) {
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.value[i])) {
         pen_down = false;
         continue;
       }
-      path += (pen_down ? " L" : " M") + px(x_of(s.t_s[i])) + ' ' + px(y_of(s.value[i]));
+      path += (pen_down ? " L" : " M") + px(x_of(s.x[i])) + ' ' + px(y_of(s.value[i]));
       pen_down = true;
     }
     if (path.empty()) continue;
@@ -172,4 +172,4 @@ std::string svg_time_plot(const TimePlot& plot) {
   return svg.str();
 }
 
-}  // namespace vkloco::mission
+}  // namespace vkloco::plot
