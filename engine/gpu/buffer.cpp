@@ -52,6 +52,7 @@ Buffer Buffer::create(const Context& context, std::size_t size_bytes, BufferKind
   const std::uint32_t type = ctx.find_memory_type(requirements.memoryTypeBits, required, preferred);
   impl->memory = vk::raii::DeviceMemory(
       ctx.device, vk::MemoryAllocateInfo{.allocationSize = requirements.size, .memoryTypeIndex = type});
+  impl->counted = CountedBytes(impl->context->live_memory_bytes, requirements.size);
   impl->buffer.bindMemory(*impl->memory, 0);
   if (kind != BufferKind::device) impl->mapped = impl->memory.mapMemory(0, VK_WHOLE_SIZE);
   return Buffer(std::move(impl));

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "counted_bytes.hpp"
 #include "vkloco/gpu/buffer.hpp"
 #include "vkloco/gpu/command_stream.hpp"
 #include "vkloco/gpu/context.hpp"
@@ -51,6 +52,7 @@ struct Context::Impl {
   vk::raii::Device device = nullptr;
   vk::raii::Queue queue = nullptr;
   vk::raii::CommandPool transient_pool = nullptr;  // one-off set-up copies
+  std::atomic<std::uint64_t> live_memory_bytes{0};  // of every live Buffer and Image
 
   Impl(VulkanLibrary lib, PFN_vkGetInstanceProcAddr get_proc)
       : library(std::move(lib)), context(get_proc) {}
@@ -68,6 +70,7 @@ struct Buffer::Impl {
   BufferKind kind = BufferKind::device;
   std::size_t size_bytes = 0;
   vk::raii::DeviceMemory memory = nullptr;
+  CountedBytes counted;  // memory's size
   vk::raii::Buffer buffer = nullptr;
   void* mapped = nullptr;  // host kinds only
 };
@@ -78,6 +81,7 @@ struct Image::Impl {
   std::uint32_t height = 0;
   ImageFormat format = ImageFormat::r32_float;
   vk::raii::DeviceMemory memory = nullptr;
+  CountedBytes counted;  // memory's size
   vk::raii::Image image = nullptr;
   vk::raii::ImageView view = nullptr;
   vk::raii::Sampler sampler = nullptr;  // for sampled_image bindings

@@ -103,6 +103,7 @@ Image Image::create(const Context& context, std::uint32_t width, std::uint32_t h
                                                   vk::MemoryPropertyFlagBits::eDeviceLocal);
   impl->memory = vk::raii::DeviceMemory(
       ctx.device, vk::MemoryAllocateInfo{.allocationSize = requirements.size, .memoryTypeIndex = type});
+  impl->counted = CountedBytes(impl->context->live_memory_bytes, requirements.size);
   impl->image.bindMemory(*impl->memory, 0);
   impl->view = vk::raii::ImageView(ctx.device, vk::ImageViewCreateInfo{
       .image = *impl->image, .viewType = vk::ImageViewType::e2D, .format = to_vk(format),
