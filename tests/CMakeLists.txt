@@ -51,6 +51,8 @@ vkloco_test_suite(mission LIBS vkloco_mission vkloco_camera nlohmann_json::nlohm
 vkloco_test_suite(prof LIBS vkloco_prof_report)
 # The tools' libraries: the SLAM's input frames and object masks, the top view.
 vkloco_test_suite(tools LIBS vkloco_slam_input vkloco_top_view vkloco_perception vkloco_sensor)
+# The soak's samples and summary (tools/reliability), without a GPU.
+vkloco_test_suite(reliability LIBS vkloco_soak_report vkloco_error)
 add_subdirectory(cli)
 add_subdirectory(install)
 # Interrupted map saves (issue 12, item 5): a short run of tools/reliability's kill loop,

@@ -370,6 +370,16 @@ vkloco_cli_test(SlamMaskWithoutPosesMasksNothing
                      --mask-trajectories ${view_out}/shifted/bobbin.txt --out ${slam_out}/unposed --overwrite
                 EXPECT_RC 0 EXPECT_OUTPUT "\"masked_frames\":0,\"masked_pixels\":0,\"name\":\"bobbin\",\"unposed_frames\":3")
 set_tests_properties(cli.SlamMasksTheBobbin cli.SlamMaskWithoutPosesMasksNothing PROPERTIES FIXTURES_REQUIRED view_sequence)
+# The soak's Vulkan object leak check (issue 12, item 6; tools/reliability/soak.sh runs its
+# 30,000 frames): the 3-frame bobbin sequence played back and forth for 50 frames, tracked
+# and localized in the map of its frames under the validation layer, whose object
+# lifetime tracking reports every object still alive when the device is destroyed; any
+# message fails it. Memory flatness is the long run's: 50 frames are all warm-up.
+add_test(NAME reliability.SoakUnderValidation
+         COMMAND vkloco-soak --sequence ${view_seq} --model ${bobbin} --frames 50 --sample-every 10 --warmup 10
+                 --max-growth-percent 100 --validation --out ${CMAKE_CURRENT_BINARY_DIR}/soak)
+set_tests_properties(reliability.SoakUnderValidation PROPERTIES LABELS reliability FIXTURES_REQUIRED view_sequence
+                     ENVIRONMENT "VKLOCO_VALIDATION=1;LP_NUM_THREADS=2" TIMEOUT 60)
 
 # vkloco slam on a synthetic Kinect walk through the lab (rectified into the colour
 # pinhole), depth ray-cast on the CPU from the models as in their files: every frame
