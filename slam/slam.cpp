@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <chrono>
+#include <deque>
 #include <future>
 #include <limits>
 #include <map>
@@ -168,7 +169,7 @@ struct Slam::Impl {
   std::vector<PointId> last_points;  // inlier points of the last tracked frame
   std::size_t keyframes_since_loop = 0;
 
-  std::vector<FrameRecord> records;
+  std::deque<FrameRecord> records;  // the most recent SlamOptions::trajectory_frames, or all
   SlamStats counts;
 
   // The background local bundle adjustment (not in deterministic mode): a copy of its
@@ -900,6 +901,7 @@ struct Slam::Impl {
     record.w_T_c = w_T_c;
     record.state = state;
     records.push_back(record);
+    if (options.trajectory_frames > 0 && records.size() > options.trajectory_frames) records.pop_front();
     ++counts.tracked_frames;
     return result;
   }

@@ -52,6 +52,10 @@ namespace fs = std::filesystem;
 using namespace vkloco;
 using Clock = std::chrono::steady_clock;
 
+// The SLAM frames' poses the soak keeps (slam::SlamOptions::trajectory_frames): every
+// frame's would grow by 280 bytes a frame (8 MB over 30,000 frames, 2.5 % of the RSS).
+constexpr std::size_t kTrajectoryFrames = 300;
+
 struct Options {
   std::string sequence;
   std::string model;
@@ -215,7 +219,10 @@ SoakRun run_soak(const Options& o) {
   slam::Map map = build_map(frames);
   SoakRun run{.samples = {}, .device = context.device().name, .sequence_frames = frames.size(),
               .map_keyframes = map.keyframes.size()};
-  slam::Slam slam = slam::Slam::create(frames.input().camera(), {.mode = slam::Mode::localization}, std::move(map));
+  // As a robot's localization runs for hours: the soak never asks for the trajectory.
+  slam::Slam slam = slam::Slam::create(frames.input().camera(),
+                                       {.mode = slam::Mode::localization, .trajectory_frames = kTrajectoryFrames},
+                                       std::move(map));
   const double depth_scale = frames.sequence().calibration.depth_scale;
   Window window;
   run.samples.push_back(take_sample(0, window, context));

@@ -4,7 +4,7 @@
 #      hand-held camera following the bobbin rolled through the lab, with colour), made
 #      once and kept for later runs;
 #   2. OUT/soak: vkloco-soak over it, forwards and backwards, for FRAMES
-#      frames (default 30000, about 21 min on the 2-core development machine):
+#      frames (default 30000, 24 min on the loaded 2-core development machine):
 #      samples.csv, summary.json, soak.log;
 #   3. OUT/validation: 300 frames of it with the Khronos validation layer on (object
 #      lifetimes included), which must report nothing, not even at the device's

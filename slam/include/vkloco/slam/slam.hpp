@@ -47,6 +47,10 @@ struct SlamOptions {
   // Depth outside [min, max] gives a feature no 3-D point (the sensor's reliable range).
   double min_depth_m = 0.1;
   double max_depth_m = 6.0;
+  // Frames whose poses trajectory() keeps, the most recent; 0: all. Each costs about 280
+  // bytes, so a long run that never asks for its whole trajectory (a robot localizing for
+  // hours: 30 MB an hour at 30 Hz) bounds it.
+  std::size_t trajectory_frames = 0;
 };
 
 // One RGB-D frame in the SLAM's camera (Slam::create's `camera`): the grey image the
@@ -143,7 +147,8 @@ class Slam {
   // Waits for pending optimizations, then: the map, every tracked frame's pose with the
   // optimized keyframes, and the counts.
   Map map() const;
-  // Every tracked frame's pose in the map as the SLAM now knows it (FramePose).
+  // Every tracked frame's pose in the map as the SLAM now knows it (FramePose), or the
+  // last SlamOptions::trajectory_frames of them.
   std::vector<FramePose> trajectory() const;
   // The counts so far.
   SlamStats stats() const;
