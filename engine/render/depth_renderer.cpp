@@ -95,7 +95,9 @@ DepthRenderer DepthRenderer::create(const gpu::Context& context,
         .vertex_shader = clipped ? "render/depth_clipped.vert" : "render/depth.vert",
         .geometry_shader = clipped ? "render/depth_clipped.geom" : "",
         .fragment_shader = "render/depth.frag",
-        .bindings = {BindingType::uniform_buffer, BindingType::storage_buffer, BindingType::storage_buffer},
+        // The uniforms in a storage buffer: lavapipe 22.3 compiles a shader that branches on a
+        // uniform buffer's values again at every draw and keeps every copy (README, Soak).
+        .bindings = {BindingType::storage_buffer, BindingType::storage_buffer, BindingType::storage_buffer},
         .push_constant_bytes = sizeof(layout::DrawPush),
         .vertex_stride_bytes = sizeof(Eigen::Vector3f),
         .vertex_attributes = {{.location = 0, .format = gpu::VertexFormat::float32x3}},

@@ -80,7 +80,9 @@ ColorRenderer ColorRenderer::create(const gpu::Context& context, const camera::I
         context, {.vertex_shader = clipped ? "sensor/color_clipped.vert" : "sensor/color.vert",
                   .geometry_shader = clipped ? "sensor/color_clipped.geom" : "",
                   .fragment_shader = "sensor/color.frag",
-                  .bindings = {BindingType::uniform_buffer, BindingType::sampled_image},
+                  // The uniforms in a storage buffer: lavapipe 22.3 compiles a shader that branches on a
+                  // uniform buffer's values again at every draw and keeps every copy (README, Soak).
+                  .bindings = {BindingType::storage_buffer, BindingType::sampled_image},
                   .push_constant_bytes = sizeof(layout::ColorDrawPush),
                   .vertex_stride_bytes = sizeof(Vertex),
                   .vertex_attributes = {{.location = 0, .format = gpu::VertexFormat::float32x3, .offset_bytes = 0},

@@ -5,7 +5,7 @@
 #include "normal_code.glsl"
 #include "render_layout.h"
 
-layout(std140, set = 0, binding = 0) uniform Uniforms { RenderUniforms u; };
+layout(std140, set = 0, binding = 0) readonly buffer Uniforms { RenderUniforms u; };
 layout(std430, set = 0, binding = 1) readonly buffer Rays { vec2 rays[]; };
 // Each triangle's plane in its object frame: n . p + w = 0, |n| = 1.
 layout(std430, set = 0, binding = 2) readonly buffer Planes { vec4 planes_o[]; };

@@ -7,7 +7,7 @@
 #include "render_layout.h"
 #include "view_clip.glsl"
 
-layout(std140, set = 0, binding = 0) uniform Uniforms { RenderUniforms u; };
+layout(std140, set = 0, binding = 0) readonly buffer Uniforms { RenderUniforms u; };
 layout(push_constant) uniform Push { DrawPush draw; };
 
 layout(location = 0) in vec3 position_o;

@@ -4,7 +4,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "sensor_color_layout.h"
 
-layout(std140, set = 0, binding = 0) uniform Uniforms { ColorUniforms u; };
+layout(std140, set = 0, binding = 0) readonly buffer Uniforms { ColorUniforms u; };
 layout(set = 0, binding = 1) uniform sampler2D base_color_texture;
 layout(push_constant) uniform Push { ColorDrawPush draw; };
 

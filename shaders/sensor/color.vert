@@ -7,7 +7,7 @@
 #include "sensor_color_layout.h"
 #include "sensor_color_vertex.glsl"
 
-layout(std140, set = 0, binding = 0) uniform Uniforms { ColorUniforms u; };
+layout(std140, set = 0, binding = 0) readonly buffer Uniforms { ColorUniforms u; };
 layout(push_constant) uniform Push { ColorDrawPush draw; };
 
 layout(location = 0) in vec3 position_o;

@@ -9,7 +9,7 @@
 layout(triangles) in;
 layout(triangle_strip, max_vertices = VKLOCO_CLIP_MAX_VERTICES) out;
 
-layout(std140, set = 0, binding = 0) uniform Uniforms { ColorUniforms u; };
+layout(std140, set = 0, binding = 0) readonly buffer Uniforms { ColorUniforms u; };
 
 layout(location = 0) in vec3 position_c[];
 layout(location = 1) in vec3 normal_c[];
