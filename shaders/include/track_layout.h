@@ -31,10 +31,10 @@ struct CompactPush {
 
 // One object's ICP steps at one pyramid level in this frame (storage buffer, written by
 // the host, so that the recorded commands can be run again). Not a uniform buffer:
-// lavapipe inlines uniform values into the shader and looks its variant up again on
-// every dispatch; with a uniform buffer the bobbin's ICP took 36.9 ms a frame in
-// `vkloco bench track` against 9.2 ms (2026-12-17, loaded machine, one run after the
-// other), and a dispatch of no workgroups cost about as much as a step.
+// lavapipe inlines the values of a uniform buffer a shader branches on and looks the
+// shader's variant up again at every dispatch; as one, this block (without the guess,
+// IcpState's) made every ICP dispatch cost about a step there (README, the frame in one
+// submission).
 struct IcpParams {
   CameraParams camera;     // the captured camera at this level
   vec4 gates;              // delta_d (m), cos(delta_theta), fixed robust scale (m), robust kernel
