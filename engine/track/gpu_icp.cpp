@@ -123,9 +123,8 @@ GpuIcp GpuIcp::create(const gpu::Context& context, const IcpKernels& kernels,
   count_set.bind(0, levels[0].count_partials).bind(1, model_pixels);
   GpuIcp icp(kernels, std::move(step_buffers), std::move(levels), results, result_offset, std::move(model_pixels),
              std::move(count_set));
-  for (int l = 0; l < cameras.levels(); ++l) {
-    icp.set_step(l, Eigen::Isometry3d::Identity(), {}, {}, false);
-  }
+  for (int l = 0; l < cameras.levels(); ++l) icp.set_frame(l, {}, {});
+  icp.set_step(Eigen::Isometry3d::Identity(), 0.0, false);
   return icp;
 }
 
@@ -142,8 +141,7 @@ void GpuIcp::record_model_points(gpu::CommandStream& stream, const PixelRect& re
   stream.dispatch(kernels_.count(), count_set_, levels_[0].groups, 1);
 }
 
-void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, const PixelRect& captured_rect,
-                      const IcpOptions& options, bool active) {
+void GpuIcp::set_frame(int level, const PixelRect& captured_rect, const IcpOptions& options) {
   Level& l = levels_.at(std::size_t(level));
   const layout::IcpParams params{
       .camera = camera::to_gpu_params(l.camera),
@@ -156,8 +154,11 @@ void GpuIcp::set_step(int level, const Eigen::Isometry3d& model_to_captured, con
       .captured_rect = {captured_rect.x0, captured_rect.y0, captured_rect.x1, captured_rect.y1},
       .size = {std::uint32_t(l.camera.width), std::uint32_t(l.camera.height), 0u, 0u}};
   l.params.upload(std::as_bytes(std::span(&params, 1)));
+}
+
+void GpuIcp::set_step(const Eigen::Isometry3d& model_to_captured, double robust_min_scale_m, bool active) {
   const layout::IcpState state{.model_to_captured = render::to_gpu_mat4(model_to_captured),
-                               .step = {float(options.robust_min_scale_m), active ? 1.0f : 0.0f, 0.0f, 0.0f},
+                               .step = {float(robust_min_scale_m), active ? 1.0f : 0.0f, 0.0f, 0.0f},
                                .solves = {0u, 0u, 0u, 0u}};
   step_buffers_.state.upload(std::as_bytes(std::span(&state, 1)));
 }

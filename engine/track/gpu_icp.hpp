@@ -56,12 +56,14 @@ class GpuIcp {
   // pyramid's compute work.
   void record_model_points(gpu::CommandStream& stream, const PixelRect& rect) const;
 
-  // Sets what the next step at `level` computes: the gathered model pixels, matched to
-  // captured pixels in `captured_rect` (at that level); an inactive object's step adds
-  // nothing. The guess, the robust scale's lower bound and `active` are the state of
-  // every level's next step; `captured_rect` and the other options are this level's.
-  void set_step(int level, const Eigen::Isometry3d& model_to_captured, const PixelRect& captured_rect,
-                const IcpOptions& options, bool active);
+  // Sets what every step at `level` in this frame computes: the gathered model pixels,
+  // matched to captured pixels in `captured_rect` (at that level) with `options`' gates,
+  // robust kernel and noise model. Once a frame, before its first step.
+  void set_frame(int level, const PixelRect& captured_rect, const IcpOptions& options);
+  // Sets the state of the next step, at whichever level: the guess, the robust scale's
+  // lower bound, and `active` (an inactive object's step adds nothing). The GPU's solve
+  // (GpuIcpSolve) updates it between the steps of a frame in one submission.
+  void set_step(const Eigen::Isometry3d& model_to_captured, double robust_min_scale_m, bool active);
 
   // Records the step at `level`: the residuals' histogram and the robust scale, the
   // association and the final reduction into the results. With `args`, the dispatches
@@ -92,7 +94,7 @@ class GpuIcp {
     gpu::Buffer points;          // the model pixels' (vertex, normal) pairs, one column per invocation
     gpu::Buffer point_counts;    // entries per column
     gpu::Buffer count_partials;  // per-workgroup entries
-    gpu::Buffer params;          // upload: IcpParams, written by the host (set_step)
+    gpu::Buffer params;          // upload: IcpParams, written by the host (set_frame)
     gpu::Buffer partials;        // per-workgroup sums
     gpu::DescriptorSet compact_set;
     gpu::DescriptorSet residuals_set;

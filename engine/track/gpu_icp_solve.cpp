@@ -32,12 +32,6 @@ std::size_t real_bytes(SolvePrecision precision) {
   return precision == SolvePrecision::float64 ? sizeof(double) : sizeof(float);
 }
 
-layout::IcpState download_state(const gpu::Buffer& state) {
-  layout::IcpState s{};
-  state.download(std::as_writable_bytes(std::span(&s, 1)));
-  return s;
-}
-
 }  // namespace
 
 IcpSolveKernel IcpSolveKernel::create(const gpu::Context& context, SolvePrecision precision) {
@@ -107,7 +101,10 @@ Eigen::Isometry3d GpuIcpSolve::correction() const {
   return kernel_.precision() == SolvePrecision::float64 ? download_pose<double>(pose_) : download_pose<float>(pose_);
 }
 
-int GpuIcpSolve::solves() const { return int(download_state(state_).solves.x); }
-bool GpuIcpSolve::failed() const { return download_state(state_).solves.y != 0u; }
+GpuIcpSolve::Outcome GpuIcpSolve::outcome() const {
+  layout::IcpState state{};
+  state_.download(std::as_writable_bytes(std::span(&state, 1)));
+  return {.solves = int(state.solves.x), .failed = state.solves.y != 0u};
+}
 
 }  // namespace vkloco::track

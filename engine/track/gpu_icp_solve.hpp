@@ -52,7 +52,7 @@ class GpuIcpSolve {
 
   // Before the submission: the correction starts at the identity, and every level's
   // steps and the final evaluation run (none for an inactive object) until a solve stops
-  // them. The GpuIcp's set_step() must have set the state of the first step.
+  // them. The GpuIcp's set_frame() and set_step() must have set the first step.
   void begin_frame(const SolveFrame& frame);
   // Records, after a step at `level` (and a barrier), its solve. The caller's barrier to
   // Stage::compute | Stage::indirect must follow.
@@ -66,8 +66,11 @@ class GpuIcpSolve {
   // After the submission: the frame's correction (rendered camera into captured), the
   // steps solved and whether one failed.
   Eigen::Isometry3d correction() const;
-  int solves() const;
-  bool failed() const;
+  struct Outcome {
+    int solves = 0;
+    bool failed = false;
+  };
+  Outcome outcome() const;
 
  private:
   GpuIcpSolve(IcpSolveKernel kernel, gpu::Buffer state, gpu::Buffer pose, gpu::Buffer frame, gpu::Buffer args,

@@ -250,10 +250,10 @@ struct Tracker::State {
   }
   // The ICP options of an object's next step: the data-driven scale's lower bound grows
   // with the last step's motion (kScalePerStepMotion).
-  IcpOptions step_options(const Object& o) const {
-    IcpOptions step = options.icp;
-    step.robust_min_scale_m = std::max(step.robust_min_scale_m, kScalePerStepMotion * o.last_step_m);
-    return step;
+  // The robust scale's lower bound of an object's next step: no tighter than its last
+  // step moved the rims.
+  double robust_min_scale_m(const Object& o) const {
+    return std::max(options.icp.robust_min_scale_m, kScalePerStepMotion * o.last_step_m);
   }
   Eigen::Vector3d centre_c(const Object& o) const { return o.T * (o.rendered_c_T_o * o.centre_o); }
   PixelRect model_rect(const Object& o) const;
@@ -267,6 +267,7 @@ struct Tracker::State {
   void read_frame_times();
   void submit_level(int level);
   void run_level(int level, int iterations);
+  void set_frame_steps();
   void run_steps_per_submission();
   void record_steps_on_gpu();
   void run_frame_in_one_submission();
@@ -389,8 +390,7 @@ void Tracker::State::run_level(int level, int iterations) {
     bool any = false;
     for (std::size_t i = 0; i < objects.size(); ++i) {
       Object& o = objects[i];
-      const camera::Intrinsics& at = cameras.intrinsics(level);
-      o.icp.set_step(level, o.T, level_rect(captured_rect, level, at.width, at.height), step_options(o), moving[i]);
+      o.icp.set_step(o.T, robust_min_scale_m(o), moving[i]);
       any = any || moving[i];
     }
     if (!any) return;
@@ -417,6 +417,17 @@ void Tracker::State::run_level(int level, int iterations) {
   }
 }
 
+// What every step of this frame matches, at each level: the options and the captured
+// pixels around the objects.
+void Tracker::State::set_frame_steps() {
+  for (Object& o : objects) {
+    for (int l = 0; l < levels(); ++l) {
+      const camera::Intrinsics& at = cameras.intrinsics(l);
+      o.icp.set_frame(l, level_rect(captured_rect, l, at.width, at.height), options.icp);
+    }
+  }
+}
+
 // After the preparing submission: each step a submission, solved on the host.
 void Tracker::State::run_steps_per_submission() {
   for (int level = levels() - 1; level >= 0; --level) {
@@ -424,7 +435,7 @@ void Tracker::State::run_steps_per_submission() {
   }
   // The final evaluation at level 0.
   for (Object& o : objects) {
-    o.icp.set_step(0, o.T, captured_rect, step_options(o), o.active && !o.failed);
+    o.icp.set_step(o.T, robust_min_scale_m(o), o.active && !o.failed);
   }
   submit_level(0);
 }
@@ -435,11 +446,7 @@ void Tracker::State::run_steps_per_submission() {
 // evaluation at level 0 last.
 void Tracker::State::record_steps_on_gpu() {
   for (Object& o : objects) {
-    for (int l = 0; l < levels(); ++l) {
-      const camera::Intrinsics& at = cameras.intrinsics(l);
-      o.icp.set_step(l, Eigen::Isometry3d::Identity(), level_rect(captured_rect, l, at.width, at.height),
-                     step_options(o), o.active);
-    }
+    o.icp.set_step(Eigen::Isometry3d::Identity(), robust_min_scale_m(o), o.active);
     o.solve->begin_frame({.centre_c = o.rendered_c_T_o * o.centre_o,
                           .radius_m = o.radius_m,
                           .stop_translation_m = options.stop_translation_m,
@@ -476,8 +483,9 @@ void Tracker::State::run_frame_in_one_submission() {
   for (Object& o : objects) {
     if (!o.active) continue;
     o.T = o.solve->correction();
-    o.failed = o.solve->failed();
-    o.estimate.iterations = o.solve->solves();
+    const GpuIcpSolve::Outcome outcome = o.solve->outcome();
+    o.failed = outcome.failed;
+    o.estimate.iterations = outcome.solves;
   }
 }
 
@@ -679,6 +687,7 @@ const FrameTimings& Tracker::track(std::span<const std::uint16_t> depth, double 
     s.captured_rect = united(s.captured_rect, grown(o.rect, kCapturedMarginPx));
   }
   s.captured_rect = level_rect(s.captured_rect, 0, s.intrinsics.width, s.intrinsics.height);
+  s.set_frame_steps();
   s.record_prepare();
   if (s.one_submission()) {
     s.record_steps_on_gpu();

@@ -21,13 +21,25 @@
 // before the declaration.
 layout(local_size_x = 256) in;
 
-layout(std430, set = 0, binding = 0) readonly buffer Params { IcpParams p; };
+layout(std430, set = 0, binding = 0) readonly buffer Params { IcpParams params; };
 layout(std430, set = 0, binding = 1) readonly buffer ModelPoints { vec4 model_points[]; };
 layout(std430, set = 0, binding = 2) readonly buffer ModelCounts { uint model_counts[]; };
 layout(std430, set = 0, binding = 3) readonly buffer CapturedDepth { float captured_depth_m[]; };
 layout(std430, set = 0, binding = 4) readonly buffer Rays { vec2 rays[]; };
 layout(std430, set = 0, binding = 5) readonly buffer CapturedNormals { uint captured_normals[]; };  // normal_code.glsl
-layout(std430, set = 0, binding = 6) readonly buffer State { IcpState state; };
+layout(std430, set = 0, binding = 6) readonly buffer State { IcpState step_state; };
+
+// The step's parameters and state, read once by each invocation (load_step) rather than
+// from the storage buffers at every point: llvmpipe reloads a storage buffer's values at
+// each use (the ICP frame took 1.4 ms longer when the parameters moved there from a
+// uniform buffer). They are storage buffers because lavapipe compiles a shader again
+// for the values of the uniform buffers it branches on.
+IcpParams p;
+IcpState state;
+void load_step() {
+  p = params;
+  state = step_state;
+}
 
 struct Correspondence {
   vec3 point;   // the model point moved into the captured camera

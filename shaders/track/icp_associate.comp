@@ -65,6 +65,7 @@ void add_row(Correspondence c, float w, inout float sums[ICP_SUMS]) {
 }
 
 void main() {
+  load_step();
   float sums[ICP_SUMS];
   [[unroll]] for (int k = 0; k < ICP_SUMS; ++k) sums[k] = 0.0;
   float scale_m = scale.x;

@@ -11,6 +11,7 @@ layout(std430, set = 0, binding = 7) buffer Histogram { uint histogram[]; };
 shared uint bins[ICP_HISTOGRAM_BINS];
 
 void main() {
+  load_step();
   for (uint b = gl_LocalInvocationIndex; b < ICP_HISTOGRAM_BINS; b += gl_WorkGroupSize.x) bins[b] = 0u;
   barrier();
   uint stride = point_list_stride(), k = gl_GlobalInvocationID.x, n = point_list_count();

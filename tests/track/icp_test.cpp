@@ -66,7 +66,8 @@ TEST_F(Icp, GpuStepMatchesTheCpuReferenceAtEveryLevel) {
     const camera::Intrinsics& at = scene.cameras.intrinsics(l);
     const PixelRect all{0, 0, at.width, at.height};
     const PixelRect rect = level_rect(model_rect0, l, at.width, at.height);
-    icp.set_step(l, step, all, {}, true);
+    icp.set_frame(l, all, {});
+    icp.set_step(step, IcpOptions{}.robust_min_scale_m, true);
     stream.begin();
     icp.record(stream, l);
     stream.submit_and_wait();
@@ -124,7 +125,8 @@ struct FullFrameStep {
 TEST_F(Icp, AFixedRobustScaleIsTheOneTheStepUses) {
   FullFrameStep f(context());
   const IcpOptions fixed{.robust = RobustKernel::huber, .robust_scale_m = 0.004};
-  f.icp.set_step(0, Eigen::Isometry3d::Identity(), FullFrameStep::kAll, fixed, true);
+  f.icp.set_frame(0, FullFrameStep::kAll, fixed);
+  f.icp.set_step(Eigen::Isometry3d::Identity(), fixed.robust_min_scale_m, true);
   f.stream.submit_and_wait();
   EXPECT_FLOAT_EQ(float(f.icp.step().robust_scale_m), 0.004f);
   const IcpStep cpu = associate_and_reduce(f.model.download(0), f.captured.download(0), f.scene.cameras.intrinsics(0),
@@ -157,7 +159,8 @@ TEST(IcpScale, TukeyAndHuberFactorsAreTheirNinetyFivePercentEfficiencyConstants)
 
 TEST_F(Icp, TheSameStepIsBitIdenticalWhenRunAgain) {
   FullFrameStep f(context());
-  f.icp.set_step(0, Eigen::Isometry3d::Identity(), FullFrameStep::kAll, {}, true);
+  f.icp.set_frame(0, FullFrameStep::kAll, {});
+  f.icp.set_step(Eigen::Isometry3d::Identity(), IcpOptions{}.robust_min_scale_m, true);
   f.stream.submit_and_wait();
   const IcpSums first = f.icp.step().sums;
   for (int run = 0; run < 5; ++run) {
