@@ -1,13 +1,13 @@
 #include "json_reader.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cctype>
 #include <cmath>
 #include <set>
 
 #include "vkloco/error.hpp"
 #include "vkloco/files/files.hpp"
+#include "vkloco/number_text.hpp"
 
 namespace vkloco::control::json_reader {
 namespace {
@@ -41,12 +41,6 @@ std::string parse_problem(const json::parse_error& error, const std::string& lin
 }
 
 }  // namespace
-
-std::string number_text(double value) {
-  char text[32];
-  const auto end = std::to_chars(text, text + sizeof(text), value, std::chars_format::general, 6).ptr;
-  return std::string(text, end);
-}
 
 std::string describe(const json& value) {
   switch (value.type()) {

@@ -69,7 +69,4 @@ class Field {
 // How a JSON value reads in an error message ("the string \"x\"", "-0.3", "an object").
 std::string describe(const nlohmann::json& value);
 
-// `value` for a message, to 6 significant digits ("0.275", "1e-05").
-std::string number_text(double value);
-
 }  // namespace vkloco::control::json_reader

@@ -10,12 +10,12 @@
 
 #include "json_reader.hpp"
 #include "vkloco/error.hpp"
+#include "vkloco/number_text.hpp"
 
 namespace vkloco::control {
 namespace {
 
 using json_reader::Field;
-using json_reader::number_text;
 
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr double kPi = std::numbers::pi;

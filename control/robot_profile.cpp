@@ -6,6 +6,7 @@
 
 #include "json_reader.hpp"
 #include "vkloco/error.hpp"
+#include "vkloco/number_text.hpp"
 
 namespace vkloco::control {
 namespace {
@@ -47,8 +48,8 @@ RobotProfile read_fields(const Field& root) {
   const Field crouch = root.member("crouch_m");
   p.crouch_m = crouch.number_within(0.0, 1.5);
   if (p.crouch_m >= p.shoulder_height_m) {
-    crouch.fail("must be below shoulder_height_m (" + json_reader::number_text(p.shoulder_height_m) + "), got " +
-                json_reader::number_text(p.crouch_m));
+    crouch.fail("must be below shoulder_height_m (" + number_text(p.shoulder_height_m) + "), got " +
+                number_text(p.crouch_m));
   }
   p.stance_distance_m = root.member("stance_distance_m").positive_up_to(3.0);
   const Field push_length = root.member("push_length_m");
@@ -56,8 +57,8 @@ RobotProfile read_fields(const Field& root) {
   // One grasp cannot carry the object further than the hands travel, from full reach
   // behind the shoulder to full reach ahead of it.
   if (p.push_length_m > 2.0 * p.reach_m) {
-    push_length.fail("must be <= 2 * reach_m (" + json_reader::number_text(2.0 * p.reach_m) + "), got " +
-                     json_reader::number_text(p.push_length_m));
+    push_length.fail("must be <= 2 * reach_m (" + number_text(2.0 * p.reach_m, 6) + "), got " +
+                     number_text(p.push_length_m));
   }
   p.turn_per_grasp_rad = root.member("turn_per_grasp_deg").positive_up_to(180.0) * kRadPerDeg;
   p.side_step_before_turn = root.member("side_step_before_turn").boolean();
@@ -78,16 +79,16 @@ void check_consistency(const RobotProfile& p, const Field& root) {
   if (p.walk_speed_mps > p.step_length_m / p.step_duration_s) {
     root.member("walk_speed_mps")
         .fail("must be <= step_length_m / step_duration_s (" +
-              json_reader::number_text(p.step_length_m / p.step_duration_s) +
+              number_text(p.step_length_m / p.step_duration_s, 6) +
               " m/s): a mean walk is no faster than its longest steps");
   }
   if (p.foot_width_m >= p.step_width_m) {
     root.member("foot_width_m")
-        .fail("must be < step_width_m (" + json_reader::number_text(p.step_width_m) + "): the feet would overlap");
+        .fail("must be < step_width_m (" + number_text(p.step_width_m) + "): the feet would overlap");
   }
   if (p.shoulder_height_m >= p.camera_height_m) {
     root.member("shoulder_height_m")
-        .fail("must be < camera_height_m (" + json_reader::number_text(p.camera_height_m) +
+        .fail("must be < camera_height_m (" + number_text(p.camera_height_m) +
               "): the camera is on the head");
   }
 }

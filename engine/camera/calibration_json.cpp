@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "json_fields.hpp"
-#include "number_text.hpp"
+#include "vkloco/number_text.hpp"
 #include "rigid_transform.hpp"
 #include "vkloco/camera/calibration.hpp"
 #include "vkloco/error.hpp"

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "number_text.hpp"
+#include "vkloco/number_text.hpp"
 #include "vkloco/error.hpp"
 
 namespace vkloco::camera {

@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "number_text.hpp"
+#include "vkloco/number_text.hpp"
 
 namespace vkloco::camera {
 namespace {

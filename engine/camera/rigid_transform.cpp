@@ -4,7 +4,7 @@
 
 #include <Eigen/SVD>
 
-#include "number_text.hpp"
+#include "vkloco/number_text.hpp"
 #include "vkloco/error.hpp"
 
 namespace vkloco::camera {

@@ -1,11 +1,11 @@
 #include "vkloco/sensor/synthetic_imu.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "counter_random.hpp"
 #include "vkloco/error.hpp"
+#include "vkloco/number_text.hpp"
 
 namespace vkloco::sensor {
 namespace {
@@ -14,12 +14,6 @@ namespace {
 // seed gives a frame's pixels (CounterRandom(seed, frame)).
 constexpr std::uint64_t kImuNoiseStream = 0x494d552d6e6f6973ull;  // "IMU-nois"
 constexpr std::uint64_t kImuBiasStream = 0x494d552d62696173ull;   // "IMU-bias"
-
-std::string number_text(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
 
 // A normal draw per axis: three Box-Muller pairs of `pixel`.
 Eigen::Vector3d normal3(const CounterRandom& random, std::uint64_t pixel) {

@@ -1,7 +1,6 @@
 #include "vkloco/slam/machine_registration.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <iterator>
 #include <limits>
@@ -18,6 +17,7 @@
 #include "enrich/surface_samples.hpp"
 #include "enrich/surface_visibility.hpp"
 #include "vkloco/error.hpp"
+#include "vkloco/number_text.hpp"
 
 namespace vkloco::slam {
 namespace {
@@ -62,23 +62,11 @@ constexpr double kExplainedFactor = 2.0;
 constexpr double kMappedSideShare = 0.5;
 constexpr double kMinViewShare = 0.1;
 
-std::string fixed_text(double value, int decimals) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals);
-  return std::string(buffer, result.ptr);
-}
-
 std::string percent_text(double share) { return fixed_text(100.0 * share, 0) + " %"; }
-
-std::string general_text(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general);
-  return std::string(buffer, result.ptr);
-}
 
 void require(bool ok, const std::string& option, const std::string& expected, double value) {
   if (ok) return;
-  throw Error("machine registration: option " + option + " must be " + expected + ", got " + general_text(value));
+  throw Error("machine registration: option " + option + " must be " + expected + ", got " + number_text(value));
 }
 
 void validate(const RegistrationOptions& o) {
@@ -116,7 +104,7 @@ void validate(const DenseCloud& cloud) {
                 " normals for " + std::to_string(cloud.points_w.size()) + " points (expected one per point)");
   }
   if (!(std::isfinite(cloud.voxel_m) && cloud.voxel_m > 0.0)) {
-    throw Error("machine registration: the map's dense cloud has voxel size " + general_text(cloud.voxel_m) +
+    throw Error("machine registration: the map's dense cloud has voxel size " + number_text(cloud.voxel_m) +
                 " m (expected > 0)");
   }
   for (std::size_t i = 0; i < cloud.points_w.size(); ++i) {
@@ -184,8 +172,8 @@ ModelSurface model_surface(const mesh::Model& model, double voxel_m, const Regis
   }
   surface.visible = selected(surface.all, keep);
   if (surface.visible.size() == 0) {
-    throw Error("machine registration: no part of the model above " + general_text(options.floor_margin_m) +
-                " m can be seen from " + general_text(options.viewpoint_height_m) +
+    throw Error("machine registration: no part of the model above " + number_text(options.floor_margin_m) +
+                " m can be seen from " + number_text(options.viewpoint_height_m) +
                 " m high around it (expected a machine standing on the floor, z up, in metres)");
   }
   surface.scoring = select_per_voxel(surface.visible, kScoreVoxelM);

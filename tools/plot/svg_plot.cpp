@@ -1,13 +1,13 @@
 #include "vkloco/plot/svg_plot.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <set>
 #include <sstream>
 
 #include "vkloco/error.hpp"
+#include "vkloco/number_text.hpp"
 
 namespace vkloco::plot {
 namespace {
@@ -18,13 +18,7 @@ constexpr double kTopPx = 30.0;
 constexpr double kBottomPx = 45.0;
 
 // Coordinates to a tenth of a pixel; tick labels as short as they can be.
-std::string fixed(double value, int decimals) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals);
-  return std::string(buffer, result.ptr);
-}
-
-std::string px(double value) { return fixed(value, 1); }
+std::string px(double value) { return fixed_text(value, 1); }
 
 struct Range {
   double low = std::numeric_limits<double>::infinity();
@@ -116,11 +110,11 @@ std::string svg_line_plot(const LinePlot& plot) {
     svg << "<line x1=\"" << px(kLeftPx) << "\" x2=\"" << px(kLeftPx + plot_w) << "\" y1=\"" << px(y_of(v))
         << "\" y2=\"" << px(y_of(v)) << "\" stroke=\"#ddd\"/>\n";
     svg << "<text x=\"" << px(kLeftPx - 6) << "\" y=\"" << px(y_of(v) + 4) << "\" text-anchor=\"end\">"
-        << fixed(v, tick_decimals(y_step)) << "</text>\n";
+        << fixed_text(v, tick_decimals(y_step)) << "</text>\n";
   }
   for (double v = std::ceil(t.low / t_step) * t_step; v <= t.high + 1e-9 * t_step; v += t_step) {
     svg << "<text x=\"" << px(x_of(v)) << "\" y=\"" << px(kTopPx + plot_h + 16) << "\" text-anchor=\"middle\">"
-        << fixed(v, tick_decimals(t_step)) << "</text>\n";
+        << fixed_text(v, tick_decimals(t_step)) << "</text>\n";
   }
   svg << "<rect x=\"" << px(kLeftPx) << "\" y=\"" << px(kTopPx) << "\" width=\"" << px(plot_w) << "\" height=\""
       << px(plot_h) << "\" fill=\"none\" stroke=\"black\"/>\n";
