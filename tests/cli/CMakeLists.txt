@@ -611,6 +611,11 @@ vkloco_cli_test(MissionWheelbarrowCompletes
                 EXPECT_RC 0 EXPECT_OUTPUT "mission: COMPLETED.*the object moved \\+1\\.[0-9]+ m forward")
 vkloco_cli_test(MissionBadInjectedLoss ARGS mission --perception oracle --inject-loss 5,-1 --out ${mission_out}/never
                 EXPECT_RC 1 EXPECT_OUTPUT "--inject-loss takes START,DURATION")
+vkloco_cli_test(MissionInjectedDeviceLossNeedsTheRealPerception
+                ARGS mission --perception oracle --inject-device-lost 10 --out ${mission_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "--inject-device-lost loses the perception's GPU device, which only the real")
+vkloco_cli_test(MissionBadInjectedDeviceLoss ARGS mission --inject-device-lost -2 --out ${mission_out}/never
+                EXPECT_RC 1 EXPECT_OUTPUT "--inject-device-lost takes a simulated time in seconds >= 0")
 vkloco_cli_test(MissionUnknownPerception ARGS mission --perception psychic --out ${mission_out}/never
                 EXPECT_RC 1 EXPECT_OUTPUT "--perception must be real or oracle, got 'psychic'")
 vkloco_cli_test(MissionUnknownDepthSource ARGS mission --depth-source lidar --out ${mission_out}/never

@@ -1,12 +1,12 @@
 #include "vkloco/mission/mission_report.hpp"
 
-#include <cstdio>
 #include <numbers>
 #include <utility>
 
 #include "vkloco/files/files.hpp"
 #include "vkloco/mesh/load_model.hpp"
 #include "vkloco/mission/report_page.hpp"
+#include "vkloco/number_text.hpp"
 #include "vkloco/plot/svg_plot.hpp"
 #include "vkloco/top_view/top_view.hpp"
 
@@ -82,12 +82,6 @@ io::ColorImage top_view_image(const MissionResult& r, const MissionSetup& setup,
   return top_view::draw_top_view(scene, {.width_px = 800, .height_px = 800, .up_w = Eigen::Vector3d::UnitZ()});
 }
 
-std::string fixed_text(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  return buffer;
-}
-
 }  // namespace
 
 nlohmann::json summary_json(const MissionResult& r, const MissionSetup& setup) {
@@ -110,6 +104,7 @@ nlohmann::json summary_json(const MissionResult& r, const MissionSetup& setup) {
           {"stops_on_lost", r.stops_on_lost},
           {"rejected_camera_jumps", r.rejected_camera_jumps},
           {"reacquisition_tries", r.reacquisition_tries},
+          {"gpu_faults", r.gpu_faults},
           {"controller_output", r.fsm_output},
           {"mission", setup.mission.name},
           {"profile", setup.profile.name},

@@ -202,7 +202,9 @@ class RealPerception {
   RealPerception(const gpu::Context& context, const MissionSetup& setup, const Eigen::Isometry3d& map_T_object_start,
                  const Eigen::Isometry3d& map_T_camera_start)
       : setup_(setup),
-        camera_(SceneCamera::create(context, setup.calibration,
+        perception_context_(context),
+        world_context_(gpu::Context::create(context.options())),
+        camera_(SceneCamera::create(world_context_, setup.calibration,
                                     {.lab = setup.models_folder / "lab.glb",
                                      .machine = setup.models_folder / setup.mission.machine.model,
                                      .machine_name = setup.mission.machine.name,
@@ -238,6 +240,10 @@ class RealPerception {
     }
     const sensor::SensorFrame frame = camera_.capture(scene);
     if (recorder_) record(time_s, frame);
+    if (setup_.inject_device_lost_s && time_s >= *setup_.inject_device_lost_s && !device_lost_injected_) {
+      perception_context_.inject_fault(gpu::InjectedFault::device_lost);
+      device_lost_injected_ = true;
+    }
     const Eigen::Vector3d gravity_depth = truth.w_T_c.linear().transpose() * -Eigen::Vector3d::UnitZ();
     // The head's kinematics on the odometry's base; its sway, a few centimetres, is left to the SLAM.
     const Eigen::Isometry3d odom_T_depth =
@@ -248,7 +254,10 @@ class RealPerception {
                            .robot_parts = robot_part_poses(scene.arms, truth.w_T_c)});
     if (result.refused_slam_pose) ++rejected_jumps_;
     // The frame's objects come back lost: the controller stops the robot and looks again.
-    if (result.gpu_fault) std::cerr << "\nmission: " << time_s << " s: " << *result.gpu_fault << "; the robot stops\n";
+    if (result.gpu_fault) {
+      ++gpu_faults_;
+      std::cerr << "\nmission: " << time_s << " s: " << *result.gpu_fault << "; the robot stops\n";
+    }
     last_tracker_ = result.objects.at(0).estimate;
     if (!placed_ && result.map_T_depth) {
       pipeline_.place_object(0, start_map_T_object_);
@@ -282,6 +291,7 @@ class RealPerception {
 
   int rejected_jumps() const { return rejected_jumps_; }
   int reacquisition_tries() const { return reacquisition_tries_; }
+  int gpu_faults() const { return gpu_faults_; }
   // The tracker's figures of the object in the last frame, from which its quality comes.
   const track::ObjectEstimate& last_tracker_estimate() const { return last_tracker_; }
 
@@ -330,6 +340,9 @@ class RealPerception {
 
   const MissionSetup& setup_;
   std::optional<io::SequenceWriter> recorder_;
+  gpu::Context perception_context_;  // the one the pipeline was made on (faults are injected there)
+  gpu::Context world_context_;       // the simulated camera's
+  bool device_lost_injected_ = false;
   SceneCamera camera_;
   perception::Pipeline pipeline_;
   Eigen::Isometry3d start_map_T_object_;
@@ -340,6 +353,7 @@ class RealPerception {
   std::size_t tried_ = 0;
   int reacquisition_tries_ = 0;
   int rejected_jumps_ = 0;
+  int gpu_faults_ = 0;
   track::ObjectEstimate last_tracker_;
 };
 
@@ -506,6 +520,7 @@ MissionResult run_mission(const gpu::Context* context, const MissionSetup& setup
     real->finish();
     result.rejected_camera_jumps = real->rejected_jumps();
     result.reacquisition_tries = real->reacquisition_tries();
+    result.gpu_faults = real->gpu_faults();
   }
 
   const sim::Truth truth = world.truth();

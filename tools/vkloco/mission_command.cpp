@@ -37,6 +37,7 @@ struct MissionOptions {
   std::string calibration = default_calibration();
   bool worn_bobbin = false;
   std::vector<double> inject_loss;  // start s, duration s
+  std::optional<double> inject_device_lost_s;
   std::string record;
   std::string depth_source = "render";
   bool overwrite = false;
@@ -94,6 +95,7 @@ void print_summary(const mission::MissionResult& r, const std::string& out) {
               r.object_moved.x_m, r.object_moved.y_m, r.object_moved.yaw_rad * 180.0 / std::numbers::pi);
   std::printf("  re-grasps %d, stops on a lost estimate %d, collisions %zu\n", r.regrasps, r.stops_on_lost,
               r.collisions.size());
+  if (r.gpu_faults > 0) std::printf("  frames the GPU failed: %d (their objects reported lost, the robot stopped)\n", r.gpu_faults);
   for (const std::string& c : r.collisions) std::printf("    collision at %s\n", c.c_str());
   std::string actions;
   for (const auto& [name, count] : r.actions) actions += (actions.empty() ? "" : ", ") + name + " " + std::to_string(count);
@@ -167,6 +169,15 @@ int run_mission_command(const MissionOptions& o, const GlobalOptions& global) {
   setup.perception = perception_mode(o.perception);
   setup.worn_bobbin = o.worn_bobbin;
   setup.inject_loss = injected_loss(o.inject_loss);
+  if (o.inject_device_lost_s) {
+    if (!std::isfinite(*o.inject_device_lost_s) || *o.inject_device_lost_s < 0.0) {
+      throw Error("--inject-device-lost takes a simulated time in seconds >= 0");
+    }
+    if (setup.perception != mission::PerceptionMode::real) {
+      throw Error("--inject-device-lost loses the perception's GPU device, which only the real perception uses");
+    }
+    setup.inject_device_lost_s = o.inject_device_lost_s;
+  }
   setup.record_folder = o.record;
   setup.depth_source = parse_depth_source(o.depth_source);
   if (setup.depth_source != sensor::DepthSource::gpu_render && setup.perception != mission::PerceptionMode::real) {
@@ -240,6 +251,8 @@ void add_mission_command(CLI::App& app, const GlobalOptions& global, Run& run) {
   cmd->add_option("--inject-loss", o->inject_loss, "START,DURATION: the object's estimate lost for that time")
       ->delimiter(',')
       ->expected(2);
+  cmd->add_option("--inject-device-lost", o->inject_device_lost_s,
+                  "SECONDS: the perception's GPU device lost at that simulated time (a test of its recovery)");
   cmd->add_option("--record", o->record,
                   "also write the head camera's frames and their ground truth there (a sequence folder)");
   cmd->add_option("--depth-source", o->depth_source,

@@ -41,6 +41,10 @@ struct MissionSetup {
   PerceptionMode perception = PerceptionMode::real;
   bool worn_bobbin = false;
   std::optional<InjectedLoss> inject_loss;
+  // Real perception: the perception's GPU device lost at this simulated time (a test of
+  // its recovery, gpu::Context::inject_fault); the simulated world renders on a device of
+  // its own, as a real robot's camera is not on the GPU.
+  std::optional<double> inject_device_lost_s;
   std::filesystem::path models_folder;  // assets/models
   camera::Calibration calibration;      // the head camera (real perception)
   // How the head camera's depth is made (real perception): the GPU renderer, the tracker's
@@ -92,6 +96,8 @@ struct MissionResult {
   int rejected_camera_jumps = 0;
   // Real perception: tracker restarts from a hypothesis around the lost object's last pose.
   int reacquisition_tries = 0;
+  // Real perception: frames the GPU failed (their objects reported lost, the robot stopped).
+  int gpu_faults = 0;
   std::vector<std::string> collisions;  // "time: what with what"
   std::map<std::string, int> actions;   // started, by the paper's names
   int frames = 0;
