@@ -40,8 +40,18 @@ Buffer Buffer::create(const Context& context, std::size_t size_bytes, BufferKind
   impl->kind = kind;
   impl->size_bytes = size_bytes;
   const Context::Impl& ctx = *impl->context;
-  impl->buffer = vk::raii::Buffer(ctx.device, vk::BufferCreateInfo{.size = size_bytes,
-                                                                   .usage = usage_of(kind)});
+  const std::string what = "a GPU buffer of " + mebibytes_text(size_bytes);
+  // Before Vulkan sees it: a buffer larger than any heap is the caller's error (a size
+  // computed from a bad input), not the device's.
+  if (size_bytes > ctx.largest_heap_bytes()) {
+    throw Error("cannot allocate " + what + " on the GPU '" + ctx.info.name + "': its largest memory heap holds " +
+                mebibytes_text(ctx.largest_heap_bytes()));
+  }
+  try {
+    impl->buffer = vk::raii::Buffer(ctx.device, vk::BufferCreateInfo{.size = size_bytes, .usage = usage_of(kind)});
+  } catch (const vk::SystemError& e) {
+    throw Error("cannot create " + what + " on the GPU '" + ctx.info.name + "' (" + e.what() + ")");
+  }
   const auto requirements = impl->buffer.getMemoryRequirements();
   using M = vk::MemoryPropertyFlagBits;
   const vk::MemoryPropertyFlags required =
@@ -49,9 +59,7 @@ Buffer Buffer::create(const Context& context, std::size_t size_bytes, BufferKind
   const vk::MemoryPropertyFlags preferred = kind == BufferKind::device   ? vk::MemoryPropertyFlags(M::eDeviceLocal)
                                             : kind == BufferKind::readback ? required | M::eHostCached
                                                                            : required;
-  const std::uint32_t type = ctx.find_memory_type(requirements.memoryTypeBits, required, preferred);
-  impl->memory = vk::raii::DeviceMemory(
-      ctx.device, vk::MemoryAllocateInfo{.allocationSize = requirements.size, .memoryTypeIndex = type});
+  impl->memory = ctx.allocate_memory(requirements, required, preferred, what);
   impl->counted = CountedBytes(impl->context->live_memory_bytes, requirements.size);
   impl->buffer.bindMemory(*impl->memory, 0);
   if (kind != BufferKind::device) impl->mapped = impl->memory.mapMemory(0, VK_WHOLE_SIZE);

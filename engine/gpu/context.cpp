@@ -298,6 +298,30 @@ std::uint32_t Context::Impl::find_memory_type(std::uint32_t type_bits,
   return *fallback;
 }
 
+vk::DeviceSize Context::Impl::largest_heap_bytes() const {
+  vk::DeviceSize largest = 0;
+  for (std::uint32_t i = 0; i < memory.memoryHeapCount; ++i) largest = std::max(largest, memory.memoryHeaps[i].size);
+  return largest;
+}
+
+vk::raii::DeviceMemory Context::Impl::allocate_memory(const vk::MemoryRequirements& requirements,
+                                                      vk::MemoryPropertyFlags required,
+                                                      vk::MemoryPropertyFlags preferred, const std::string& what) const {
+  const std::uint32_t type = find_memory_type(requirements.memoryTypeBits, required, preferred);
+  const vk::DeviceSize heap_bytes = memory.memoryHeaps[memory.memoryTypes[type].heapIndex].size;
+  const std::string on_device = " on the GPU '" + info.name + "'";
+  if (requirements.size > heap_bytes) {
+    throw Error("cannot allocate " + what + on_device + ": its memory heap holds " + mebibytes_text(heap_bytes));
+  }
+  try {
+    return vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo{.allocationSize = requirements.size,
+                                                                 .memoryTypeIndex = type});
+  } catch (const vk::SystemError& e) {
+    throw Error("cannot allocate " + what + on_device + " (" + e.what() + "); vkloco holds " +
+                mebibytes_text(live_memory_bytes.load()) + " of GPU memory already");
+  }
+}
+
 std::chrono::steady_clock::time_point Context::Impl::submit_and_wait(const vk::raii::CommandBuffer& commands,
                                                                      const vk::raii::Fence& fence) const {
   auto wait_start = std::chrono::steady_clock::now();

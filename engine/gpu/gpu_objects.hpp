@@ -15,6 +15,7 @@
 #include "vkloco/gpu/context.hpp"
 #include "vkloco/gpu/image.hpp"
 #include "vkloco/gpu/pipeline.hpp"
+#include "vkloco/number_text.hpp"
 #include "vulkan.hpp"
 #include "vulkan_library.hpp"
 
@@ -34,6 +35,11 @@ struct ProfileLog {
   std::mutex mutex;
   std::vector<SubmissionSample> submissions;
 };
+
+// Bytes as a message quotes them ("12.0 MiB").
+inline std::string mebibytes_text(std::uint64_t bytes) {
+  return fixed_text(double(bytes) / (1024.0 * 1024.0), 1) + " MiB";
+}
 
 struct Context::Impl {
   VulkanLibrary library;
@@ -68,6 +74,13 @@ struct Context::Impl {
 
   std::uint32_t find_memory_type(std::uint32_t type_bits, vk::MemoryPropertyFlags required,
                                  vk::MemoryPropertyFlags preferred) const;
+  // The size of the largest memory heap, which no single allocation can exceed.
+  vk::DeviceSize largest_heap_bytes() const;
+  // Memory for `requirements` of a type with `required` (and `preferred` where one has
+  // it). Throws vkloco::Error naming `what` (e.g. "a GPU buffer of 12 MiB") when the
+  // allocation is larger than its heap or the device or host is out of memory.
+  vk::raii::DeviceMemory allocate_memory(const vk::MemoryRequirements& requirements, vk::MemoryPropertyFlags required,
+                                         vk::MemoryPropertyFlags preferred, const std::string& what) const;
   // Runs `submit` (a queue submission and its wait) unless the device was lost or an
   // injected fault is due; throws DeviceLost or SubmissionFailed for those, and for the
   // device's own VK_ERROR_DEVICE_LOST and other submission errors.

@@ -83,6 +83,11 @@ Image Image::create(const Context& context, std::uint32_t width, std::uint32_t h
   impl->height = height;
   impl->format = format;
   const Context::Impl& ctx = *impl->context;
+  const std::string what = "a " + std::to_string(width) + "x" + std::to_string(height) + " " + name_of(format) + " image";
+  if (width > ctx.limits.maxImageDimension2D || height > ctx.limits.maxImageDimension2D) {
+    throw Error("cannot create " + what + " on the GPU '" + ctx.info.name + "': its images are at most " +
+                std::to_string(ctx.limits.maxImageDimension2D) + " pixels wide and high");
+  }
   const auto props = ctx.physical_device.getFormatProperties(to_vk(format));
   if ((props.optimalTilingFeatures & features_needed(format)) != features_needed(format)) {
     throw Error(std::string("the GPU does not support ") + name_of(format) +
@@ -99,10 +104,7 @@ Image Image::create(const Context& context, std::uint32_t width, std::uint32_t h
       .usage = usage_of(format),
       .initialLayout = vk::ImageLayout::eUndefined});
   const auto requirements = impl->image.getMemoryRequirements();
-  const std::uint32_t type = ctx.find_memory_type(requirements.memoryTypeBits, {},
-                                                  vk::MemoryPropertyFlagBits::eDeviceLocal);
-  impl->memory = vk::raii::DeviceMemory(
-      ctx.device, vk::MemoryAllocateInfo{.allocationSize = requirements.size, .memoryTypeIndex = type});
+  impl->memory = ctx.allocate_memory(requirements, {}, vk::MemoryPropertyFlagBits::eDeviceLocal, what);
   impl->counted = CountedBytes(impl->context->live_memory_bytes, requirements.size);
   impl->image.bindMemory(*impl->memory, 0);
   impl->view = vk::raii::ImageView(ctx.device, vk::ImageViewCreateInfo{

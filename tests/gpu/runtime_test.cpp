@@ -47,6 +47,29 @@ TEST_F(GpuRuntime, BufferAccessOutOfRangeIsAnError) {
   EXPECT_THROW(Buffer::create(context(), 0, BufferKind::device), Error);
 }
 
+// A size computed from a bad input reaches the user as an error naming the allocation
+// and the device's limit, before Vulkan sees it (no validation message, no crash).
+TEST_F(GpuRuntime, ABufferLargerThanTheGpusMemoryIsAnErrorNamingBoth) {
+  const std::size_t one_pebibyte = std::size_t(1) << 50;
+  try {
+    Buffer::create(context(), one_pebibyte, BufferKind::device);
+    FAIL() << "a 1 PiB buffer was created";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot allocate a GPU buffer of 1073741824.0 MiB on the GPU '"));
+    EXPECT_THAT(e.what(), HasSubstr("': its largest memory heap holds "));
+  }
+}
+
+TEST_F(GpuRuntime, AnImageWiderThanTheGpuAllowsIsAnErrorNamingTheLimit) {
+  try {
+    Image::create(context(), 1u << 30, 4, ImageFormat::r32_float);
+    FAIL() << "a 2^30-pixel-wide image was created";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot create a 1073741824x4 r32_float image on the GPU '"));
+    EXPECT_THAT(e.what(), HasSubstr("': its images are at most "));
+  }
+}
+
 TEST_F(GpuRuntime, ImagesOfEveryFormatRoundTrip) {
   for (ImageFormat format : {ImageFormat::r32_float, ImageFormat::r32_uint, ImageFormat::rg32_float,
                              ImageFormat::rgba32_float, ImageFormat::rgba8_unorm,
