@@ -68,6 +68,13 @@ struct DepthRenderer::State {
   std::vector<GpuMesh> meshes;
   std::vector<layout::vec4> planes;      // all meshes' triangles, in add order
   std::optional<gpu::Buffer> plane_buffer;
+  // render()'s recording and the buffers it reads the images back through, made at its
+  // first call and kept: one submission a render, no allocation.
+  struct Readback {
+    gpu::CommandStream stream;
+    gpu::Buffer depth, ids, normals;
+  };
+  std::optional<Readback> readback;
 };
 
 DepthRenderer::DepthRenderer(std::unique_ptr<State> state) : state_(std::move(state)) {}
@@ -224,11 +231,28 @@ void DepthRenderer::record(gpu::CommandStream& stream, std::span<const MeshInsta
 }
 
 DepthFrame DepthRenderer::render(std::span<const MeshInstance> instances) const {
-  gpu::CommandStream stream = gpu::CommandStream::create(state_->context);
-  stream.begin();
-  record(stream, instances);
-  stream.submit_and_wait();
-  return download();
+  State& s = *state_;
+  const std::size_t pixels = std::size_t(s.intrinsics.width) * std::size_t(s.intrinsics.height);
+  if (!s.readback) {
+    const auto buffer = [&] { return gpu::Buffer::create(s.context, pixels * sizeof(float), gpu::BufferKind::readback); };
+    s.readback.emplace(State::Readback{.stream = gpu::CommandStream::create(s.context),
+                                       .depth = buffer(), .ids = buffer(), .normals = buffer()});
+  }
+  State::Readback& r = *s.readback;
+  r.stream.begin();
+  record(r.stream, instances);
+  r.stream.barrier(gpu::Stage::graphics, gpu::Stage::transfer);
+  r.stream.copy(s.depth, r.depth);
+  r.stream.copy(s.ids, r.ids);
+  r.stream.copy(s.normals, r.normals);
+  r.stream.submit_and_wait();
+  DepthFrame frame{.width = s.intrinsics.width, .height = s.intrinsics.height,
+                   .depth_m = std::vector<float>(pixels), .object_id = std::vector<std::uint32_t>(pixels),
+                   .normal_code = std::vector<std::uint32_t>(pixels)};
+  r.depth.download_span(std::span(frame.depth_m));
+  r.ids.download_span(std::span(frame.object_id));
+  r.normals.download_span(std::span(frame.normal_code));
+  return frame;
 }
 
 const gpu::Image& DepthRenderer::depth_image() const { return state_->depth; }

@@ -123,6 +123,34 @@ void render_bobbin(benchmark::State& state, const mesh::Mesh& mesh, double z_m) 
   state.counters["object_px"] = double(object_pixels);
 }
 
+// What a caller that needs the images on the host pays a frame (the perception's masks):
+// render(), which reads them back in its one submission through buffers it keeps, against
+// a recording of its own and download(), which copies each image through a staging
+// buffer of its own in a submission of its own.
+void render_and_read_back(benchmark::State& state, bool through_render) {
+  const Setup& s = setup();
+  render::DepthRenderer renderer = render::DepthRenderer::create(s.context, s.intrinsics, s.rays);
+  const mesh::Mesh mesh = mesh::merge_meshes(bobbin());
+  renderer.add_mesh(mesh.positions, mesh.indices);
+  const std::vector<render::MeshInstance> instances{{.mesh = 0, .c_T_o = bobbin_in_camera(1.6)}};
+  gpu::CommandStream stream = gpu::CommandStream::create(s.context);
+  std::size_t object_pixels = 0;
+  for (auto _ : state) {
+    render::DepthFrame frame;
+    if (through_render) {
+      frame = renderer.render(instances);
+    } else {
+      stream.begin();
+      renderer.record(stream, instances);
+      stream.submit_and_wait();
+      frame = renderer.download();
+    }
+    object_pixels = 0;
+    for (const std::uint32_t id : frame.object_id) object_pixels += id != 0;
+  }
+  state.counters["object_px"] = double(object_pixels);
+}
+
 }  // namespace
 }  // namespace vkloco
 
@@ -144,6 +172,13 @@ int main(int argc, char** argv) {
         vkloco::render_bobbin(state, variant.mesh, z_m);
       })->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
     }
+  }
+  for (const bool through_render : {true, false}) {
+    benchmark::RegisterBenchmark(through_render ? "read_back/render" : "read_back/record_then_download",
+                                 [through_render](benchmark::State& state) {
+                                   vkloco::render_and_read_back(state, through_render);
+                                 })
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

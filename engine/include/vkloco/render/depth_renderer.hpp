@@ -65,7 +65,8 @@ class DepthRenderer {
   void record(gpu::CommandStream& stream, std::span<const MeshInstance> instances,
               std::optional<gpu::Rect> area = std::nullopt) const;
 
-  // Renders and waits; convenience for tests and tools.
+  // Renders, reads the images back and waits: one submission, through a recording and
+  // readback buffers made at the first call and kept for the next.
   DepthFrame render(std::span<const MeshInstance> instances) const;
 
   const gpu::Image& depth_image() const;  // r32_float, metres, 0 = nothing
