@@ -261,6 +261,7 @@ void create_device(Context::Impl& impl) {
                                   .queueCreateInfoCount = 1,
                                   .pQueueCreateInfos = &queue_info};
   impl.device = vk::raii::Device(impl.physical_device, info);
+  keep_libraries_for_leak_reports();
   impl.queue = vk::raii::Queue(impl.device, impl.queue_family, 0);
   impl.transient_pool = vk::raii::CommandPool(
       impl.device, vk::CommandPoolCreateInfo{.flags = vk::CommandPoolCreateFlagBits::eTransient,

@@ -1,8 +1,10 @@
 #include "vulkan_library.hpp"
 
 #include <dlfcn.h>
+#include <link.h>
 
 #include <cstdlib>
+#include <vector>
 
 #include "vkloco/error.hpp"
 
@@ -34,6 +36,23 @@ VulkanLibrary::VulkanLibrary(VulkanLibrary&& other) noexcept
 
 VulkanLibrary::~VulkanLibrary() {
   if (handle_ != nullptr) dlclose(handle_);
+}
+
+void keep_libraries_for_leak_reports() {
+#if defined(__SANITIZE_ADDRESS__)
+  // Names first, dlopen after: dl_iterate_phdr holds the dynamic linker's lock.
+  std::vector<std::string> names;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void* out) {
+        if (info->dlpi_name != nullptr && info->dlpi_name[0] != '\0') {
+          static_cast<std::vector<std::string>*>(out)->emplace_back(info->dlpi_name);
+        }
+        return 0;
+      },
+      &names);
+  // A reference never released: the library stays mapped after the loader's dlclose.
+  for (const std::string& name : names) dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+#endif
 }
 
 }  // namespace vkloco::gpu

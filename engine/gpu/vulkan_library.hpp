@@ -27,4 +27,11 @@ class VulkanLibrary {
   PFN_vkGetInstanceProcAddr get_proc_ = nullptr;
 };
 
+// In builds with AddressSanitizer: keeps every shared library loaded now (with a device
+// made: the Vulkan driver and layers, which the loader unloads with the instance) mapped
+// until exit, so that LeakSanitizer's reports at exit name their libraries and
+// tools/reliability/lsan.supp can tell their leaks from vkloco's (an unloaded library's
+// frames are "<unknown module>", which no suppression matches). Elsewhere it does nothing.
+void keep_libraries_for_leak_reports();
+
 }  // namespace vkloco::gpu
