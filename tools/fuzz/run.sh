@@ -7,7 +7,9 @@
 # non-zero when any target found a crash, a leak, a timeout or an out-of-memory, naming the
 # input libFuzzer saved.
 # Usage: tools/fuzz/run.sh [SECONDS_PER_TARGET] [TARGET...]   (default 60 s, every target)
-# Environment: VKLOCO_FUZZ_OUT  the run folder (default build/fuzz-runs/<UTC time>);
+# Environment: VKLOCO_FUZZ_RUNS stop a target after that many executions, if its time has
+#                               not run out first (the issue's 10^6: VKLOCO_FUZZ_RUNS=1000000);
+#              VKLOCO_FUZZ_OUT  the run folder (default build/fuzz-runs/<UTC time>);
 #              VKLOCO_FUZZ_JOBS build jobs (default: ninja's); VKLOCO_FUZZ_RSS_MB (2048).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -15,6 +17,8 @@ seconds=${1:-60}
 shift || true
 [[ $seconds =~ ^[0-9]+$ && $seconds -gt 0 ]] || { echo "run.sh: SECONDS_PER_TARGET must be a positive integer, got '$seconds'" >&2; exit 2; }
 rss_mb=${VKLOCO_FUZZ_RSS_MB:-2048}
+runs=${VKLOCO_FUZZ_RUNS:-}
+[[ -z $runs || $runs =~ ^[0-9]+$ ]] || { echo "run.sh: VKLOCO_FUZZ_RUNS must be a number of executions, got '$runs'" >&2; exit 2; }
 
 all_targets=()
 for corpus in fuzz/corpus/*/; do all_targets+=("$(basename "$corpus")"); done
@@ -45,7 +49,7 @@ for target in "${targets[@]}"; do
   log="$out/$target.log"
   # New inputs go to the first folder only (the scratch corpus); the repository's stay as they are.
   status=ok
-  "$binary" -max_total_time="$seconds" -timeout=5 -rss_limit_mb="$rss_mb" -print_final_stats=1 \
+  "$binary" -max_total_time="$seconds" ${runs:+-runs="$runs"} -timeout=5 -rss_limit_mb="$rss_mb" -print_final_stats=1 \
     -artifact_prefix="$artifacts/" "$scratch" "${seeds[@]}" >"$log" 2>&1 || status=failed
   stat() { sed -n "s/^stat::$1: *//p" "$log" | tail -n 1; }
   executions=$(stat number_of_executed_units)
