@@ -29,7 +29,7 @@ class DilatedOccupancy {
       const std::array<int, 3> c{index_of(p.x(), 0), index_of(p.y(), 1), index_of(p.z(), 2)};
       for (int dx = -1; dx <= 1; ++dx) {
         for (int dy = -1; dy <= 1; ++dy) {
-          for (int dz = -1; dz <= 1; ++dz) cells_[offset(c[0] + dx, c[1] + dy, c[2] + dz)] = 1;
+          for (int dz = -1; dz <= 1; ++dz) mark(c[0] + dx, c[1] + dy, c[2] + dz);
         }
       }
     }
@@ -42,12 +42,19 @@ class DilatedOccupancy {
   // The coordinate of a cell's centre along `axis`.
   double centre_of(int index, int axis) const { return origin_[axis] + (index + 0.5) * cell_m_; }
 
-  bool occupied(int i, int j, int k) const {
-    if (i < 0 || j < 0 || k < 0 || i >= size_[0] || j >= size_[1] || k >= size_[2]) return false;
-    return cells_[offset(i, j, k)] != 0;
-  }
+  bool occupied(int i, int j, int k) const { return inside(i, j, k) && cells_[offset(i, j, k)] != 0; }
 
  private:
+  bool inside(int i, int j, int k) const {
+    return i >= 0 && j >= 0 && k >= 0 && i < size_[0] && j < size_[1] && k < size_[2];
+  }
+  // A point on the box's lower face can round into the margin's cell 0 (its quotient by
+  // the cell just under 1): its neighbour below is outside the grid, where occupied() is
+  // false anyway. (ASan found the write it made before the grid.)
+  void mark(int i, int j, int k) {
+    if (inside(i, j, k)) cells_[offset(i, j, k)] = 1;
+  }
+
   std::size_t offset(int i, int j, int k) const {
     return (std::size_t(k) * std::size_t(size_[1]) + std::size_t(j)) * std::size_t(size_[0]) + std::size_t(i);
   }
