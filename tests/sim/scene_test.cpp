@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace vkloco::sim {
 namespace {
@@ -31,7 +32,8 @@ TEST(Scene, UnwinderSlotIsFiftyCentimetresWideWhereTheLabPutsIt) {
 }
 
 TEST(Scene, ChockFaceMeetsTheInsertedRim) {
-  const StaticBox& chock = find_box(unwinder_boxes(Eigen::Isometry3d::Identity()), "unwinder/chock");
+  const std::vector<StaticBox> boxes = unwinder_boxes(Eigen::Isometry3d::Identity());
+  const StaticBox& chock = find_box(boxes, "unwinder/chock");
   const double face_x = chock.lab_T_box.translation().x() + chock.half_size_m.x();
   const double height_m = 2.0 * chock.half_size_m.z();
   // The rim of radius 0.665 m about the inserted axle (0, 0, 0.665) at the chock's height.
