@@ -1,6 +1,8 @@
 # cmake -DBUILD_DIR=<vkloco build> -DPREFIX=<empty prefix> -DCONSUMER_SOURCE=<consumer/>
 #       -DCONSUMER_BUILD=<its build folder> -DGENERATOR=<generator> -DCXX_COMPILER=<c++>
-#       -P check_install.cmake
+#       [-DLINKER_FLAGS=<vkloco's CMAKE_EXE_LINKER_FLAGS>] -P check_install.cmake
+# The consumer links with vkloco's linker flags: a sanitizer build's libraries need the
+# sanitizers' runtimes (the asan preset's -fsanitize=address,undefined).
 # Installs the build into PREFIX, checks what goes where, builds the consumer (and a file
 # including every installed header) with only CMAKE_PREFIX_PATH pointing at PREFIX and runs
 # it, and checks that the installed vkloco finds its assets in PREFIX/share/vkloco.
@@ -43,7 +45,7 @@ file(WRITE ${CONSUMER_BUILD}/all_headers.cpp "${all_headers}")
 
 run("configuring the consumer" ${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${CONSUMER_BUILD} -G ${GENERATOR}
     -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${PREFIX}
-    -DVKLOCO_ALL_HEADERS_SOURCE=${CONSUMER_BUILD}/all_headers.cpp)
+    -DVKLOCO_ALL_HEADERS_SOURCE=${CONSUMER_BUILD}/all_headers.cpp "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")
 run("building the consumer" ${CMAKE_COMMAND} --build ${CONSUMER_BUILD})
 run("running the consumer" ${CONSUMER_BUILD}/vkloco_consumer ${share}/calibrations/azure_kinect_wfov_2x2binned.json)
 message(STATUS "consumer:\n${output}")
