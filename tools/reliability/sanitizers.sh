@@ -20,6 +20,7 @@ shift || true
 mkdir -p "$out"
 
 start=$(date +%s)
+commit=$(git rev-parse --short HEAD)
 [ -f build/asan/build.ninja ] || cmake --preset asan >"$out/configure.log"
 cmake --build --preset asan ${VKLOCO_ASAN_JOBS:+-j "$VKLOCO_ASAN_JOBS"} >"$out/build.log" 2>&1 ||
   { tail -n 40 "$out/build.log" >&2; echo "sanitizers.sh: the asan build failed: $out/build.log" >&2; exit 1; }
@@ -42,7 +43,7 @@ summary=$(grep -E '^[0-9]+% tests passed' "$out/ctest.txt" | tail -n 1)
 tests=$(echo "$summary" | sed -E 's/.* out of ([0-9]+)$/\1/')
 failed=$(echo "$summary" | sed -E 's/.*, ([0-9]+) tests failed.*/\1/')
 cat >"$out/summary.json" <<EOF
-{"preset": "asan", "commit": "$(git rev-parse --short HEAD)", "tests": ${tests:-null}, "failed": ${failed:-null},
+{"preset": "asan", "commit": "$commit", "tests": ${tests:-null}, "failed": ${failed:-null},
  "sanitizer_findings": $findings, "build_s": $((built - start)), "test_s": $((tested - built))}
 EOF
 echo "sanitizers: ${summary:-no ctest summary, see $out/ctest.txt}; $findings sanitizer findings; build $((built - start)) s, tests $((tested - built)) s"
